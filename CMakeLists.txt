@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.19)
+project(cgc VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CGC_WERROR "Treat warnings in cgc's own code as errors" OFF)
+option(CGC_BUILD_TESTS "Build the test suite" ON)
+
+include(cmake/Dependencies.cmake)
+
+# Warnings apply to our own targets only, never to the dependencies' headers (included as SYSTEM).
+add_library(cgc_warnings INTERFACE)
+target_compile_options(cgc_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${CGC_WERROR}>:-Werror>)
+
+# One source per header; the glob keeps the list in one place (src/).
+file(GLOB CGC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(cgc SHARED ${CGC_SOURCES})
+add_library(cgc::cgc ALIAS cgc)
+target_include_directories(cgc PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cgc
+  PUBLIC PkgConfig::PETSC PkgConfig::HDF5 Eigen3::Eigen PkgConfig::GSL MPI::MPI_CXX
+  PRIVATE cgc::metis $<BUILD_INTERFACE:cgc_warnings>)
+target_compile_definitions(cgc PRIVATE CGC_VERSION="${PROJECT_VERSION}")
+set_target_properties(cgc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
+                                     EXPORT_NAME cgc)
+
+add_subdirectory(apps)
+if(CGC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(cmake/Install.cmake)

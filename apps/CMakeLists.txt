@@ -1,0 +1,11 @@
+# Each app is a folder with a main.cpp; the executable takes the folder's name.
+file(GLOB CGC_APP_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${CGC_APP_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/main.cpp)
+    get_filename_component(app ${dir} NAME)
+    add_executable(${app} ${dir}/main.cpp)
+    target_link_libraries(${app} PRIVATE cgc::cgc cgc_warnings)
+    set_target_properties(${app} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/apps)
+    install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()

@@ -1,0 +1,29 @@
+include(Catch)
+
+# Under root OpenMPI refuses to start without these; --oversubscribe lets 2 ranks share fewer cores.
+set(CGC_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
+
+# Unit tests: pure kernels and the oracle, one binary, every TEST_CASE its own ctest entry.
+file(GLOB CGC_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(cgc_unit ${CGC_UNIT_SOURCES})
+target_link_libraries(cgc_unit PRIVATE cgc::cgc Catch2::Catch2 cgc_warnings)
+catch_discover_tests(cgc_unit TEST_PREFIX "unit: ")
+
+# MPI tests: their own main (PETSc initialise/finalise), run on 1 and on 2 ranks.
+file(GLOB CGC_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+add_executable(cgc_mpi ${CGC_MPI_SOURCES})
+target_link_libraries(cgc_mpi PRIVATE cgc::cgc Catch2::Catch2 cgc_warnings)
+foreach(np 1 2)
+  add_test(NAME "mpi: ${np} rank(s)"
+           COMMAND ${CGC_MPIEXEC} -n ${np} $<TARGET_FILE:cgc_mpi>)
+  set_tests_properties("mpi: ${np} rank(s)" PROPERTIES PROCESSORS ${np}
+                       ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+endforeach()
+
+# The installed package must serve a downstream CMake project.
+add_test(NAME "install: downstream find_package(cgc)"
+         COMMAND ${CMAKE_COMMAND}
+           -DCGC_BUILD_DIR=${PROJECT_BINARY_DIR}
+           -DDOWNSTREAM_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/downstream
+           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)

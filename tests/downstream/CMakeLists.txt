@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.18)
+project(cgc_downstream LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(cgc REQUIRED)
+add_executable(downstream main.cpp)
+target_link_libraries(downstream PRIVATE cgc::cgc)
