@@ -32,6 +32,7 @@ set_target_properties(cgc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
                                      EXPORT_NAME cgc)
 
 add_subdirectory(apps)
+add_subdirectory(bench)
 if(CGC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
