@@ -1,0 +1,61 @@
+#pragma once
+// Scene meshes as plain arrays (no PETSc): node coordinates, cells in the element kernels' node
+// order, the body of each cell, boundary faces of the contact surfaces and per-node Dirichlet
+// conditions. plex.hpp turns a CellMesh into a distributed DMPlex.
+#include <array>
+#include <string>
+#include <vector>
+
+namespace cgc {
+
+// Dirichlet condition of one displacement component at a node.
+enum class Constraint : int {
+  free = 0,
+  fixed = 1,        // u_c = 0
+  driven_plus = 2,  // u_c = +u, u the path parameter (prescribed displacement)
+  driven_minus = 3  // u_c = -u
+};
+
+struct CellMesh {
+  int dim = 2;                       // 2: axisymmetric (r, z); 3: (x, y, z)
+  std::vector<double> coords;        // dim values per node
+  std::vector<int> cells;            // nodes_per_cell() node ids per cell, kernel order
+  std::vector<int> cell_body;        // body id (1, 2, ...) per cell
+  std::vector<int> contact_faces;    // nodes_per_face() node ids per face, outward-oriented
+  std::vector<int> face_body;        // body id per contact face
+  std::vector<std::array<Constraint, 3>> constraints;  // per node, per component
+
+  int nodes_per_cell() const { return dim == 2 ? 4 : 8; }
+  int nodes_per_face() const { return dim == 2 ? 2 : 4; }
+  int num_nodes() const { return static_cast<int>(coords.size()) / dim; }
+  int num_cells() const { return static_cast<int>(cell_body.size()); }
+  int num_faces() const { return static_cast<int>(face_body.size()); }
+};
+
+// Node positions on [0, length]: sizes h up to `uniform_length`, then growing by `growth` per
+// element; the last element absorbs the remainder (between half and one and a half sizes).
+std::vector<double> graded_nodes(double length, double h, double uniform_length, double growth);
+
+// Sphere scene (MODEL.md §3), axisymmetric, reduced units (r0 = 1). The lower half of a sphere
+// of radius R with its pole at the origin (centre at z = R), loaded at the equatorial cut
+// (u_z = -u there); below it, unless `rigid_flat`, a block [0, width] x [-depth, 0] fixed at its
+// bottom. Both are graded from size h at the contact point.
+struct SphereMeshOptions {
+  double R = 52.5;              // sphere radius (gamma_L r0)
+  double h = 0.5;               // element size at the contact zone
+  double fine_extent = 0.6;     // radius of the zone of size h, in R
+  double growth = 1.15;         // size ratio of neighbouring elements outside it
+  double block_width = 3.0;     // in R
+  double block_depth = 3.0;     // in R
+  bool rigid_flat = false;      // no block: the sphere meets a rigid flat at z = 0
+
+  void validate() const;        // throws std::invalid_argument naming the option
+};
+
+// Body ids of the sphere scene.
+constexpr int sphere_body = 1;
+constexpr int block_body = 2;
+
+CellMesh sphere_scene_mesh(const SphereMeshOptions& opt);
+
+}  // namespace cgc

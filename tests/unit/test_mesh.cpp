@@ -1,0 +1,82 @@
+// The sphere scene's generated mesh: valid cells, exact areas, outward contact faces, sizes.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "cgc/mesh.hpp"
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+double cell_area(const cgc::CellMesh& m, int c, double* min_area) {
+  double a = 0;  // shoelace formula over the 4 nodes in kernel order
+  for (int k = 0; k < 4; ++k) {
+    const int p = m.cells[4 * c + k], q = m.cells[4 * c + (k + 1) % 4];
+    a += 0.5 * (m.coords[2 * p] * m.coords[2 * q + 1] - m.coords[2 * q] * m.coords[2 * p + 1]);
+  }
+  *min_area = std::min(*min_area, a);
+  return a;
+}
+
+}  // namespace
+
+TEST_CASE("graded node distribution", "[mesh]") {
+  const auto x = cgc::graded_nodes(10.0, 0.5, 2.0, 1.2);
+  REQUIRE(x.front() == 0.0);
+  REQUIRE(x.back() == 10.0);
+  // Sizes are h inside the uniform zone, then grow by at most the ratio (the last one absorbs
+  // a remainder of at most half a size, hence the factor 1.5).
+  for (size_t i = 1; i < x.size(); ++i) {
+    const double size = x[i] - x[i - 1];
+    CAPTURE(i, size);
+    if (x[i] <= 2.0 + 1e-12) CHECK(size == Approx(0.5));
+    if (i > 1 && i + 1 < x.size()) CHECK(size <= 1.2 * (x[i - 1] - x[i - 2]) + 1e-12);
+    if (i + 1 == x.size()) CHECK(size <= 1.5 * 1.2 * (x[i - 1] - x[i - 2]));
+  }
+  REQUIRE_THROWS_AS(cgc::graded_nodes(1.0, -0.1, 0.0, 1.1), std::invalid_argument);
+}
+
+TEST_CASE("sphere scene mesh: areas, orientation, contact faces", "[mesh]") {
+  cgc::SphereMeshOptions opt;
+  opt.h = 1.0;
+  const bool rigid = GENERATE(false, true);
+  opt.rigid_flat = rigid;
+  const cgc::CellMesh m = cgc::sphere_scene_mesh(opt);
+  double sphere_area = 0, block_area = 0, min_area = 1e300;
+  for (int c = 0; c < m.num_cells(); ++c)
+    (m.cell_body[c] == cgc::sphere_body ? sphere_area : block_area) += cell_area(m, c, &min_area);
+  CAPTURE(rigid, m.num_cells(), m.num_nodes());
+  CHECK(min_area > 0);  // every cell counterclockwise, none degenerate
+  // The quarter disk less the circular segments cut off by the straight surface faces; what
+  // remains is roundoff of summing ~1e3 cell areas.
+  double segments = 0;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    if (m.face_body[f] != cgc::sphere_body) continue;
+    const int a = m.contact_faces[2 * f], b = m.contact_faces[2 * f + 1];
+    const double chord = std::hypot(m.coords[2 * b] - m.coords[2 * a], m.coords[2 * b + 1] - m.coords[2 * a + 1]);
+    const double phi = 2 * std::asin(0.5 * chord / opt.R);
+    segments += 0.5 * opt.R * opt.R * (phi - std::sin(phi));
+  }
+  CHECK(sphere_area == Approx(0.25 * pi * opt.R * opt.R - segments).epsilon(1e-12));
+  if (!rigid) CHECK(block_area == Approx(9.0 * opt.R * opt.R).epsilon(1e-12));
+  // Contact faces: the body on the left, so the outward normal (t_z, -t_r) points away from
+  // the body's centroid side; the finest faces have size h at the contact point.
+  double min_len = 1e300;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const int a = m.contact_faces[2 * f], b = m.contact_faces[2 * f + 1];
+    const double tr = m.coords[2 * b] - m.coords[2 * a], tz = m.coords[2 * b + 1] - m.coords[2 * a + 1];
+    const double nz = -tr;  // z component of the outward normal (t_z, -t_r)
+    const double zmid = 0.5 * (m.coords[2 * a + 1] + m.coords[2 * b + 1]);
+    if (m.face_body[f] == cgc::sphere_body) {
+      const double rmid = 0.5 * (m.coords[2 * a] + m.coords[2 * b]);
+      CHECK(tz * rmid - tr * (zmid - opt.R) > 0);  // n . (x - centre) > 0
+    } else {
+      CHECK(nz > 0);
+    }
+    min_len = std::min(min_len, std::hypot(tr, tz));
+  }
+  CHECK(min_len == Approx(opt.h).epsilon(1e-3));
+  REQUIRE_THROWS_WITH(([&] { auto o = opt; o.h = -1; cgc::sphere_scene_mesh(o); }()),
+                      Catch::Contains("h (element size"));
+}
