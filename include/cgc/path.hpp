@@ -1,0 +1,122 @@
+#pragma once
+// Path following for displacement-controlled contact (MODEL.md §3-4): the prescribed
+// displacement u becomes an unknown of a bordered system that SNES solves, [R(x,u); c(x,u)] = 0.
+// c is either u - u_target (plain displacement control) or the pseudo-arclength condition
+// t . W (X - X_pred) = 0 (secant tangent t, diagonal metric W), which passes limit points of u,
+// so S-shaped P(u) curves are traced with their unstable parts. Stability along the traced path
+// (under displacement control) changes at each limit point of u; the physical quasi-static path
+// then jumps at those points to the stable branch at the same u.
+#include <petscsnes.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cgc/system.hpp"
+
+namespace cgc {
+
+struct PathOptions {
+  double u_start = -2.0;      // first state (bodies apart), in r0
+  double du_first = 0.05;     // first step in u, in r0
+  double ds_max = 0.5;        // largest arclength step
+  double ds_min = 1e-5;       // below this the run stops with a diagnosis
+  double growth = 1.5;        // step growth after an easy step
+  int easy_iterations = 5;    // Newton iterations that count as easy
+  int max_steps = 5000;
+  double a_turn = 0.0;        // approach until a >= a_turn (0: until u >= u_turn)
+  double u_turn = 1e300;
+  double u_stop = -2.0;       // retraction ends at u <= u_stop on a stable branch
+  std::vector<double> record_a;  // contact radii at which to record states on approach
+  double record_tol = 1e-3;   // tolerance of those radii (absolute, in r0)
+  bool progress = true;       // print a line per accepted state
+
+  void validate() const;      // throws std::invalid_argument naming the option
+};
+
+struct PathPoint {
+  int step = 0;
+  double u = 0, P = 0, a = 0;
+  int newton_its = 0;
+  double seconds = 0;
+  bool retracting = false;
+  bool stable = true;
+  std::string branch() const;  // approach / approach-unstable / retract / retract-unstable
+};
+
+// A jump of the displacement-controlled experiment: at the limit point u the state leaves
+// (P_from, a_from) for the stable state at the same u (P_to, a_to).
+struct Jump {
+  std::string kind;  // "jump-in" (approach) or "pull-off" (retraction)
+  double u = 0, P_from = 0, a_from = 0, P_to = 0, a_to = 0;
+  bool landed = false;  // false if the traced path never came back to u on a stable branch
+};
+
+// Limit points of u along a traced path and where the experiment lands after each.
+std::vector<Jump> find_jumps(const std::vector<PathPoint>& path);
+
+class PathFollower {
+public:
+  using PointCallback = std::function<PetscErrorCode(const PathPoint&)>;
+  using StateCallback = std::function<PetscErrorCode(double a_target, const PathPoint&, Vec x)>;
+
+  PathFollower(EquilibriumSystem& system, const PathOptions& options);
+  ~PathFollower();
+  PathFollower(const PathFollower&) = delete;
+  PathFollower& operator=(const PathFollower&) = delete;
+
+  PetscErrorCode setup();
+  // Traces the path; every accepted state goes to on_point, recorded states to on_state.
+  // Returns normally (with completed() false and a diagnosis) when the step falls below
+  // ds_min or max_steps is reached; the last converged state stays in state().
+  PetscErrorCode run(const PointCallback& on_point, const StateCallback& on_state);
+  const std::vector<PathPoint>& path() const { return path_; }
+  bool completed() const { return completed_; }
+  const std::string& diagnosis() const { return diagnosis_; }
+  Vec state() const { return X_; }  // the last converged [x; u]
+
+private:
+  enum class Mode { displacement, arclength };
+  struct Candidate {  // a converged state not yet accepted
+    double u = 0;
+    Observation obs;
+    int its = 0;
+    double seconds = 0;
+  };
+  static PetscErrorCode form_function(SNES, Vec X, Vec F, void* ctx);
+  static PetscErrorCode form_jacobian(SNES, Vec X, Mat J, Mat P, void* ctx);
+  PetscErrorCode function(Vec X, Vec F);
+  PetscErrorCode jacobian(Vec X, Mat J);
+  PetscErrorCode get_u(Vec X, double* u) const;
+  PetscErrorCode set_u(Vec X, double u) const;
+  PetscErrorCode observe_state(Vec X, double* u, Observation* obs);
+  PetscErrorCode rebuild_matrix(Vec X);
+  PetscErrorCode solve(Vec X, int* its, bool* ok);
+  PetscErrorCode solve_at_u(double u, Vec guess, int* its, bool* ok);
+  PetscErrorCode arclength_step(double ds, int* its, bool* ok);
+  PetscErrorCode weighted_norm(Vec d, double* norm) const;
+  PetscErrorCode try_step(double ds, Candidate* c, bool* ok);
+  PetscErrorCode land_on_radius(double target, double ds, Candidate* c, bool* ok);
+  PetscErrorCode accept(const Candidate& c, const PointCallback& on_point);
+  PetscErrorCode start(const PointCallback& on_point, bool* ok);
+  bool turn_reached(const PathPoint& p) const;
+
+  EquilibriumSystem& sys_;
+  PathOptions opt_;
+  MPI_Comm comm_;
+  PetscMPIInt rank_ = 0, last_ = 0;
+  PetscInt n_local_ = 0, N_ = 0;  // x dofs on this rank; global index of u
+  SNES snes_ = nullptr;
+  Mat J_ = nullptr;
+  Vec X_ = nullptr, F_ = nullptr, Xk_ = nullptr, T_ = nullptr, Xpred_ = nullptr, W_ = nullptr, D_ = nullptr;
+  Vec xview_ = nullptr, rview_ = nullptr;
+  Mode mode_ = Mode::displacement;
+  bool retracting_ = false;
+  double last_ds_ = 0;  // weighted length of the last accepted step
+  double u_target_ = 0;
+  std::vector<PathPoint> path_;
+  bool completed_ = false;
+  std::string diagnosis_;
+};
+
+}  // namespace cgc

@@ -1,0 +1,450 @@
+#include "cgc/path.hpp"
+
+#include <petsctime.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace cgc {
+
+void PathOptions::validate() const {
+  auto need = [](bool ok, const char* msg) {
+    if (!ok) throw std::invalid_argument(msg);
+  };
+  need(du_first != 0 && std::isfinite(du_first), "path: du_first must be finite and nonzero");
+  need(ds_max > 0 && ds_min > 0 && ds_min < ds_max, "path: need 0 < ds_min < ds_max");
+  need(growth >= 1, "path: growth must be >= 1");
+  need(easy_iterations >= 1 && max_steps >= 2, "path: easy_iterations >= 1 and max_steps >= 2");
+  need(a_turn >= 0, "path: a_turn (contact radius to turn at) must be >= 0");
+  need(a_turn > 0 || u_turn > u_start, "path: u_turn must exceed u_start when a_turn is 0");
+  need(u_stop < u_turn, "path: u_stop must lie below u_turn");
+  need(record_tol > 0, "path: record_tol must be > 0");
+}
+
+std::string PathPoint::branch() const {
+  return std::string(retracting ? "retract" : "approach") + (stable ? "" : "-unstable");
+}
+
+namespace {
+// The first state after `from` where the path crosses u on a stable branch.
+bool landing(const std::vector<PathPoint>& path, size_t from, double u, Jump* j) {
+  for (size_t k = from + 1; k < path.size(); ++k) {
+    const PathPoint &p = path[k - 1], &q = path[k];
+    if (!q.stable || !p.stable || (p.u - u) * (q.u - u) > 0 || p.u == q.u) continue;
+    const double t = (u - p.u) / (q.u - p.u);
+    j->P_to = p.P + t * (q.P - p.P);
+    j->a_to = p.a + t * (q.a - p.a);
+    j->landed = true;
+    return true;
+  }
+  return false;
+}
+}  // namespace
+
+std::vector<Jump> find_jumps(const std::vector<PathPoint>& path) {
+  std::vector<Jump> jumps;
+  for (size_t k = 1; k < path.size(); ++k) {
+    const PathPoint &p = path[k - 1], &q = path[k];
+    // Leaving a stable branch for an unstable one in the same direction of travel: a limit point.
+    if (!(p.stable && !q.stable && p.retracting == q.retracting)) continue;
+    Jump j;
+    j.kind = p.retracting ? "pull-off" : "jump-in";
+    j.u = p.u;
+    j.P_from = p.P;
+    j.a_from = p.a;
+    landing(path, k, j.u, &j);
+    jumps.push_back(j);
+  }
+  return jumps;
+}
+
+PathFollower::PathFollower(EquilibriumSystem& system, const PathOptions& options)
+    : sys_(system), opt_(options), comm_(system.comm()) {
+  opt_.validate();
+}
+
+PathFollower::~PathFollower() {
+  SNESDestroy(&snes_);
+  MatDestroy(&J_);
+  for (Vec* v : {&X_, &F_, &Xk_, &T_, &Xpred_, &W_, &D_, &xview_, &rview_}) VecDestroy(v);
+}
+
+PetscErrorCode PathFollower::setup() {
+  PetscMPIInt size;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank_));
+  PetscCallMPI(MPI_Comm_size(comm_, &size));
+  last_ = size - 1;
+  Vec tmpl = sys_.template_vector();
+  PetscCall(VecGetLocalSize(tmpl, &n_local_));
+  PetscCall(VecGetSize(tmpl, &N_));
+  PetscCall(VecCreateMPI(comm_, n_local_ + (rank_ == last_ ? 1 : 0), N_ + 1, &X_));
+  for (Vec* v : {&F_, &Xk_, &T_, &Xpred_, &W_, &D_}) PetscCall(VecDuplicate(X_, v));
+  PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &xview_));
+  PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &rview_));
+
+  // Arclength metric: the system's weights on x, 1 on u.
+  PetscScalar* w;
+  PetscCall(VecGetArray(W_, &w));
+  PetscCall(VecPlaceArray(xview_, w));
+  PetscCall(sys_.arclength_weights(xview_));
+  PetscCall(VecResetArray(xview_));
+  if (rank_ == last_) w[n_local_] = 1.0;
+  PetscCall(VecRestoreArray(W_, &w));
+
+  PetscCall(SNESCreate(comm_, &snes_));
+  PetscCall(SNESSetFunction(snes_, F_, form_function, this));
+  KSP ksp;
+  PC pc;
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(KSPSetType(ksp, KSPPREONLY));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCLU));
+  PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  PetscCall(SNESSetTolerances(snes_, 1e-10, 1e-9, 1e-14, 30, 100000));
+  PetscCall(SNESSetFromOptions(snes_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::get_u(Vec X, double* u) const {
+  PetscFunctionBeginUser;
+  double value = 0;
+  if (rank_ == last_) {
+    const PetscScalar* x;
+    PetscCall(VecGetArrayRead(X, &x));
+    value = PetscRealPart(x[n_local_]);
+    PetscCall(VecRestoreArrayRead(X, &x));
+  }
+  PetscCallMPI(MPI_Bcast(&value, 1, MPI_DOUBLE, last_, comm_));
+  *u = value;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::set_u(Vec X, double u) const {
+  PetscFunctionBeginUser;
+  if (rank_ == last_) {
+    PetscScalar* x;
+    PetscCall(VecGetArray(X, &x));
+    x[n_local_] = u;
+    PetscCall(VecRestoreArray(X, &x));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::form_function(SNES, Vec X, Vec F, void* ctx) {
+  return static_cast<PathFollower*>(ctx)->function(X, F);
+}
+
+PetscErrorCode PathFollower::form_jacobian(SNES, Vec X, Mat J, Mat, void* ctx) {
+  return static_cast<PathFollower*>(ctx)->jacobian(X, J);
+}
+
+PetscErrorCode PathFollower::function(Vec X, Vec F) {
+  double u, c = 0;
+  bool domain_error = false;
+  PetscFunctionBeginUser;
+  PetscCall(get_u(X, &u));
+  if (mode_ == Mode::displacement) {
+    c = u - u_target_;
+  } else {
+    PetscScalar dot;
+    PetscCall(VecWAXPY(D_, -1.0, Xpred_, X));
+    PetscCall(VecPointwiseMult(D_, D_, W_));
+    PetscCall(VecDot(D_, T_, &dot));
+    c = PetscRealPart(dot);
+  }
+  const PetscScalar* x;
+  PetscScalar* f;
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecGetArray(F, &f));
+  PetscCall(VecPlaceArray(xview_, x));
+  PetscCall(VecPlaceArray(rview_, f));
+  PetscCall(sys_.residual(xview_, u, rview_, &domain_error));
+  PetscCall(VecResetArray(xview_));
+  PetscCall(VecResetArray(rview_));
+  if (rank_ == last_) f[n_local_] = c;
+  PetscCall(VecRestoreArray(F, &f));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  if (domain_error) PetscCall(SNESSetFunctionDomainError(snes_));
+  PetscFunctionReturn(0);
+}
+
+// Row N of the bordered matrix: the derivative of the constraint c(x, u). With `values` false
+// only its pattern (zeros) goes in.
+static PetscErrorCode constraint_row(Mat J, PetscInt N, Vec W, Vec T, bool arclength, bool values) {
+  PetscInt lo, hi;
+  const PetscScalar *w, *t;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetOwnershipRange(W, &lo, &hi));
+  PetscCall(VecGetArrayRead(W, &w));
+  PetscCall(VecGetArrayRead(T, &t));
+  for (PetscInt i = lo; i < hi; ++i) {
+    const bool is_u = i == N;
+    if (!is_u && w[i - lo] == 0.0) continue;
+    PetscScalar v = values ? (arclength ? w[i - lo] * t[i - lo] : (is_u ? 1.0 : 0.0)) : 0.0;
+    PetscCall(MatSetValue(J, N, i, v, ADD_VALUES));
+  }
+  PetscCall(VecRestoreArrayRead(W, &w));
+  PetscCall(VecRestoreArrayRead(T, &t));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::jacobian(Vec X, Mat J) {
+  double u;
+  bool domain_error = false;
+  PetscFunctionBeginUser;
+  PetscCall(get_u(X, &u));
+  PetscCall(MatZeroEntries(J));
+  const PetscScalar* x;
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecPlaceArray(xview_, x));
+  PetscCall(sys_.jacobian(xview_, u, J, N_, &domain_error));
+  PetscCall(VecResetArray(xview_));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(constraint_row(J, N_, W_, T_, mode_ == Mode::arclength, true));
+  PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  if (domain_error) PetscCall(SNESSetJacobianDomainError(snes_));
+  PetscFunctionReturn(0);
+}
+
+// The Jacobian's pattern follows the contact pairs: rebuilt from the state at each step.
+PetscErrorCode PathFollower::rebuild_matrix(Vec X) {
+  double u;
+  Mat pre;
+  PetscInt n;
+  PetscFunctionBeginUser;
+  PetscCall(get_u(X, &u));
+  PetscCall(VecGetLocalSize(X, &n));
+  PetscCall(MatCreate(comm_, &pre));
+  PetscCall(MatSetType(pre, MATPREALLOCATOR));
+  PetscCall(MatSetSizes(pre, n, n, N_ + 1, N_ + 1));
+  PetscCall(MatSetUp(pre));
+  const PetscScalar* x;
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecPlaceArray(xview_, x));
+  PetscCall(sys_.pattern(xview_, u, pre, N_));
+  PetscCall(VecResetArray(xview_));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(constraint_row(pre, N_, W_, T_, true, false));
+  PetscCall(MatAssemblyBegin(pre, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(pre, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatDestroy(&J_));
+  PetscCall(MatCreate(comm_, &J_));
+  PetscCall(MatSetType(J_, MATAIJ));
+  PetscCall(MatSetSizes(J_, n, n, N_ + 1, N_ + 1));
+  PetscCall(MatPreallocatorPreallocate(pre, PETSC_TRUE, J_));
+  PetscCall(MatDestroy(&pre));
+  // Pairs that appear during the Newton iterations of a step still fit, at the cost of a malloc.
+  PetscCall(MatSetOption(J_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
+  PetscCall(SNESSetJacobian(snes_, J_, J_, form_jacobian, this));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::solve(Vec X, int* its, bool* ok) {
+  SNESConvergedReason reason;
+  PetscInt n;
+  PetscFunctionBeginUser;
+  PetscCall(rebuild_matrix(X));
+  PetscCall(SNESSolve(snes_, nullptr, X));
+  PetscCall(SNESGetConvergedReason(snes_, &reason));
+  PetscCall(SNESGetIterationNumber(snes_, &n));
+  *its = static_cast<int>(n);
+  *ok = reason > 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::solve_at_u(double u, Vec guess, int* its, bool* ok) {
+  PetscFunctionBeginUser;
+  mode_ = Mode::displacement;
+  u_target_ = u;
+  PetscCall(VecCopy(guess, X_));
+  PetscCall(set_u(X_, u));
+  PetscCall(solve(X_, its, ok));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::weighted_norm(Vec d, double* norm) const {
+  PetscScalar s;
+  PetscFunctionBeginUser;
+  PetscCall(VecPointwiseMult(D_, d, W_));
+  PetscCall(VecDot(D_, d, &s));
+  *norm = std::sqrt(PetscRealPart(s));
+  PetscFunctionReturn(0);
+}
+
+// One pseudo-arclength step of size ds from the last accepted state Xk along T. A corrector
+// that lands behind or far beside the predictor (it fell onto another part of the path) fails.
+PetscErrorCode PathFollower::arclength_step(double ds, int* its, bool* ok) {
+  PetscFunctionBeginUser;
+  mode_ = Mode::arclength;
+  PetscCall(VecWAXPY(Xpred_, ds, T_, Xk_));
+  PetscCall(VecCopy(Xpred_, X_));
+  PetscCall(solve(X_, its, ok));
+  if (!*ok) PetscFunctionReturn(0);
+  Vec d;
+  double norm;
+  PetscScalar along;
+  PetscCall(VecDuplicate(X_, &d));
+  PetscCall(VecWAXPY(d, -1.0, Xk_, X_));
+  PetscCall(weighted_norm(d, &norm));
+  PetscCall(VecPointwiseMult(D_, d, W_));
+  PetscCall(VecDot(D_, T_, &along));
+  PetscCall(VecDestroy(&d));
+  *ok = norm > 0 && PetscRealPart(along) > 0.7 * norm;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::observe_state(Vec X, double* u, Observation* obs) {
+  PetscFunctionBeginUser;
+  PetscCall(get_u(X, u));
+  const PetscScalar* x;
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecPlaceArray(xview_, x));
+  PetscCall(sys_.observe(xview_, *u, obs));
+  PetscCall(VecResetArray(xview_));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscFunctionReturn(0);
+}
+
+// Records X_ as the next point of the path and turns the secant into the new tangent.
+PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_point) {
+  PetscFunctionBeginUser;
+  PathPoint pt;
+  pt.step = static_cast<int>(path_.size());
+  pt.u = c.u;
+  pt.P = c.obs.P;
+  pt.a = c.obs.a;
+  pt.newton_its = c.its;
+  pt.seconds = c.seconds;
+  pt.retracting = retracting_;
+  // Under displacement control a branch is stable where u moves in the direction of travel;
+  // stability changes at every limit point of u.
+  pt.stable = path_.empty() || (retracting_ ? c.u < path_.back().u : c.u > path_.back().u);
+  if (!path_.empty()) {
+    double norm;
+    PetscCall(VecWAXPY(T_, -1.0, Xk_, X_));
+    PetscCall(weighted_norm(T_, &norm));
+    PetscCall(VecScale(T_, 1.0 / norm));
+    last_ds_ = norm;
+  }
+  PetscCall(VecCopy(X_, Xk_));
+  path_.push_back(pt);
+  if (opt_.progress)
+    PetscCall(PetscPrintf(comm_, "step %4d  u %+.6f  P %+.6e  a %8.4f  its %2d  %6.2f s  %s\n", pt.step,
+                        pt.u, pt.P, pt.a, pt.newton_its, pt.seconds, pt.branch().c_str()));
+  PetscCall(on_point(pt));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::try_step(double ds, Candidate* c, bool* ok) {
+  double t0, t1;
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  PetscCall(arclength_step(ds, &c->its, ok));
+  if (*ok) PetscCall(observe_state(X_, &c->u, &c->obs));
+  PetscCall(PetscTime(&t1));
+  c->seconds = t1 - t0;
+  PetscFunctionReturn(0);
+}
+
+// The step from the last accepted state crossed contact radius `target`: repeat it with a
+// shorter ds (secant on ds) until the state lands on the target within record_tol.
+PetscErrorCode PathFollower::land_on_radius(double target, double ds, Candidate* c, bool* ok) {
+  PetscFunctionBeginUser;
+  double s0 = 0, a0 = path_.back().a, s1 = ds, a1 = c->obs.a;
+  *ok = false;
+  for (int iter = 0; iter < 10 && !*ok; ++iter) {
+    const double s = s0 + (target - a0) * (s1 - s0) / (a1 - a0);
+    bool conv;
+    PetscCall(try_step(s, c, &conv));
+    if (!conv) PetscFunctionReturn(0);
+    if (std::abs(c->obs.a - target) < opt_.record_tol) *ok = true;
+    else if ((c->obs.a - target) * (a1 - target) > 0) s1 = s, a1 = c->obs.a;
+    else s0 = s, a0 = c->obs.a;
+  }
+  PetscFunctionReturn(0);
+}
+
+// Two states at fixed u start the path; their secant is the first tangent.
+PetscErrorCode PathFollower::start(const PointCallback& on_point, bool* ok) {
+  PetscFunctionBeginUser;
+  Vec guess;
+  PetscCall(VecDuplicate(X_, &guess));
+  for (double u : {opt_.u_start, opt_.u_start + opt_.du_first}) {
+    PetscScalar* g;
+    PetscCall(VecGetArray(guess, &g));
+    PetscCall(VecPlaceArray(xview_, g));
+    PetscCall(sys_.initial_guess(u, xview_));
+    PetscCall(VecResetArray(xview_));
+    PetscCall(VecRestoreArray(guess, &g));
+    Candidate c;
+    double t0, t1;
+    PetscCall(PetscTime(&t0));
+    PetscCall(solve_at_u(u, guess, &c.its, ok));
+    PetscCall(PetscTime(&t1));
+    if (!*ok) {
+      diagnosis_ = "no equilibrium found at the starting displacement u = " + std::to_string(u) +
+                   " (start further apart: a larger negative u_start)";
+      break;
+    }
+    c.seconds = t1 - t0;
+    PetscCall(observe_state(X_, &c.u, &c.obs));
+    PetscCall(accept(c, on_point));
+  }
+  PetscCall(VecDestroy(&guess));
+  PetscFunctionReturn(0);
+}
+
+bool PathFollower::turn_reached(const PathPoint& p) const {
+  return !p.retracting && p.stable && (opt_.a_turn > 0 ? p.a >= opt_.a_turn : p.u >= opt_.u_turn);
+}
+
+PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallback& on_state) {
+  PetscFunctionBeginUser;
+  bool ok;
+  PetscCall(start(on_point, &ok));
+  if (!ok) PetscFunctionReturn(0);
+  std::vector<double> targets = opt_.record_a;
+  std::sort(targets.begin(), targets.end());
+  size_t next = 0;
+  double ds = last_ds_;
+  while (static_cast<int>(path_.size()) < opt_.max_steps) {
+    Candidate c;
+    PetscCall(try_step(ds, &c, &ok));
+    if (!ok) {
+      ds *= 0.5;
+      if (ds < opt_.ds_min) {
+        diagnosis_ = "step size fell below ds_min = " + std::to_string(opt_.ds_min) +
+                     " after u = " + std::to_string(path_.back().u) + ": no converged state beyond it";
+        PetscCall(VecCopy(Xk_, X_));
+        break;
+      }
+      continue;
+    }
+    bool record = false;
+    if (!retracting_ && next < targets.size() && path_.back().a < targets[next] && c.obs.a >= targets[next]) {
+      PetscCall(land_on_radius(targets[next], ds, &c, &record));
+      if (!record) {  // no landing within 10 secant steps: retry from a shorter step
+        ds *= 0.5;
+        continue;
+      }
+    }
+    PetscCall(accept(c, on_point));
+    if (record) PetscCall(on_state(targets[next++], path_.back(), Xk_));
+    if (c.its <= opt_.easy_iterations) ds = std::min(ds * opt_.growth, opt_.ds_max);
+    else ds = std::min(ds, last_ds_);
+    if (turn_reached(path_.back())) {
+      retracting_ = true;
+      PetscCall(VecScale(T_, -1.0));
+    } else if (retracting_ && path_.back().stable && path_.back().u <= opt_.u_stop) {
+      completed_ = true;
+      break;
+    }
+  }
+  if (!completed_ && diagnosis_.empty()) diagnosis_ = "max_steps reached";
+  PetscFunctionReturn(0);
+}
+
+}  // namespace cgc

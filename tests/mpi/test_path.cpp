@@ -1,0 +1,137 @@
+// The path controller on a system with a known S-shaped path: n identical point masses, each on
+// a soft spring whose top is driven down by u, attracted by a wall through the CGC law (E4).
+// Equilibrium of a mass at height z: k (z - (H - u)) - T(z) = 0, so u(z) = H - z + T(z)/k has
+// a maximum (jump-in) and a minimum (pull-off) where T'(z) = k.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "cgc/law.hpp"
+#include "cgc/path.hpp"
+
+namespace {
+
+constexpr double H = 5.0, k = 0.5;
+
+class SpringsOnWall : public cgc::EquilibriumSystem {
+public:
+  explicit SpringsOnWall(PetscInt n_local) {
+    VecCreateMPI(PETSC_COMM_WORLD, n_local, PETSC_DETERMINE, &tmpl_);
+    VecGetSize(tmpl_, &n_);
+  }
+  ~SpringsOnWall() override { VecDestroy(&tmpl_); }
+  MPI_Comm comm() const override { return PETSC_COMM_WORLD; }
+  Vec template_vector() const override { return tmpl_; }
+  PetscErrorCode initial_guess(double u, Vec x) override { return VecSet(x, H - u); }
+  PetscErrorCode residual(Vec x, double u, Vec r, bool* dom) override {
+    return each(x, r, [&](double z) { return k * (z - (H - u)) - cgc::surface_traction(law_, z).value; }, dom);
+  }
+  PetscErrorCode jacobian(Vec x, double, Mat J, PetscInt col_u, bool* dom) override {
+    PetscInt lo, hi;
+    const PetscScalar* z;
+    VecGetOwnershipRange(x, &lo, &hi);
+    VecGetArrayRead(x, &z);
+    for (PetscInt i = lo; i < hi; ++i) {
+      MatSetValue(J, i, i, k - cgc::surface_traction(law_, z[i - lo]).derivative, ADD_VALUES);
+      MatSetValue(J, i, col_u, k, ADD_VALUES);
+      *dom = *dom || z[i - lo] <= 0;
+    }
+    VecRestoreArrayRead(x, &z);
+    return 0;
+  }
+  PetscErrorCode pattern(Vec x, double u, Mat pre, PetscInt col_u) override {
+    bool dom = false;
+    return jacobian(x, u, pre, col_u, &dom);
+  }
+  PetscErrorCode arclength_weights(Vec w) override { return VecSet(w, 1.0 / n_); }
+  // P: the force on the wall (mean over masses); a: the mean height, to check equilibrium.
+  PetscErrorCode observe(Vec x, double, cgc::Observation* obs) override {
+    PetscScalar sum;
+    VecSum(x, &sum);
+    obs->a = PetscRealPart(sum) / n_;
+    obs->P = cgc::surface_traction(law_, obs->a).value;
+    return 0;
+  }
+
+private:
+  template <class F>
+  PetscErrorCode each(Vec x, Vec r, F f, bool* dom) {
+    const PetscScalar* z;
+    PetscScalar* out;
+    PetscInt n;
+    VecGetLocalSize(x, &n);
+    VecGetArrayRead(x, &z);
+    VecGetArray(r, &out);
+    for (PetscInt i = 0; i < n; ++i) {
+      out[i] = f(PetscRealPart(z[i]));
+      *dom = *dom || z[i] <= 0;
+    }
+    VecRestoreArray(r, &out);
+    VecRestoreArrayRead(x, &z);
+    return 0;
+  }
+  cgc::InteractionLaw law_;
+  Vec tmpl_ = nullptr;
+  PetscInt n_ = 0;
+};
+
+// Heights where T'(z) = k, found by bisection on either side of the maximum of T'.
+double limit_height(double lo, double hi) {
+  cgc::InteractionLaw law;
+  auto g = [&](double z) { return cgc::surface_traction(law, z).derivative - k; };
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (g(lo) * g(mid) <= 0 ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double u_of_height(double z) {
+  cgc::InteractionLaw law;
+  return H - z + cgc::surface_traction(law, z).value / k;
+}
+
+}  // namespace
+
+TEST_CASE("path follower traces an S-shaped path through both limit points") {
+  SpringsOnWall sys(3);
+  cgc::PathOptions opt;
+  opt.u_start = 0.0;
+  opt.du_first = 0.02;
+  opt.ds_max = 0.02;
+  opt.u_turn = 4.5;
+  opt.u_stop = 0.2;
+  opt.progress = false;
+  cgc::PathFollower path(sys, opt);
+  REQUIRE(path.setup() == 0);
+  REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
+                   [](double, const cgc::PathPoint&, Vec) { return 0; }) == 0);
+  CAPTURE(path.diagnosis());
+  REQUIRE(path.completed());
+  const auto& pts = path.path();
+
+  // Every traced state is an equilibrium (the relation u(z) holds to SNES's tolerance) and
+  // consecutive states are close: the path is continuous, no branch was skipped.
+  cgc::InteractionLaw law;
+  for (size_t i = 1; i < pts.size(); ++i) {
+    CAPTURE(i, pts[i].u, pts[i].a);
+    CHECK(std::abs(u_of_height(pts[i].a) - pts[i].u) < 1e-8);
+    CHECK(std::hypot(pts[i].u - pts[i - 1].u, pts[i].a - pts[i - 1].a) < 2.5 * opt.ds_max);
+  }
+
+  // The limit points, at T'(z) = k on either side of the maximum of T' (at z = 2^(-1/6)).
+  const double z_in = limit_height(0.891, 3.0), z_off = limit_height(0.766, 0.891);
+  const auto jumps = cgc::find_jumps(pts);
+  REQUIRE(jumps.size() == 2);  // jump-in on approach, pull-off on retraction
+  CHECK(jumps[0].kind == "jump-in");
+  CHECK(jumps[1].kind == "pull-off");
+  // The jump is reported at the last stable traced state before the limit point; with steps
+  // of at most ds_max the sampled limit lies within ds_max^2 * |u''| / 2 < 1e-3 of the true one.
+  CHECK(jumps[0].u == Approx(u_of_height(z_in)).margin(1e-3));
+  CHECK(jumps[1].u == Approx(u_of_height(z_off)).margin(1e-3));
+  CHECK(jumps[0].landed);
+  CHECK(jumps[1].landed);
+  // The jump-in lands in contact (below the pull-off height), the pull-off lands far away.
+  CHECK(jumps[0].a_to < z_off);
+  CHECK(jumps[1].a_to > z_in);
+}
