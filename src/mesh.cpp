@@ -210,4 +210,52 @@ CellMesh sphere_scene_mesh(const SphereMeshOptions& opt) {
   return m;
 }
 
+void IndentMeshOptions::validate() const {
+  auto need = [](bool ok, const std::string& msg) {
+    if (!ok) throw std::invalid_argument(msg);
+  };
+  need(R0 > 0, "indent mesh: R0 (gamma_L) must be > 0");
+  need(elements_per_R0 >= 2 && elements_per_R0 <= 200, "indent mesh: elements along R0 must be in [2, 200]");
+  need(width >= 1 && width <= 20, "indent mesh: width must be in [1, 20] R0");
+  need(fine_extent > 0 && fine_extent <= width, "indent mesh: fine_extent must be in (0, width] R0");
+  need(growth >= 1 && growth <= 2, "indent mesh: growth must be in [1, 2]");
+}
+
+CellMesh indent_scene_mesh(const IndentMeshOptions& o) {
+  o.validate();
+  const double h = o.R0 / o.elements_per_R0;
+  const std::vector<double> xs = graded_nodes(o.width * o.R0, h, o.fine_extent * o.R0, o.growth);
+  const std::vector<double> ds = graded_nodes(o.R0, h, o.grade_depth ? 0.3 * o.R0 : o.R0, o.growth);
+  const int nx = static_cast<int>(xs.size()), nz = static_cast<int>(ds.size());
+  CellMesh m;
+  m.dim = 3;
+  auto id = [&](int i, int j, int k) { return (k * nx + j) * nx + i; };
+  for (int k = 0; k < nz; ++k)  // k = 0 at the substrate, z ascending to the free surface
+    for (int j = 0; j < nx; ++j)
+      for (int i = 0; i < nx; ++i) m.coords.insert(m.coords.end(), {xs[i], xs[j], -ds[nz - 1 - k]});
+  for (int k = 0; k + 1 < nz; ++k)
+    for (int j = 0; j + 1 < nx; ++j)
+      for (int i = 0; i + 1 < nx; ++i) {
+        for (int kk : {k, k + 1})
+          m.cells.insert(m.cells.end(), {id(i, j, kk), id(i + 1, j, kk), id(i + 1, j + 1, kk), id(i, j + 1, kk)});
+        m.cell_body.push_back(film_body);
+      }
+  for (int j = 0; j + 1 < nx; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {  // top faces, counterclockwise seen from +z (outside)
+      const int k = nz - 1;
+      m.contact_faces.insert(m.contact_faces.end(), {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k)});
+      m.face_body.push_back(film_body);
+    }
+  m.constraints.assign(m.num_nodes(), {Constraint::free, Constraint::free, Constraint::free});
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < nx; ++j)
+      for (int i = 0; i < nx; ++i) {
+        auto& c = m.constraints[id(i, j, k)];
+        if (i == 0) c[0] = Constraint::fixed;  // symmetry plane x = 0
+        if (j == 0) c[1] = Constraint::fixed;  // symmetry plane y = 0
+        if (k == 0) c = {Constraint::fixed, Constraint::fixed, Constraint::driven_plus};
+      }
+  return m;
+}
+
 }  // namespace cgc

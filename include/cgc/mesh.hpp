@@ -58,4 +58,24 @@ constexpr int block_body = 2;
 
 CellMesh sphere_scene_mesh(const SphereMeshOptions& opt);
 
+// Indent scene (MODEL.md §4), reduced units: the quarter segment [0, 3 R0]^2 x [-R0, 0] of a film
+// of thickness R0 whose top z = 0 faces the indenter; symmetry planes x = 0 and y = 0. The
+// substrate side z = -R0 is driven up by u (u_z = +u, u_x = u_y = 0): in the indenter's frame
+// that is the indenter's travel u. Elements have size h = R0 / elements_per_R0 under the
+// indenter (within fine_extent R0 of the axis), graded to the far sides.
+struct IndentMeshOptions {
+  double R0 = 25.0;             // film thickness (gamma_L r0)
+  int elements_per_R0 = 10;     // "coarse" 10, "fine" 25
+  double fine_extent = 1.5;     // in R0
+  double width = 3.0;           // in R0
+  double growth = 1.2;
+  bool grade_depth = false;     // uniform through the thickness unless set
+
+  void validate() const;
+};
+
+constexpr int film_body = 1;
+
+CellMesh indent_scene_mesh(const IndentMeshOptions& opt);
+
 }  // namespace cgc

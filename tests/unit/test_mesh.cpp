@@ -80,3 +80,36 @@ TEST_CASE("sphere scene mesh: areas, orientation, contact faces", "[mesh]") {
   REQUIRE_THROWS_WITH(([&] { auto o = opt; o.h = -1; cgc::sphere_scene_mesh(o); }()),
                       Catch::Contains("h (element size"));
 }
+
+TEST_CASE("indent scene mesh: volume, surface, constraints", "[mesh]") {
+  cgc::IndentMeshOptions opt;
+  const int n = GENERATE(4, 10);
+  opt.elements_per_R0 = n;
+  const cgc::CellMesh m = cgc::indent_scene_mesh(opt);
+  // Hexahedra of a tensor grid are boxes: volume = product of the spacings, exact to roundoff.
+  double volume = 0;
+  for (int c = 0; c < m.num_cells(); ++c) {
+    const int* v = &m.cells[8 * c];
+    auto X = [&](int k, int d) { return m.coords[3 * v[k] + d]; };
+    const double dx = X(1, 0) - X(0, 0), dy = X(3, 1) - X(0, 1), dz = X(4, 2) - X(0, 2);
+    CHECK((dx > 0 && dy > 0 && dz > 0));  // VTK order: x, then y, then up in z
+    volume += dx * dy * dz;
+  }
+  const double R0 = opt.R0;
+  CHECK(volume == Approx(9 * R0 * R0 * R0).epsilon(1e-12));
+  double area = 0;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const int* v = &m.contact_faces[4 * f];
+    for (int k = 0; k < 4; ++k) CHECK(m.coords[3 * v[k] + 2] == 0.0);  // on the free surface
+    area += (m.coords[3 * v[1]] - m.coords[3 * v[0]]) * (m.coords[3 * v[3] + 1] - m.coords[3 * v[0] + 1]);
+  }
+  CHECK(area == Approx(9 * R0 * R0).epsilon(1e-12));  // positive: counterclockwise seen from +z
+  // The first element under the indenter has size R0 / n.
+  CHECK(m.coords[3] == Approx(R0 / n));
+  int driven = 0;
+  for (const auto& c : m.constraints) driven += c[2] == cgc::Constraint::driven_plus;
+  const int nx = static_cast<int>(std::lround(std::sqrt(m.num_faces()))) + 1;
+  CHECK(driven == nx * nx);  // the whole substrate side
+  REQUIRE_THROWS_WITH(([&] { auto o = opt; o.elements_per_R0 = 1; cgc::indent_scene_mesh(o); }()),
+                      Catch::Contains("elements along R0"));
+}
