@@ -15,8 +15,10 @@ LawValue taper_factor(const InteractionLaw& law, double r) {
   if (r >= law.cutoff) return {0.0, 0.0};
   const double r1 = law.cutoff - law.taper;
   if (r <= r1) return {1.0, 0.0};
-  const double xi = (r - r1) / law.taper;
-  return {1.0 - xi * xi * (3.0 - 2.0 * xi), -6.0 * xi * (1.0 - xi) / law.taper};
+  // s = 1 - 3 xi^2 + 2 xi^3 in factored form: near the cutoff the expanded form loses all
+  // relative accuracy to cancellation against 1.
+  const double xi = (r - r1) / law.taper, u = 1.0 - xi;
+  return {u * u * (1.0 + 2.0 * xi), -6.0 * xi * u / law.taper};
 }
 
 LawValue tapered(const InteractionLaw& law, double r, LawValue f) {
