@@ -69,7 +69,8 @@ Closest Sphere::closest(const Vec3& x) const {
 
 VickersPyramid::VickersPyramid(const Vec3& tip, double half_angle, double azimuth) {
   require(half_angle > 0 && half_angle < 90,
-          "VickersPyramid: half_angle must be in (0, 90) degrees, got " + std::to_string(half_angle));
+          "VickersPyramid: half_angle must be in (0, 90) degrees, got " +
+              std::to_string(half_angle));
   require(azimuth >= -180 && azimuth <= 180,
           "VickersPyramid: azimuth must be in [-180, 180] degrees, got " + std::to_string(azimuth));
   position = tip;

@@ -41,8 +41,9 @@ double integrate(const Scalar& f, double a, double b, double epsrel = 1e-12, dou
   g.params = const_cast<Scalar*>(&f);
   double result = 0, abserr = 0;
   const int status =
-      std::isinf(b) ? gsl_integration_qagiu(&g, a, epsabs, epsrel, 2000, ws.get(), &result, &abserr)
-                    : gsl_integration_qags(&g, a, b, epsabs, epsrel, 2000, ws.get(), &result, &abserr);
+      std::isinf(b)
+          ? gsl_integration_qagiu(&g, a, epsabs, epsrel, 2000, ws.get(), &result, &abserr)
+          : gsl_integration_qags(&g, a, b, epsabs, epsrel, 2000, ws.get(), &result, &abserr);
   REQUIRE(status == GSL_SUCCESS);
   return result;
 }
