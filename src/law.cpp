@@ -31,8 +31,9 @@ void InteractionLaw::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
   if (!(r0 > 0)) fail("interaction law: r0 must be > 0, got " + std::to_string(r0));
   if (!(w0 >= 0)) fail("interaction law: w0 must be >= 0, got " + std::to_string(w0));
-  if (!(cutoff > equilibrium_gap(*this)))
-    fail("interaction law: cutoff must exceed the equilibrium gap 15^(-1/6) r0, got " +
+  // A cut-off inside the gap of maximum tension would remove the attraction itself.
+  if (!(cutoff > max_tension_gap(*this)))
+    fail("interaction law: cutoff must exceed the gap of maximum tension 5^(-1/6) r0, got " +
          std::to_string(cutoff));
   if (!(taper >= 0) || (std::isfinite(cutoff) && !(taper < cutoff - max_tension_gap(*this))))
     fail("interaction law: taper must be in [0, cutoff - 5^(-1/6) r0), got " + std::to_string(taper));

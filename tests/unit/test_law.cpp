@@ -295,7 +295,7 @@ TEST_CASE("law: validate rejects bad parameters with a message naming them", "[l
     REQUIRE_THROWS_WITH(law.validate(), Contains("r0"));
   }
   law = InteractionLaw{};
-  for (double cutoff : {0.5, 0.6, -1.0, std::nan("")}) {  // equilibrium gap 0.6368
+  for (double cutoff : {0.5, 0.6, 0.7, -1.0, std::nan("")}) {  // maximum-tension gap 0.7647
     law.cutoff = cutoff;
     REQUIRE_THROWS_AS(law.validate(), std::invalid_argument);
     REQUIRE_THROWS_WITH(law.validate(), Contains("cutoff"));
