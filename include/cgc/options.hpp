@@ -1,0 +1,29 @@
+#pragma once
+// Bridges between the options database and the plain option structs: C++ validation errors
+// become PETSc errors with their message, and options nobody read are reported as unknown.
+#include <petscsys.h>
+
+#include <exception>
+#include <string>
+
+namespace cgc {
+
+// Runs f (which may throw std::exception); a throw becomes PETSC_ERR_USER_INPUT on comm.
+template <class F>
+PetscErrorCode guard(MPI_Comm comm, F&& f) {
+  PetscFunctionBeginUser;
+  std::string what;
+  try {
+    f();
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  PetscCheck(what.empty(), comm, PETSC_ERR_USER_INPUT, "%s", what.c_str());
+  PetscFunctionReturn(0);
+}
+
+// Fails naming the first option in the database that no component has read. Call it once every
+// component has read its options (after SNESSetFromOptions and friends).
+PetscErrorCode reject_unknown_options(MPI_Comm comm);
+
+}  // namespace cgc
