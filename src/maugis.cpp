@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -35,20 +36,39 @@ void require_positive(const char* name, double x) {
 
 double brent_trampoline(double x, void* f) { return (*static_cast<std::function<double(double)>*>(f))(x); }
 
+// GSL's default handler aborts; while a solver runs, errors come back as codes instead.
+class GslErrorsAsCodes {
+ public:
+  GslErrorsAsCodes() : previous_(gsl_set_error_handler_off()) {}
+  ~GslErrorsAsCodes() { gsl_set_error_handler(previous_); }
+  GslErrorsAsCodes(const GslErrorsAsCodes&) = delete;
+  GslErrorsAsCodes& operator=(const GslErrorsAsCodes&) = delete;
+
+ private:
+  gsl_error_handler_t* previous_;
+};
+
+void gsl_check(int status, const char* what) {
+  if (status != GSL_SUCCESS)
+    throw std::runtime_error(std::string("maugis: GSL Brent ") + what + ": " + gsl_strerror(status));
+}
+
 // Root of f in [lo, hi] (f(lo), f(hi) of opposite signs, checked by the caller), to relative
 // width epsrel of the bracket.
 double brent(std::function<double(double)> f, double lo, double hi, double epsrel) {
+  const GslErrorsAsCodes guard;
   std::unique_ptr<gsl_root_fsolver, void (*)(gsl_root_fsolver*)> solver(
       gsl_root_fsolver_alloc(gsl_root_fsolver_brent), gsl_root_fsolver_free);
+  if (!solver) throw std::bad_alloc();
   gsl_function fn{&brent_trampoline, &f};
-  gsl_root_fsolver_set(solver.get(), &fn, lo, hi);
+  gsl_check(gsl_root_fsolver_set(solver.get(), &fn, lo, hi), "set-up");
   for (int it = 0; it < 300; ++it) {
-    gsl_root_fsolver_iterate(solver.get());
+    gsl_check(gsl_root_fsolver_iterate(solver.get()), "iteration");
     lo = gsl_root_fsolver_x_lower(solver.get());
     hi = gsl_root_fsolver_x_upper(solver.get());
-    if (gsl_root_test_interval(lo, hi, 0.0, epsrel) == GSL_SUCCESS) break;
+    if (gsl_root_test_interval(lo, hi, 0.0, epsrel) == GSL_SUCCESS) return gsl_root_fsolver_root(solver.get());
   }
-  return gsl_root_fsolver_root(solver.get());
+  throw std::runtime_error("maugis: GSL Brent did not converge in 300 iterations");
 }
 
 // ------------------------------------------------------------------------ (M1) in (A, q)
