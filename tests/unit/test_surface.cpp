@@ -1,0 +1,354 @@
+// Neighbour surface projection (surface.hpp): derivatives against central finite differences,
+// continuity across element boundaries, global minimality, bucket search against brute force.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "cgc/surface.hpp"
+
+using namespace cgc;
+
+namespace {
+
+// Quads on an nx x ny grid over [x0, x1] x [y0, y1], height z(x, y), outward normal +z (nodes
+// counterclockwise seen from above). Global ids are offset so that they differ from indices.
+NeighbourSurface quad_patch(int nx, int ny, double x0, double x1, double y0, double y1,
+                            const std::function<double(double, double)>& z) {
+  std::vector<double> coords;
+  std::vector<int> conn, ids;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const double x = x0 + (x1 - x0) * i / nx, y = y0 + (y1 - y0) * j / ny;
+      coords.insert(coords.end(), {x, y, z(x, y)});
+      ids.push_back(1000 + 7 * static_cast<int>(ids.size()));
+    }
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int n0 = j * (nx + 1) + i;
+      conn.insert(conn.end(), {n0, n0 + 1, n0 + nx + 2, n0 + nx + 1});
+    }
+  return NeighbourSurface(SurfaceKind::quad3d, coords, conn, ids);
+}
+
+// A polyline in (r, z) walked towards smaller r, so the body lies below it (outward normal ~ +z).
+NeighbourSurface polyline(const std::vector<double>& r, const std::vector<double>& z) {
+  std::vector<double> coords;
+  std::vector<int> conn, ids;
+  for (std::size_t i = r.size(); i-- > 0;) {
+    coords.insert(coords.end(), {r[i], z[i]});
+    ids.push_back(500 + 3 * static_cast<int>(ids.size()));
+  }
+  for (int i = 0; i + 1 < static_cast<int>(r.size()); ++i) conn.insert(conn.end(), {i, i + 1});
+  return NeighbourSurface(SurfaceKind::axisymmetric, coords, conn, ids);
+}
+
+// A roof with a peak node at the centre, ridges along both axes (shared convex edges) and random
+// node heights on top, so the bilinear quads are curved and non-planar.
+NeighbourSurface curved_roof(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.08, 0.08);
+  std::vector<double> bump(9);
+  for (double& b : bump) b = u(rng);
+  return quad_patch(2, 2, -1, 1, -1, 1, [bump](double x, double y) {
+    const int i = static_cast<int>(std::lround(x + 1)), j = static_cast<int>(std::lround(y + 1));
+    return -0.35 * (std::abs(x) + std::abs(y)) + bump[3 * j + i];
+  });
+}
+
+double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+
+// Relative error of an analytic derivative against its FD estimate, scaled by the larger of the two
+// and by 1 (the derivatives of r and n_p are O(1) or O(1/length) with lengths O(1) here, so a
+// vanishing block is compared in absolute terms).
+double rel_error(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& fd) {
+  return max_abs(analytic - fd) / std::max({max_abs(analytic), max_abs(fd), 1.0});
+}
+
+// Central FD step: truncation ~ h^2 |f'''| ~ 1e-12 and roundoff ~ eps |f| / h ~ 1e-10 for the O(1)
+// lengths of these surfaces, so 1e-7 bounds both with margin.
+constexpr double fd_h = 1e-6;
+constexpr double fd_tol = 1e-7;
+
+struct FdResult {
+  bool stable = true;  // the perturbed projections stayed on the same element and feature
+  double err_dx = 0, err_dy = 0;
+};
+
+// FD of r and n_p in x and in the nodes of the holding element (by moving the global node).
+FdResult fd_check(NeighbourSurface& s, const Vec3& x, const SurfaceProjection& p) {
+  FdResult out;
+  const int dpn = s.dofs_per_node(), npe = s.nodes_per_element();
+  const int comps[3] = {0, dpn == 2 ? 2 : 1, 2};  // x components to vary (axisymmetric: r and z)
+  auto same = [&](const SurfaceProjection& q) { return q.element == p.element && q.feature == p.feature; };
+  Eigen::MatrixXd num(4, 3), ana(4, 3);
+  ana.setZero();
+  num.setZero();
+  for (int k = 0; k < (dpn == 2 ? 2 : 3); ++k) {
+    const int c = comps[k];
+    Vec3 xp = x, xm = x;
+    xp(c) += fd_h;
+    xm(c) -= fd_h;
+    const SurfaceProjection a = s.project(xp), b = s.project(xm);
+    out.stable = out.stable && same(a) && same(b);
+    num(0, k) = (a.closest.r - b.closest.r) / (2 * fd_h);
+    num.block(1, k, 3, 1) = (a.closest.n_p - b.closest.n_p) / (2 * fd_h);
+    ana(0, k) = p.closest.dr_dx(c);
+    ana.block(1, k, 3, 1) = p.closest.dn_dx.col(c);
+  }
+  out.err_dx = rel_error(ana, num);
+  // Node ids are 1000 + 7 i (quads) or 500 + 3 i (polyline): recover the local node index.
+  const std::vector<double> base = s.coordinates();
+  Eigen::MatrixXd numy(4, p.n_dofs), anay(4, p.n_dofs);
+  anay.row(0) = p.dr_dy.head(p.n_dofs);
+  anay.bottomRows(3) = p.dn_dy.leftCols(p.n_dofs);
+  for (int a = 0; a < npe; ++a) {
+    const int node = dpn == 3 ? (p.node_ids[a] - 1000) / 7 : (p.node_ids[a] - 500) / 3;
+    for (int c = 0; c < dpn; ++c) {
+      std::vector<double> cp = base, cm = base;
+      cp[dpn * node + c] += fd_h;
+      cm[dpn * node + c] -= fd_h;
+      s.update(cp);
+      const SurfaceProjection qa = s.project(x);
+      s.update(cm);
+      const SurfaceProjection qb = s.project(x);
+      out.stable = out.stable && same(qa) && same(qb);
+      numy(0, dpn * a + c) = (qa.closest.r - qb.closest.r) / (2 * fd_h);
+      numy.block(1, dpn * a + c, 3, 1) = (qa.closest.n_p - qb.closest.n_p) / (2 * fd_h);
+    }
+  }
+  s.update(base);
+  out.err_dy = rel_error(anay, numy);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("quad surface: projection derivatives match central FD on a curved roof", "[surface]") {
+  const unsigned seed = GENERATE(1u, 2u, 3u);
+  CAPTURE(seed);
+  std::mt19937 rng(seed);
+  NeighbourSurface s = curved_roof(rng);
+  std::uniform_real_distribution<double> ux(-1.6, 1.6), uz(-0.9, 0.6);
+  int count[3] = {0, 0, 0}, unstable = 0, negative = 0;
+  double worst_dx = 0, worst_dy = 0;
+  for (int q = 0; q < 150; ++q) {
+    const Vec3 x(ux(rng), ux(rng), uz(rng));
+    const SurfaceProjection p = s.project(x);
+    if (std::abs(p.closest.r) < 0.05) continue;  // n_p at an edge varies like 1/r: keep FD accurate
+    const FdResult fd = fd_check(s, x, p);
+    if (!fd.stable) {
+      ++unstable;
+      continue;
+    }
+    CAPTURE(x.transpose(), static_cast<int>(p.feature), p.element, p.closest.r);
+    CHECK(fd.err_dx < fd_tol);
+    CHECK(fd.err_dy < fd_tol);
+    worst_dx = std::max(worst_dx, fd.err_dx);
+    worst_dy = std::max(worst_dy, fd.err_dy);
+    ++count[static_cast<int>(p.feature)];
+    negative += p.closest.r < 0;
+  }
+  WARN("quad FD worst relative errors: d/dx " << worst_dx << ", d/dy " << worst_dy << "; face/edge/node "
+                                              << count[0] << "/" << count[1] << "/" << count[2]);
+  // The sample must exercise every case: interior, edge and node projections, inside points.
+  CHECK(count[0] >= 20);
+  CHECK(count[1] >= 10);
+  CHECK(count[2] >= 5);
+  CHECK(negative >= 5);
+  CHECK(unstable <= 3);  // a perturbation changing feature needs x within ~1e-6 of a region boundary
+}
+
+TEST_CASE("axisymmetric surface: projection derivatives match central FD on a bent polyline", "[surface]") {
+  const unsigned seed = GENERATE(4u, 5u, 6u);
+  CAPTURE(seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> bend(-0.25, 0.25);
+  std::vector<double> r, z;
+  for (int i = 0; i <= 6; ++i) {
+    r.push_back(0.4 + 0.5 * i);
+    z.push_back(bend(rng));
+  }
+  NeighbourSurface s = polyline(r, z);
+  std::uniform_real_distribution<double> ur(0.0, 4.0), uz(-0.8, 0.8);
+  int count[3] = {0, 0, 0}, unstable = 0, negative = 0;
+  double worst_dx = 0, worst_dy = 0;
+  for (int q = 0; q < 150; ++q) {
+    const Vec3 x(ur(rng), 0.0, uz(rng));
+    const SurfaceProjection p = s.project(x);
+    if (std::abs(p.closest.r) < 0.05) continue;  // as above: n_p at a node varies like 1/r
+    const FdResult fd = fd_check(s, x, p);
+    if (!fd.stable) {
+      ++unstable;
+      continue;
+    }
+    CAPTURE(x.transpose(), static_cast<int>(p.feature), p.element, p.closest.r);
+    CHECK(fd.err_dx < fd_tol);
+    CHECK(fd.err_dy < fd_tol);
+    CHECK(p.closest.n_p(1) == 0.0);  // stays in the meridian plane
+    worst_dx = std::max(worst_dx, fd.err_dx);
+    worst_dy = std::max(worst_dy, fd.err_dy);
+    ++count[static_cast<int>(p.feature)];
+    negative += p.closest.r < 0;
+  }
+  WARN("polyline FD worst relative errors: d/dx " << worst_dx << ", d/dy " << worst_dy << "; face/node "
+                                                  << count[0] << "/" << count[2]);
+  CHECK(count[0] >= 40);
+  CHECK(count[2] >= 5);
+  CHECK(count[1] == 0);  // segments have no edges
+  CHECK(negative >= 20);
+  CHECK(unstable <= 3);
+}
+
+TEST_CASE("quad surface: the projection is the global minimum of the distance", "[surface]") {
+  std::mt19937 rng(11);
+  const NeighbourSurface s = curved_roof(rng);
+  const std::vector<double>& c = s.coordinates();
+  // Dense sampling of every bilinear patch: spacing 2/200 in xi, element size ~1, so the sampled
+  // minimum exceeds the true one by at most ~ (0.01)^2 / (2 r) < 1e-3 for r > 0.05.
+  const int m = 200;
+  std::vector<Vec3> samples;
+  for (int e = 0; e < 4; ++e) {
+    const int i0 = e % 2, j0 = e / 2;
+    auto node = [&](int i, int j) { const int k = 3 * (j * 3 + i); return Vec3(c[k], c[k + 1], c[k + 2]); };
+    const Vec3 y[4] = {node(i0, j0), node(i0 + 1, j0), node(i0 + 1, j0 + 1), node(i0, j0 + 1)};
+    for (int a = 0; a <= m; ++a)
+      for (int b = 0; b <= m; ++b) {
+        const double u = static_cast<double>(a) / m, v = static_cast<double>(b) / m;
+        samples.push_back((1 - u) * (1 - v) * y[0] + u * (1 - v) * y[1] + u * v * y[2] + (1 - u) * v * y[3]);
+      }
+  }
+  std::uniform_real_distribution<double> ux(-1.4, 1.4), uz(-0.8, 0.6);
+  for (int q = 0; q < 40; ++q) {
+    const Vec3 x(ux(rng), ux(rng), uz(rng));
+    const SurfaceProjection p = s.project(x);
+    double dmin = 1e300;
+    for (const Vec3& y : samples) dmin = std::min(dmin, (x - y).norm());
+    CAPTURE(x.transpose(), p.closest.r, dmin);
+    CHECK(std::abs(p.closest.r) <= dmin + 1e-12);  // no sample is closer (roundoff of a distance)
+    if (std::abs(p.closest.r) > 0.05) CHECK(dmin - std::abs(p.closest.r) < 1e-3);  // sampling bound
+    CHECK((x - p.x_p).norm() == Approx(std::abs(p.closest.r)).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("surface: r and n_p are continuous across element boundaries", "[surface]") {
+  // r is 1-Lipschitz; n_p changes by at most |dx| (kappa_max + 1/|r|), kappa_max of these
+  // patches below 2, so a jump of O(1) anywhere on the path fails the bound 3 |dx| / |r|_min.
+  SECTION("3D path over ridges, the peak node and the boundary") {
+    std::mt19937 rng(21);
+    const NeighbourSurface s = curved_roof(rng);
+    const Vec3 a(-1.3, -0.7, 0.25), b(1.3, 0.9, 0.3);
+    const int steps = 4000;
+    SurfaceProjection prev = s.project(a);
+    int element_changes = 0, feature_changes = 0;
+    double rmin = 1e300;
+    for (int k = 1; k <= steps; ++k) {
+      const Vec3 x = a + (b - a) * (static_cast<double>(k) / steps);
+      const SurfaceProjection p = s.project(x);
+      const double dx = (b - a).norm() / steps;
+      rmin = std::min(rmin, std::abs(p.closest.r));
+      CAPTURE(k, x.transpose());
+      CHECK(std::abs(p.closest.r - prev.closest.r) <= dx * (1 + 1e-9));
+      CHECK((p.closest.n_p - prev.closest.n_p).norm() <= 3 * dx / std::abs(p.closest.r));
+      element_changes += p.element != prev.element;
+      feature_changes += p.feature != prev.feature;
+      prev = p;
+    }
+    CHECK(rmin > 0.1);
+    CHECK(element_changes >= 2);
+    CHECK(feature_changes >= 4);
+  }
+  SECTION("axisymmetric path over convex kinks of a polyline") {
+    const NeighbourSurface s = polyline({0.0, 1.0, 2.0, 3.0}, {0.0, 0.3, 0.35, 0.1});
+    const Vec3 a(0.1, 0, 0.7), b(2.9, 0, 0.6);
+    const int steps = 4000;
+    SurfaceProjection prev = s.project(a);
+    int feature_changes = 0;
+    for (int k = 1; k <= steps; ++k) {
+      const Vec3 x = a + (b - a) * (static_cast<double>(k) / steps);
+      const SurfaceProjection p = s.project(x);
+      const double dx = (b - a).norm() / steps;
+      CAPTURE(k, x.transpose());
+      CHECK(std::abs(p.closest.r - prev.closest.r) <= dx * (1 + 1e-9));
+      CHECK((p.closest.n_p - prev.closest.n_p).norm() <= 3 * dx / std::abs(p.closest.r));
+      feature_changes += p.feature != prev.feature;
+      prev = p;
+    }
+    CHECK(feature_changes >= 4);  // through the node regions of the kinks at r = 1 and r = 2
+  }
+}
+
+TEST_CASE("surface: at a concave kink n_p jumps by the kink angle on the bisector", "[surface]") {
+  // Not an element-boundary effect but the medial axis of the closest-point map: above a valley
+  // the closest point jumps from one flank to the other. The jump is the angle between the
+  // flank normals, O(h / R) for a mesh of a smooth surface.
+  const NeighbourSurface s = polyline({0.0, 1.0, 2.0}, {0.2, 0.0, 0.2});
+  const SurfaceProjection left = s.project(Vec3(1.0 - 1e-9, 0, 0.5));
+  const SurfaceProjection right = s.project(Vec3(1.0 + 1e-9, 0, 0.5));
+  const double angle = 2 * std::atan(0.2);
+  CHECK(std::acos(left.closest.n_p.dot(right.closest.n_p)) == Approx(angle).epsilon(1e-6));
+  CHECK(left.closest.r == Approx(right.closest.r).margin(1e-8));  // r itself stays continuous
+}
+
+TEST_CASE("surface: bucket search equals brute force, bounded search honours its limit", "[surface]") {
+  std::mt19937 rng(31);
+  SECTION("wavy quad surface, 40 x 40 elements") {
+    const NeighbourSurface s = quad_patch(40, 40, 0, 10, 0, 10, [](double x, double y) {
+      return 0.8 * std::sin(0.9 * x) * std::cos(0.7 * y);
+    });
+    std::uniform_real_distribution<double> ux(-2, 12), uz(-3, 3);
+    for (int q = 0; q < 3000; ++q) {
+      const Vec3 x(ux(rng), ux(rng), uz(rng));
+      const SurfaceProjection p = s.project(x), b = s.project_brute_force(x);
+      CAPTURE(x.transpose());
+      // The same minimum; ties (shared edges) may pick another element with the same point.
+      CHECK(p.closest.r == Approx(b.closest.r).margin(1e-12));
+      CHECK((p.x_p - b.x_p).norm() < 1e-9);
+      const double limit = 0.5;
+      const auto bounded = s.project(x, limit);
+      CHECK(bounded.has_value() == (std::abs(b.closest.r) <= limit));
+      if (bounded) CHECK(bounded->closest.r == Approx(b.closest.r).margin(1e-12));
+    }
+  }
+  SECTION("axisymmetric arc, 500 segments") {
+    std::vector<double> r, z;
+    for (int i = 0; i <= 500; ++i) {
+      const double t = 3.0 * i / 500;  // a quarter-circle-like arc of radius 5
+      r.push_back(5 * std::sin(t / 3 * 1.5));
+      z.push_back(5 - 5 * std::cos(t / 3 * 1.5));
+    }
+    const NeighbourSurface s = polyline(r, z);
+    std::uniform_real_distribution<double> ur(0, 6), uz(-1, 6);
+    for (int q = 0; q < 3000; ++q) {
+      const Vec3 x(ur(rng), 0, uz(rng));
+      const SurfaceProjection p = s.project(x), b = s.project_brute_force(x);
+      CAPTURE(x.transpose());
+      CHECK(p.closest.r == Approx(b.closest.r).margin(1e-12));
+      const auto bounded = s.project(x, 0.3);
+      CHECK(bounded.has_value() == (std::abs(b.closest.r) <= 0.3));
+    }
+  }
+}
+
+TEST_CASE("surface: flat patch gives the height and the plane normal", "[surface]") {
+  const NeighbourSurface s = quad_patch(3, 2, 0, 3, 0, 2, [](double, double) { return 1.0; });
+  const SurfaceProjection p = s.project(Vec3(1.3, 0.7, 1.8));
+  CHECK(p.feature == Feature::face);
+  CHECK(p.closest.r == Approx(0.8).epsilon(1e-14));
+  CHECK((p.closest.n_p - Vec3(0, 0, 1)).norm() < 1e-14);
+  CHECK(p.closest.dn_dx.norm() < 1e-14);
+  const SurfaceProjection q = s.project(Vec3(1.3, 0.7, 0.4));  // below: inside the body
+  CHECK(q.closest.r == Approx(-0.6).epsilon(1e-14));
+}
+
+TEST_CASE("surface: invalid input is rejected", "[surface]") {
+  CHECK_THROWS_AS(NeighbourSurface(SurfaceKind::quad3d, {0, 0, 0, 1, 0}, {0, 1, 1, 0}, {0, 1}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(NeighbourSurface(SurfaceKind::axisymmetric, {0, 0, 1, 0}, {0, 2}, {0, 1}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(NeighbourSurface(SurfaceKind::axisymmetric, {0, 0, 1, 0}, {0, 1}, {0}),
+                  std::invalid_argument);
+  NeighbourSurface s(SurfaceKind::axisymmetric, {0, 0, 1, 0}, {0, 1}, {0, 1});
+  CHECK_THROWS_AS(s.update({0, 0, 1}), std::invalid_argument);
+}
