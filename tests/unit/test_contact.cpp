@@ -1,0 +1,436 @@
+// SF contact face elements (contact.hpp, E4-E6): closed-form forces, quadrature convergence, the
+// energy they derive from against a half-space, tangents and coupling blocks against central FD,
+// action and reaction between two deformable faces.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <vector>
+
+#include "cgc/contact.hpp"
+
+using namespace cgc;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// The obstacles of these tests (the library's own live in obstacle.cpp, written elsewhere).
+class TestHalfSpace : public RigidObstacle {
+public:
+  explicit TestHalfSpace(const Vec3& n) : normal(n.normalized()) {}
+  Closest closest(const Vec3& x) const override {
+    Closest c;
+    c.r = (x - position).dot(normal);
+    c.n_p = c.dr_dx = normal;
+    c.dn_dx.setZero();
+    return c;
+  }
+  Vec3 normal;
+};
+
+class TestSphere : public RigidObstacle {
+public:
+  explicit TestSphere(double R) : radius(R) {}
+  Closest closest(const Vec3& x) const override {
+    const Vec3 d = x - position;
+    const double rho = d.norm();
+    Closest c;
+    c.r = rho - radius;
+    c.n_p = c.dr_dx = d / rho;
+    c.dn_dx = (Mat3::Identity() - c.n_p * c.n_p.transpose()) / rho;
+    return c;
+  }
+  double radius;
+};
+
+// (E4) derived here from the law's statement: T = pi w0 [(1/45) s^9 - (1/3) s^3], s = r0/r, and its
+// primitive in r, int T dr = pi w0 r0 [-(1/360) s^8 + (1/6) s^2].
+double traction(double w0, double r0, double r) {
+  const double s = r0 / r;
+  return pi * w0 * (std::pow(s, 9) / 45 - std::pow(s, 3) / 3);
+}
+double traction_primitive(double w0, double r0, double r) {
+  const double s = r0 / r;
+  return pi * w0 * r0 * (-std::pow(s, 8) / 360 + s * s / 6);
+}
+
+InteractionLaw law_with(double w0, double cutoff = std::numeric_limits<double>::infinity(), double taper = 0) {
+  InteractionLaw law;
+  law.w0 = w0;
+  law.cutoff = cutoff;
+  law.taper = taper;
+  law.validate();
+  return law;
+}
+
+// A rectangle [0, a] x [0, b] at height z with outward normal -z (facing down): nodes
+// counterclockwise seen from below.
+QuadFace::Nodes flat_face_down(double a, double b, double z) {
+  QuadFace::Nodes x;
+  x.col(0) << 0, 0, z;
+  x.col(1) << 0, b, z;
+  x.col(2) << a, b, z;
+  x.col(3) << a, 0, z;
+  return x;
+}
+
+double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+double rel_error(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& fd) {
+  return max_abs(analytic - fd) / std::max(max_abs(analytic), max_abs(fd));
+}
+
+// Central FD step and tolerance for forces of O(1) geometry: truncation ~ h^2 |f'''| / |f'| ~ 1e-10
+// (the law varies on the scale r0 = 1), roundoff ~ eps |f| / (h |f'|) ~ 1e-9 when the tangent is
+// much smaller than the force over a unit length; 1e-6 leaves margin for both.
+constexpr double fd_h = 1e-6;
+constexpr double fd_tol = 1e-6;
+
+// FD of the face force in the face's own dofs.
+template <class Face, class Eval>
+Eigen::MatrixXd fd_tangent(const typename Face::Nodes& x, Eval eval) {
+  Eigen::MatrixXd K(Face::ndof, Face::ndof);
+  for (int a = 0; a < Face::nodes; ++a)
+    for (int c = 0; c < Face::dim; ++c) {
+      typename Face::Nodes xp = x, xm = x;
+      xp(c, a) += fd_h;
+      xm(c, a) -= fd_h;
+      K.col(Face::dim * a + c) = (eval(xp).force - eval(xm).force) / (2 * fd_h);
+    }
+  return K;
+}
+
+// Collects coupling blocks into a dense matrix over all neighbour dofs (node index by global id).
+template <class Face>
+class DenseCoupling : public CouplingSink<Face> {
+public:
+  DenseCoupling(int n_nodes, std::map<int, int> index) : C(Eigen::MatrixXd::Zero(Face::ndof, Face::dim * n_nodes)), index_(std::move(index)) {}
+  void add(const CouplingBlock<Face>& b) override {
+    elements.push_back(b.element);
+    for (int a = 0; a < Face::nodes; ++a)
+      C.middleCols(Face::dim * index_.at(b.node_ids[a]), Face::dim) += b.block.middleCols(Face::dim * a, Face::dim);
+  }
+  Eigen::MatrixXd C;
+  std::vector<int> elements;
+
+private:
+  std::map<int, int> index_;
+};
+
+template <class Face>
+Eigen::MatrixXd fd_coupling(NeighbourSurface& s, const typename Face::Nodes& x, const InteractionLaw& law, int n) {
+  const std::vector<double> base = s.coordinates();
+  Eigen::MatrixXd C(Face::ndof, base.size());
+  for (std::size_t k = 0; k < base.size(); ++k) {
+    std::vector<double> cp = base, cm = base;
+    cp[k] += fd_h;
+    cm[k] -= fd_h;
+    s.update(cp);
+    const auto fp = face_contact<Face>(x, law, s, n, Linearise::no).force;
+    s.update(cm);
+    const auto fm = face_contact<Face>(x, law, s, n, Linearise::no).force;
+    C.col(k) = (fp - fm) / (2 * fd_h);
+  }
+  s.update(base);
+  return C;
+}
+
+// Quad grid nx x ny over [x0, x0 + lx] x [0, ly] at height z(x, y); normal +z (up) or -z (down).
+struct QuadMesh {
+  std::vector<double> coords;
+  std::vector<int> conn, ids;
+  std::map<int, int> index;
+  std::vector<QuadFace::Nodes> faces;
+  NeighbourSurface surface() const { return NeighbourSurface(SurfaceKind::quad3d, coords, conn, ids); }
+};
+
+template <class Height>
+QuadMesh quad_mesh(int nx, int ny, double lx, double ly, bool up, Height height) {
+  QuadMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const Vec3 p = height(lx * i / nx, ly * j / ny);
+      m.coords.insert(m.coords.end(), {p(0), p(1), p(2)});
+      m.index[200 + 3 * static_cast<int>(m.ids.size())] = static_cast<int>(m.ids.size());
+      m.ids.push_back(200 + 3 * static_cast<int>(m.ids.size()));
+    }
+  auto node = [&](int n) { return Vec3(m.coords[3 * n], m.coords[3 * n + 1], m.coords[3 * n + 2]); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int n0 = j * (nx + 1) + i;
+      std::array<int, 4> q{n0, n0 + 1, n0 + nx + 2, n0 + nx + 1};  // counterclockwise from +z
+      if (!up) std::swap(q[1], q[3]);
+      m.conn.insert(m.conn.end(), q.begin(), q.end());
+      QuadFace::Nodes f;
+      for (int a = 0; a < 4; ++a) f.col(a) = node(q[a]);
+      m.faces.push_back(f);
+    }
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("contact: flat quad face parallel to a half-space carries T(h) times its area", "[contact]") {
+  const double h = GENERATE(0.55, 0.7, 1.3, 2.5), a = 1.7, b = 0.9;
+  const int n = GENERATE(1, 3, 6);
+  CAPTURE(h, n);
+  const InteractionLaw law = law_with(0.8);
+  const TestHalfSpace plane(Vec3(0, 0, 1));
+  const auto c = face_contact<QuadFace>(flat_face_down(a, b, h), law, plane, n, Linearise::no);
+  const double P = traction(0.8, 1.0, h) * a * b;
+  // The integrand is constant: any rule is exact, only roundoff remains.
+  CHECK(c.normal_force == Approx(P).epsilon(1e-13));
+  CHECK((c.total_force - Vec3(0, 0, P)).norm() < 1e-13 * std::abs(P));
+  for (int k = 0; k < 4; ++k)  // bilinear shape functions share a uniform load equally
+    CHECK((c.force.segment<3>(3 * k) - Vec3(0, 0, -P / 4)).norm() < 1e-13 * std::abs(P));
+  CHECK(c.active_points == n * n);
+}
+
+TEST_CASE("contact: flat axisymmetric ring at gap h carries T(h) 2 pi (r2^2 - r1^2)/2", "[contact]") {
+  const double h = GENERATE(0.6, 1.1, 2.0), r1 = GENERATE(0.0, 0.8), r2 = 2.3;
+  const int n = GENERATE(1, 6);
+  CAPTURE(h, r1, n);
+  const InteractionLaw law = law_with(1.3);
+  AxisymEdge::Nodes x;  // body above, walked towards larger r: outward normal -z
+  x << r1, r2, h, h;
+  const double P = traction(1.3, 1.0, h) * 2 * pi * (r2 * r2 - r1 * r1) / 2;
+  // The integrand 2 pi r T(h) is linear in r: one Gauss point is exact; only roundoff remains.
+  const auto c = face_contact<AxisymEdge>(x, law, TestHalfSpace(Vec3(0, 0, 1)), n, Linearise::no);
+  CHECK(c.normal_force == Approx(P).epsilon(1e-13));
+  CHECK(c.total_force(2) == Approx(P).epsilon(1e-13));
+  CHECK(c.force(1) + c.force(3) == Approx(-P).epsilon(1e-13));
+  // The same against a flat deformable neighbour (a polyline at z = 0, body below).
+  const NeighbourSurface flat(SurfaceKind::axisymmetric, {3.0, 0.0, 1.5, 0.0, 0.0, 0.0}, {0, 1, 1, 2}, {7, 8, 9});
+  const auto d = face_contact<AxisymEdge>(x, law, flat, n, Linearise::no);
+  CHECK(d.normal_force == Approx(P).epsilon(1e-13));
+}
+
+TEST_CASE("contact: tilted face converges exponentially to the closed-form force", "[contact]") {
+  // A square of side L tilted by theta about the y axis, lowest edge at gap h0 over z <= 0:
+  // r = h0 + s sin(theta), cos(alpha) = cos(theta), so P = L cot(theta) [F(h0 + L sin) - F(h0)],
+  // F the primitive of T. In the variable xi of the face the integrand has its pole (r = 0) at
+  // xi_p = -(1 + 2 h0 / (L sin theta)); Gauss-Legendre then converges like rho^(-2n) with
+  // rho = |xi_p| + sqrt(xi_p^2 - 1), the Bernstein ellipse through the pole, times the algebraic
+  // factor n^(p-1) of a pole of order p (here p = 9, the (r0/r)^9 term): err(n) ~ n^8 rho^(-2n).
+  const double h0 = 0.6, L = 4.0, th = pi / 6;
+  const InteractionLaw law = law_with(1.0);
+  QuadFace::Nodes x;
+  const double c = std::cos(th), s = std::sin(th);
+  x.col(0) << 0, 0, h0;
+  x.col(1) << 0, L, h0;
+  x.col(2) << L * c, L, h0 + L * s;
+  x.col(3) << L * c, 0, h0 + L * s;
+  const double P = L / std::tan(th) * (traction_primitive(1, 1, h0 + L * s) - traction_primitive(1, 1, h0));
+  const double xi_p = 1 + 2 * h0 / (L * s), rho = xi_p + std::sqrt(xi_p * xi_p - 1);
+  std::vector<double> err(21);
+  for (int n = 1; n <= 20; ++n)
+    err[n] = std::abs(face_contact<QuadFace>(x, law, TestHalfSpace(Vec3(0, 0, 1)), n, Linearise::no).normal_force - P) / std::abs(P);
+  // Measured: err(6) = 2.1e-2, err(10) = 1.0e-4, err(14) = 2.2e-7, err(18) = 2.8e-10.
+  for (int n = 4; n <= 16; n += 2) {
+    const double raw = std::log(err[n] / err[n + 2]) / 2;  // observed rate per Gauss point
+    const double corrected = raw + 4 * std::log((n + 2.0) / n);  // minus the n^8 prefactor
+    CAPTURE(n, err[n], raw, corrected, 2 * std::log(rho));
+    CHECK(raw < 2 * std::log(rho));  // the prefactor slows the pre-asymptotic rate
+    CHECK(std::log(err[n - 2] / err[n]) / 2 < raw);  // and the rate grows towards 2 ln(rho)
+    // The n^8 law is asymptotic: its corrected rate approaches 2 ln(rho) = 2.09 from above,
+    // within 6 % from n = 12 on (the lower-order terms of the pole fade like 1/n).
+    if (n >= 12) CHECK(corrected == Approx(2 * std::log(rho)).epsilon(0.06));
+  }
+  CHECK(err[20] < 2e-11);  // the n^8 rho^(-2n) law from err(18) predicts 1e-11: still quadrature, not roundoff
+}
+
+TEST_CASE("contact: against a half-space f_c is the gradient of the projected-area energy in the normal direction", "[contact]") {
+  // Pi_h = sum_q w Phi(r) (-n . A), Phi(r) = int_r^inf T = pi w0 r0 [(1/360) s^8 - (1/6) s^2]:
+  // for a variation along the plane normal n . dA = 0 (dA is then normal to n), so
+  // dPi_h = sum_q w T (n . A)(n . dx) = f_c . dx exactly at any quadrature. Tangential variations
+  // move the projected domain instead: f_c has no component along the plane (it is not a
+  // gradient there, a property of the SF formulation).
+  const unsigned seed = GENERATE(1u, 2u, 3u);
+  CAPTURE(seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  QuadFace::Nodes x = flat_face_down(1.5, 1.2, 0.0);
+  for (int a = 0; a < 4; ++a) x.col(a) += Vec3(u(rng), u(rng), 0.9 + 2 * u(rng));  // warped face
+  const InteractionLaw law = law_with(1.0);
+  const TestHalfSpace plane(Vec3(0, 0, 1));
+  const int n = 5;
+  const auto energy = [&](const QuadFace::Nodes& y) {
+    double Pi = 0;
+    struct Collect : PointSink {
+      double sum = 0;
+      void add(const ContactPoint& p) override {
+        const double s = 1 / p.r;
+        sum += pi * (std::pow(s, 8) / 360 - s * s / 6) * p.area;
+      }
+    } sink;
+    face_contact<QuadFace>(y, law, plane, n, Linearise::no, &sink);
+    Pi = sink.sum;
+    return Pi;
+  };
+  const auto c = face_contact<QuadFace>(x, law, plane, n, Linearise::no);
+  for (int a = 0; a < 4; ++a) {
+    QuadFace::Nodes xp = x, xm = x;
+    xp(2, a) += fd_h;
+    xm(2, a) -= fd_h;
+    const double dPi = (energy(xp) - energy(xm)) / (2 * fd_h);
+    CAPTURE(a, dPi, c.force(3 * a + 2));
+    CHECK(c.force(3 * a + 2) == Approx(dPi).epsilon(fd_tol));
+    CHECK(std::abs(c.force(3 * a)) + std::abs(c.force(3 * a + 1)) < 1e-15 * c.force.norm());
+  }
+}
+
+TEST_CASE("contact: tangent matches central FD against rigid obstacles", "[contact]") {
+  const unsigned seed = GENERATE(1u, 2u, 3u, 4u);
+  const bool cut = GENERATE(false, true);
+  CAPTURE(seed, cut);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  // With the cut-off part of the face lies beyond it (and some points in the taper).
+  const InteractionLaw law = cut ? law_with(0.7, 2.0, 0.6) : law_with(0.7);
+  const TestHalfSpace plane(Vec3(0.2, -0.1, 1.0));
+  TestSphere sphere(3.0);
+  sphere.position = Vec3(0.5, 0.4, -3.0);
+  SECTION("quad face") {
+    QuadFace::Nodes x = flat_face_down(1.6, 1.3, 0.0);
+    for (int a = 0; a < 4; ++a) x.col(a) += Vec3(u(rng), u(rng), 0.8 + 3 * u(rng) + 0.5 * a);
+    for (const RigidObstacle* ob : {static_cast<const RigidObstacle*>(&plane), static_cast<const RigidObstacle*>(&sphere)}) {
+      const auto eval = [&](const QuadFace::Nodes& y) { return face_contact<QuadFace>(y, law, *ob, 6, Linearise::yes); };
+      const auto c = eval(x);
+      CHECK(c.active_points > 0);
+      CHECK(rel_error(c.tangent, fd_tangent<QuadFace>(x, eval)) < fd_tol);
+    }
+  }
+  SECTION("axisymmetric edge") {
+    AxisymEdge::Nodes x;  // body above, normal about -z, a sphere on the axis below
+    x << 0.3 + u(rng), 1.9 + u(rng), 0.8 + u(rng), 1.2 + 2 * u(rng);
+    sphere.position = Vec3(0, 0, -3.0);
+    for (const RigidObstacle* ob : {static_cast<const RigidObstacle*>(&plane), static_cast<const RigidObstacle*>(&sphere)}) {
+      const auto eval = [&](const AxisymEdge::Nodes& y) { return face_contact<AxisymEdge>(y, law, *ob, 6, Linearise::yes); };
+      const auto c = eval(x);
+      CHECK(c.active_points > 0);
+      CHECK(rel_error(c.tangent, fd_tangent<AxisymEdge>(x, eval)) < fd_tol);
+    }
+  }
+}
+
+TEST_CASE("contact: tangent and coupling blocks match central FD against a deformable neighbour", "[contact]") {
+  const unsigned seed = GENERATE(1u, 2u, 3u);
+  const bool cut = GENERATE(false, true);
+  CAPTURE(seed, cut);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  const InteractionLaw law = cut ? law_with(0.9, 2.2, 0.5) : law_with(0.9);
+  SECTION("quad face over a wavy 3 x 3 quad surface") {
+    const double b0 = u(rng), b1 = u(rng);
+    const QuadMesh mesh = quad_mesh(3, 3, 3.0, 3.0, true, [&](double px, double py) {
+      return Vec3(px, py, 0.25 * std::sin(1.7 * px + b0) * std::cos(1.3 * py + b1));
+    });
+    NeighbourSurface s = mesh.surface();
+    QuadFace::Nodes x = flat_face_down(2.0, 1.8, 0.0);
+    for (int a = 0; a < 4; ++a) x.col(a) += Vec3(0.5 + u(rng), 0.6 + u(rng), 0.9 + 2 * u(rng));
+    const auto eval = [&](const QuadFace::Nodes& y) { return face_contact<QuadFace>(y, law, s, 6, Linearise::no); };
+    DenseCoupling<QuadFace> sink(s.n_nodes(), mesh.index);
+    const auto c = face_contact<QuadFace>(x, law, s, 6, Linearise::yes, &sink);
+    CHECK(rel_error(c.tangent, fd_tangent<QuadFace>(x, eval)) < fd_tol);
+    CHECK(rel_error(sink.C, fd_coupling<QuadFace>(s, x, law, 6)) < fd_tol);
+    std::sort(sink.elements.begin(), sink.elements.end());
+    CHECK(std::unique(sink.elements.begin(), sink.elements.end()) - sink.elements.begin() >= 3);
+  }
+  SECTION("axisymmetric edge over a bent polyline") {
+    std::vector<double> coords;
+    std::vector<int> conn, ids;
+    std::map<int, int> index;
+    for (int i = 0; i <= 5; ++i) {  // walked towards smaller r: body below
+      coords.insert(coords.end(), {3.0 - 0.6 * i, 0.3 * u(rng)});
+      index[40 + i] = i;
+      ids.push_back(40 + i);
+      if (i < 5) conn.insert(conn.end(), {i, i + 1});
+    }
+    NeighbourSurface s(SurfaceKind::axisymmetric, coords, conn, ids);
+    AxisymEdge::Nodes x;
+    x << 0.4 + u(rng), 2.5 + u(rng), 0.9 + u(rng), 1.1 + u(rng);
+    const auto eval = [&](const AxisymEdge::Nodes& y) { return face_contact<AxisymEdge>(y, law, s, 8, Linearise::no); };
+    DenseCoupling<AxisymEdge> sink(s.n_nodes(), index);
+    const auto c = face_contact<AxisymEdge>(x, law, s, 8, Linearise::yes, &sink);
+    CHECK(rel_error(c.tangent, fd_tangent<AxisymEdge>(x, eval)) < fd_tol);
+    CHECK(rel_error(sink.C, fd_coupling<AxisymEdge>(s, x, law, 8)) < fd_tol);
+    std::sort(sink.elements.begin(), sink.elements.end());
+    CHECK(std::unique(sink.elements.begin(), sink.elements.end()) - sink.elements.begin() >= 3);
+  }
+}
+
+TEST_CASE("contact: two deformable faces, action and reaction", "[contact]") {
+  const InteractionLaw law = law_with(1.0);
+  const int n = 10;
+  auto total = [&](const QuadMesh& faces, const NeighbourSurface& other) {
+    Vec3 F = Vec3::Zero();
+    for (const auto& f : faces.faces) F += face_contact<QuadFace>(f, law, other, n, Linearise::no).total_force;
+    return F;
+  };
+  SECTION("parallel, differently meshed: exact balance, T(h) L^2 each") {
+    const double h = 0.9, L = 2.0;
+    const QuadMesh m1 = quad_mesh(2, 2, L, L, true, [](double x, double y) { return Vec3(x, y, 0); });
+    const QuadMesh m2 = quad_mesh(3, 3, L, L, false, [&](double x, double y) { return Vec3(x, y, h); });
+    const Vec3 F1 = total(m1, m2.surface()), F2 = total(m2, m1.surface());
+    const double P = traction(1, 1, h) * L * L;
+    // Constant integrand, every projection inside the other square: only roundoff remains.
+    CHECK((F1 - Vec3(0, 0, -P)).norm() < 1e-13 * std::abs(P));
+    CHECK((F1 + F2).norm() < 1e-13 * std::abs(P));
+  }
+  SECTION("tilted by theta: the imbalance is the normal misalignment 2 sin(theta/2) |F|") {
+    // Gamma_2 is the mirror image of Gamma_1 about the bisector of the two planes, so both
+    // carry the same magnitude |F| = cos(theta) int T(s sin theta) da; but the SF traction acts along
+    // the other body's normal, and the normals differ by theta: |F1 + F2| = 2 sin(theta/2) |F|.
+    const double th = 0.05, s0 = 14.0, L = 4.0;
+    const QuadMesh m1 = quad_mesh(2, 2, L, L, true, [&](double x, double y) { return Vec3(s0 + x, y, 0); });
+    const QuadMesh m2 = quad_mesh(3, 3, L, L, false, [&](double x, double y) {
+      return Vec3((s0 + x) * std::cos(th), y, (s0 + x) * std::sin(th));
+    });
+    const Vec3 F1 = total(m1, m2.surface()), F2 = total(m2, m1.surface());
+    // Points within s0 (1/cos(theta) - 1) of a face's low edge (0.44 % of it) project onto the
+    // other face's boundary edge, where n_p tilts: measured, that moves |F1 + F2| by 3.5e-5 of
+    // itself. The magnitudes differ only by the quadrature on the two meshes (9e-8 at n = 10).
+    CHECK((F1 + F2).norm() == Approx(2 * std::sin(th / 2) * F1.norm()).epsilon(1e-4));
+    CHECK(F1.norm() == Approx(F2.norm()).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("contact: beyond the cut-off a face contributes exactly zero", "[contact]") {
+  const InteractionLaw law = law_with(1.0, 2.0, 0.5);
+  const TestHalfSpace plane(Vec3(0, 0, 1));
+  const auto c = face_contact<QuadFace>(flat_face_down(1, 1, 2.0), law, plane, 6, Linearise::yes);
+  CHECK(c.active_points == 0);
+  CHECK(c.force.norm() == 0.0);
+  CHECK(c.tangent.norm() == 0.0);
+  const QuadMesh m = quad_mesh(2, 2, 1.0, 1.0, true, [](double x, double y) { return Vec3(x, y, 0); });
+  const auto d = face_contact<QuadFace>(flat_face_down(1, 1, 2.5), law, m.surface(), 6, Linearise::yes);
+  CHECK(d.active_points == 0);
+  CHECK(d.force.norm() == 0.0);
+}
+
+TEST_CASE("contact: quadrature point output sums to the normal force", "[contact]") {
+  struct Sum : PointSink {
+    double force = 0;
+    int count = 0;
+    void add(const ContactPoint& p) override {
+      force += p.traction * p.area;
+      ++count;
+    }
+  } sink;
+  QuadFace::Nodes x = flat_face_down(1.2, 1.0, 0.7);
+  x(2, 2) += 0.4;
+  const auto c = face_contact<QuadFace>(x, law_with(1.0), TestHalfSpace(Vec3(0, 0, 1)), 4, Linearise::no, &sink);
+  CHECK(sink.count == 16);
+  CHECK(sink.force == Approx(c.normal_force).epsilon(1e-14));
+}
+
+TEST_CASE("contact: invalid arguments are rejected", "[contact]") {
+  const InteractionLaw law = law_with(1.0);
+  const TestHalfSpace plane(Vec3(0, 0, 1));
+  const QuadFace::Nodes x = flat_face_down(1, 1, 1);
+  CHECK_THROWS_AS(face_contact<QuadFace>(x, law, plane, 0, Linearise::no), std::invalid_argument);
+  CHECK_THROWS_AS(face_contact<QuadFace>(x, law, plane, max_contact_gauss + 1, Linearise::no), std::invalid_argument);
+  const NeighbourSurface axi(SurfaceKind::axisymmetric, {0, 0, 1, 0}, {0, 1}, {0, 1});
+  CHECK_THROWS_AS(face_contact<QuadFace>(x, law, axi, 4, Linearise::no), std::invalid_argument);
+}
