@@ -16,6 +16,7 @@ void PathOptions::validate() const {
   need(ds_max > 0 && ds_min > 0 && ds_min < ds_max, "path: need 0 < ds_min < ds_max");
   need(growth >= 1, "path: growth must be >= 1");
   need(easy_iterations >= 1 && max_steps >= 2, "path: easy_iterations >= 1 and max_steps >= 2");
+  need(limit_ds >= ds_min && limit_ds <= ds_max, "path: limit_ds must lie in [ds_min, ds_max]");
   need(a_turn >= 0, "path: a_turn (contact radius to turn at) must be >= 0");
   need(a_turn > 0 || u_turn > u_start, "path: u_turn must exceed u_start when a_turn is 0");
   need(u_stop < u_turn, "path: u_stop must lie below u_turn");
@@ -274,8 +275,7 @@ PetscErrorCode PathFollower::weighted_norm(Vec d, double* norm) const {
   PetscFunctionReturn(0);
 }
 
-// One pseudo-arclength step of size ds from the last accepted state Xk along T. A corrector
-// that lands behind or far beside the predictor (it fell onto another part of the path) fails.
+// One pseudo-arclength step of size ds from the last accepted state Xk along T.
 PetscErrorCode PathFollower::arclength_step(double ds, int* its, bool* ok) {
   PetscFunctionBeginUser;
   mode_ = Mode::arclength;
@@ -292,7 +292,10 @@ PetscErrorCode PathFollower::arclength_step(double ds, int* its, bool* ok) {
   PetscCall(VecPointwiseMult(D_, d, W_));
   PetscCall(VecDot(D_, T_, &along));
   PetscCall(VecDestroy(&d));
-  *ok = norm > 0 && PetscRealPart(along) > 0.7 * norm;
+  // On the hyperplane along/norm is the cosine of the turn from the tangent: a limit point
+  // between two steps turns the secant by tens of degrees, a fall onto another part of the path
+  // turns it backwards.
+  *ok = norm > 0 && PetscRealPart(along) > 0.3 * norm;
   PetscFunctionReturn(0);
 }
 
@@ -349,20 +352,45 @@ PetscErrorCode PathFollower::try_step(double ds, Candidate* c, bool* ok) {
   PetscFunctionReturn(0);
 }
 
-// The step from the last accepted state crossed contact radius `target`: repeat it with a
-// shorter ds (secant on ds) until the state lands on the target within record_tol.
-PetscErrorCode PathFollower::land_on_radius(double target, double ds, Candidate* c, bool* ok) {
+namespace {
+double quantity_of(const RecordTarget& t, double u, double a) {
+  return t.quantity == RecordTarget::Quantity::u ? u : a;
+}
+}  // namespace
+
+// The first unrecorded target that the step from the last accepted state to c passes, on the
+// approach and on the target's part of the path.
+const RecordTarget* PathFollower::crossed_target(const Candidate& c) const {
+  if (retracting_ || path_.empty()) return nullptr;
+  const PathPoint& p = path_.back();
+  const bool stable = c.u > p.u;
+  for (size_t i = 0; i < opt_.record.size(); ++i) {
+    const RecordTarget& t = opt_.record[i];
+    if (recorded_[i]) continue;
+    if (t.branch != RecordTarget::Branch::any && (t.branch == RecordTarget::Branch::stable) != stable) continue;
+    const double q0 = quantity_of(t, p.u, p.a) - t.value, q1 = quantity_of(t, c.u, c.obs.a) - t.value;
+    if (q0 * q1 <= 0 && q0 != q1) return &t;
+  }
+  return nullptr;
+}
+
+// The step from the last accepted state crossed `target`: repeat it with a shorter ds
+// (regula falsi on ds) until the state lands on the target within record_tol.
+PetscErrorCode PathFollower::land_on(const RecordTarget& target, double ds, Candidate* c, bool* ok) {
   PetscFunctionBeginUser;
-  double s0 = 0, a0 = path_.back().a, s1 = ds, a1 = c->obs.a;
-  *ok = false;
-  for (int iter = 0; iter < 10 && !*ok; ++iter) {
-    const double s = s0 + (target - a0) * (s1 - s0) / (a1 - a0);
+  const PathPoint& p = path_.back();
+  double s0 = 0, f0 = quantity_of(target, p.u, p.a) - target.value;
+  double s1 = ds, f1 = quantity_of(target, c->u, c->obs.a) - target.value;
+  *ok = std::abs(f1) < opt_.record_tol;
+  for (int iter = 0; iter < 20 && !*ok; ++iter) {
+    const double s = s0 - f0 * (s1 - s0) / (f1 - f0);
     bool conv;
     PetscCall(try_step(s, c, &conv));
     if (!conv) PetscFunctionReturn(0);
-    if (std::abs(c->obs.a - target) < opt_.record_tol) *ok = true;
-    else if ((c->obs.a - target) * (a1 - target) > 0) s1 = s, a1 = c->obs.a;
-    else s0 = s, a0 = c->obs.a;
+    const double f = quantity_of(target, c->u, c->obs.a) - target.value;
+    if (std::abs(f) < opt_.record_tol) *ok = true;
+    else if (f * f1 > 0) s1 = s, f1 = f;
+    else s0 = s, f0 = f;
   }
   PetscFunctionReturn(0);
 }
@@ -397,6 +425,14 @@ PetscErrorCode PathFollower::start(const PointCallback& on_point, bool* ok) {
   PetscFunctionReturn(0);
 }
 
+// Whether accepting c would leave the stable part for an unstable one (a limit point of u).
+bool PathFollower::crosses_limit(const Candidate& c) const {
+  if (path_.size() < 2) return false;
+  const PathPoint& p = path_.back();
+  const bool stable = retracting_ ? c.u < p.u : c.u > p.u;
+  return stable != p.stable;
+}
+
 bool PathFollower::turn_reached(const PathPoint& p) const {
   return !p.retracting && p.stable && (opt_.a_turn > 0 ? p.a >= opt_.a_turn : p.u >= opt_.u_turn);
 }
@@ -406,9 +442,7 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
   bool ok;
   PetscCall(start(on_point, &ok));
   if (!ok) PetscFunctionReturn(0);
-  std::vector<double> targets = opt_.record_a;
-  std::sort(targets.begin(), targets.end());
-  size_t next = 0;
+  recorded_.assign(opt_.record.size(), false);
   double ds = last_ds_;
   while (static_cast<int>(path_.size()) < opt_.max_steps) {
     Candidate c;
@@ -423,16 +457,24 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
       }
       continue;
     }
+    if (crosses_limit(c) && ds > opt_.limit_ds) {
+      ds = std::max(0.25 * ds, opt_.limit_ds);
+      continue;
+    }
     bool record = false;
-    if (!retracting_ && next < targets.size() && path_.back().a < targets[next] && c.obs.a >= targets[next]) {
-      PetscCall(land_on_radius(targets[next], ds, &c, &record));
+    const RecordTarget* target = crossed_target(c);
+    if (target) {
+      PetscCall(land_on(*target, ds, &c, &record));
       if (!record) {  // no landing within 10 secant steps: retry from a shorter step
         ds *= 0.5;
         continue;
       }
     }
     PetscCall(accept(c, on_point));
-    if (record) PetscCall(on_state(targets[next++], path_.back(), Xk_));
+    if (record) {
+      recorded_[target - opt_.record.data()] = true;
+      PetscCall(on_state(*target, path_.back(), Xk_));
+    }
     if (c.its <= opt_.easy_iterations) ds = std::min(ds * opt_.growth, opt_.ds_max);
     else ds = std::min(ds, last_ds_);
     if (turn_reached(path_.back())) {

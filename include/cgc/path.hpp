@@ -16,6 +16,16 @@
 
 namespace cgc {
 
+// A state to record on approach: where `quantity` reaches `value` on the chosen part of the path.
+struct RecordTarget {
+  enum class Quantity { u, a };
+  enum class Branch { any, stable, unstable };
+  Quantity quantity = Quantity::a;
+  double value = 0;
+  Branch branch = Branch::any;
+  std::string label;
+};
+
 struct PathOptions {
   double u_start = -2.0;      // first state (bodies apart), in r0
   double du_first = 0.05;     // first step in u, in r0
@@ -24,11 +34,14 @@ struct PathOptions {
   double growth = 1.5;        // step growth after an easy step
   int easy_iterations = 5;    // Newton iterations that count as easy
   int max_steps = 5000;
+  // A step across a limit point of u is repeated shorter until it is at most this long, so
+  // that jumps are located to about limit_ds^2 times the path's curvature there.
+  double limit_ds = 0.01;
   double a_turn = 0.0;        // approach until a >= a_turn (0: until u >= u_turn)
   double u_turn = 1e300;
   double u_stop = -2.0;       // retraction ends at u <= u_stop on a stable branch
-  std::vector<double> record_a;  // contact radii at which to record states on approach
-  double record_tol = 1e-3;   // tolerance of those radii (absolute, in r0)
+  std::vector<RecordTarget> record;  // states to record on approach
+  double record_tol = 1e-4;   // tolerance of their values (absolute, in r0)
   bool progress = true;       // print a line per accepted state
 
   void validate() const;      // throws std::invalid_argument naming the option
@@ -58,7 +71,7 @@ std::vector<Jump> find_jumps(const std::vector<PathPoint>& path);
 class PathFollower {
 public:
   using PointCallback = std::function<PetscErrorCode(const PathPoint&)>;
-  using StateCallback = std::function<PetscErrorCode(double a_target, const PathPoint&, Vec x)>;
+  using StateCallback = std::function<PetscErrorCode(const RecordTarget&, const PathPoint&, Vec x)>;
 
   PathFollower(EquilibriumSystem& system, const PathOptions& options);
   ~PathFollower();
@@ -96,10 +109,12 @@ private:
   PetscErrorCode arclength_step(double ds, int* its, bool* ok);
   PetscErrorCode weighted_norm(Vec d, double* norm) const;
   PetscErrorCode try_step(double ds, Candidate* c, bool* ok);
-  PetscErrorCode land_on_radius(double target, double ds, Candidate* c, bool* ok);
+  PetscErrorCode land_on(const RecordTarget& target, double ds, Candidate* c, bool* ok);
+  const RecordTarget* crossed_target(const Candidate& c) const;
   PetscErrorCode accept(const Candidate& c, const PointCallback& on_point);
   PetscErrorCode start(const PointCallback& on_point, bool* ok);
   bool turn_reached(const PathPoint& p) const;
+  bool crosses_limit(const Candidate& c) const;
 
   EquilibriumSystem& sys_;
   PathOptions opt_;
@@ -115,6 +130,7 @@ private:
   double last_ds_ = 0;  // weighted length of the last accepted step
   double u_target_ = 0;
   std::vector<PathPoint> path_;
+  std::vector<bool> recorded_;  // per record target
   bool completed_ = false;
   std::string diagnosis_;
 };

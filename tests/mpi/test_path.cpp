@@ -99,16 +99,33 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
   opt.u_start = 0.0;
   opt.du_first = 0.02;
   opt.ds_max = 0.02;
+  opt.limit_ds = 4e-4;
   opt.u_turn = 4.5;
   opt.u_stop = 0.2;
   opt.progress = false;
+  // States to record: u = 2 on the unstable part (u decreases there), and height 0.74 in contact (below the pull-off height).
+  using T = cgc::RecordTarget;
+  opt.record = {T{T::Quantity::u, 2.0, T::Branch::unstable, "u"}, T{T::Quantity::a, 0.74, T::Branch::any, "a"}};
   cgc::PathFollower path(sys, opt);
   REQUIRE(path.setup() == 0);
+  std::vector<std::pair<std::string, cgc::PathPoint>> recorded;
   REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
-                   [](double, const cgc::PathPoint&, Vec) { return 0; }) == 0);
+                   [&](const T& t, const cgc::PathPoint& p, Vec) {
+                     recorded.emplace_back(t.label, p);
+                     return 0;
+                   }) == 0);
   CAPTURE(path.diagnosis());
   REQUIRE(path.completed());
   const auto& pts = path.path();
+
+  // Both states recorded once, on their part of the path, to record_tol.
+  REQUIRE(recorded.size() == 2);
+  CHECK(recorded[0].first == "u");
+  CHECK(recorded[0].second.u == Approx(2.0).margin(opt.record_tol));
+  CHECK_FALSE(recorded[0].second.stable);
+  CHECK(recorded[1].first == "a");
+  CHECK(recorded[1].second.a == Approx(0.74).margin(opt.record_tol));
+  CHECK(recorded[1].second.stable);
 
   // Every traced state is an equilibrium (the relation u(z) holds to SNES's tolerance) and
   // consecutive states are close: the path is continuous, no branch was skipped.
@@ -125,10 +142,11 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
   REQUIRE(jumps.size() == 2);  // jump-in on approach, pull-off on retraction
   CHECK(jumps[0].kind == "jump-in");
   CHECK(jumps[1].kind == "pull-off");
-  // The jump is reported at the last stable traced state before the limit point; with steps
-  // of at most ds_max the sampled limit lies within ds_max^2 * |u''| / 2 < 1e-3 of the true one.
-  CHECK(jumps[0].u == Approx(u_of_height(z_in)).margin(1e-3));
-  CHECK(jumps[1].u == Approx(u_of_height(z_off)).margin(1e-3));
+  // The jump is reported at the last stable traced state before the limit point; steps across
+  // it are at most limit_ds = 4e-4 long, and u(z) curves with |u''| = |T''|/k < 130 there, so
+  // the sampled limit lies within 130 * limit_ds^2 / 2 = 1e-5 of the true one.
+  CHECK(jumps[0].u == Approx(u_of_height(z_in)).margin(1e-4));
+  CHECK(jumps[1].u == Approx(u_of_height(z_off)).margin(1e-4));
   CHECK(jumps[0].landed);
   CHECK(jumps[1].landed);
   // The jump-in lands in contact (below the pull-off height), the pull-off lands far away.
