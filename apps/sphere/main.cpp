@@ -1,0 +1,53 @@
+// The sphere scene (MODEL.md §3): two Neo-Hookean bodies (or a sphere on a rigid flat) brought
+// into adhesive contact and pulled apart under displacement control, beside Maugis-Dugdale.
+#include <petscsys.h>
+#include <petsctime.h>
+
+#include "cgc/options.hpp"
+#include "cgc/output.hpp"
+#include "cgc/sphere_report.hpp"
+#include "cgc/sphere_scene.hpp"
+
+static const char help[] =
+    "cgc sphere scene: adhesive contact of a sphere and a half-space against Maugis-Dugdale.\n"
+    "Writes curve.csv, maugis.csv, states.csv, summary.json to -output_dir.\n\n";
+
+static PetscErrorCode run() {
+  PetscLogDouble t0, t1;
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  cgc::SphereSceneOptions opt;
+  PetscCall(cgc::read_sphere_options(comm, &opt));
+  PetscCall(cgc::make_directory(comm, opt.output_dir));
+
+  cgc::CellMesh mesh;
+  PetscCall(cgc::guard(comm, [&] { mesh = cgc::sphere_mesh(opt); }));
+  DM dm;
+  PetscCall(cgc::create_plex(comm, mesh, cgc::partitioner_from_name(opt.partitioner), &dm));
+  cgc::Problem problem(dm, cgc::sphere_problem_spec(opt));
+  PetscCall(DMDestroy(&dm));
+  PetscCall(problem.setup());
+
+  const cgc::maugis::Model model = cgc::sphere_maugis(opt);
+  cgc::SphereReport report(comm, opt, model);
+  PetscCall(report.open());
+  cgc::PathFollower path(problem, cgc::sphere_path_options(opt, model));
+  PetscCall(path.setup());
+  PetscCall(cgc::reject_unknown_options(comm));
+
+  PetscCall(path.run([&](const cgc::PathPoint& p) { return report.point(p); },
+                     [&](const cgc::RecordTarget& t, const cgc::PathPoint& p, Vec x) {
+                       return report.state(problem, t, p, x);
+                     }));
+  PetscCall(PetscTime(&t1));
+  PetscCall(report.finish(problem, path, t1 - t0));
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char** argv) {
+  PetscCall(PetscInitialize(&argc, &argv, nullptr, help));
+  PetscCall(run());
+  PetscCall(PetscFinalize());
+  return 0;
+}

@@ -1,0 +1,54 @@
+#pragma once
+// The sphere scene's results beside Maugis-Dugdale: curve.csv as the path grows, maugis.csv,
+// states.csv (pressure profiles at the recorded states) and summary.json with the errors
+// against Maugis (MODEL.md §3: P(a) relative to |P_c| for 0.05 <= a <= 0.2 R0, pull-off forces,
+// approach) and the cost of the run.
+#include <string>
+#include <vector>
+
+#include "cgc/output.hpp"
+#include "cgc/path.hpp"
+#include "cgc/problem.hpp"
+#include "cgc/sphere_scene.hpp"
+
+namespace cgc {
+
+// Maugis' curve as a function of the sign-change radius r_s (the CGC contact radius).
+struct MaugisByContactRadius {
+  std::vector<double> r_s, P, u;  // u = delta - equilibrium gap (CGC approach), ascending r_s
+  bool interpolate(double r, double* P_out, double* u_out) const;
+};
+MaugisByContactRadius maugis_by_contact_radius(const maugis::Model& model, double a_max);
+
+// Errors of a traced path against Maugis, in the units of the report (R0, E R0^2).
+struct MaugisComparison {
+  double P_error_max = 0;         // max |P - P_M(a)| / |P_c| for 0.05 <= a/R0 <= 0.2 (approach)
+  double u_error_max = 0;         // max |u - u_M(a)| / R0 over the same states
+  int compared_states = 0;
+  double pulloff_load = 0;        // min P over the path
+  double pulloff_displacement = 0;  // P where the retraction jumps off
+  double jumpin_u = 0;            // u where the approach jumps in
+  bool has_pulloff_displacement = false, has_jumpin = false;
+};
+MaugisComparison compare_with_maugis(const std::vector<PathPoint>& path, const maugis::Model& model, double R);
+
+class SphereReport {
+public:
+  SphereReport(MPI_Comm comm, const SphereSceneOptions& opt, const maugis::Model& model);
+  PetscErrorCode open();
+  PetscErrorCode point(const PathPoint& p);
+  PetscErrorCode state(Problem& problem, const RecordTarget& target, const PathPoint& p, Vec x);
+  PetscErrorCode finish(Problem& problem, const PathFollower& path, double wall_seconds);
+
+private:
+  PetscErrorCode write_maugis_curve();
+
+  MPI_Comm comm_;
+  const SphereSceneOptions& opt_;
+  const maugis::Model& model_;
+  std::string dir_;
+  CsvFile curve_, states_;
+  Json recorded_;
+};
+
+}  // namespace cgc

@@ -1,0 +1,171 @@
+#include "cgc/sphere_scene.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cgc/obstacle.hpp"
+#include "cgc/options.hpp"
+
+namespace cgc {
+
+namespace {
+void need(bool ok, const std::string& msg) {
+  if (!ok) throw std::invalid_argument(msg);
+}
+
+InteractionLaw scene_law(const SphereSceneOptions& o) {
+  InteractionLaw law;
+  law.w0 = o.w0();
+  if (o.cutoff < 1e299) {
+    law.cutoff = o.cutoff;
+    law.taper = 0.1 * o.cutoff;
+  }
+  return law;
+}
+}  // namespace
+
+void SphereSceneOptions::validate() const {
+  need(gamma_L >= 5 && gamma_L <= 1e4, "-gamma_l (R0/r0) must be in [5, 1e4]");
+  need(gamma_W > 0 && std::isfinite(gamma_W), "-gamma_w (E/w0) must be > 0");
+  NeoHookean{E1, nu1}.validate();
+  if (!rigid_flat) NeoHookean{E2, nu2}.validate();
+  need(E2 > 0 && nu2 > -1 && nu2 < 0.5, "-E2 must be > 0 and -nu2 in (-1, 0.5)");
+  need(quadrature >= 1 && quadrature <= max_contact_gauss,
+       "-quadrature (contact Gauss points per element) must be in [1, " + std::to_string(max_contact_gauss) + "]");
+  // The traction changes over a fraction of r0 (MODEL.md §2): elements and quadrature spacing
+  // coarser than that cannot resolve the law.
+  need(mesh.h <= 2.0, "-h (element size at contact) must be <= 2 r0 to resolve the interaction law");
+  need(mesh.h / quadrature <= 0.5, "-h / -quadrature (contact point spacing) must be <= 0.5 r0 to resolve the law");
+  need(lambda > 0, "-lambda (Maugis parameter of the comparison) must be > 0");
+  need(cutoff > 2.0, "-cutoff (law cut-off, in r0) must be > 2");
+  need(u_start < -1.0, "-u_start (first approach, in r0) must be < -1: the bodies start apart");
+  for (double a : record_a) need(a > 0 && a < 0.6, "-record_a values (Maugis contact radii) must be in (0, 0.6) R0");
+  partitioner_from_name(partitioner);
+  SphereMeshOptions m = mesh;
+  m.R = R();
+  m.validate();
+  path.validate();
+}
+
+double SphereSceneOptions::sphere_modulus() const {
+  if (!rigid_flat) return E1;
+  const double E_star = maugis::effective_modulus(E1, nu1, E2, nu2);
+  return E_star * (1 - nu1 * nu1);
+}
+
+PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
+  char kin[32] = "finite", part[32] = "metis", form[8] = "SF", dir[PETSC_MAX_PATH_LEN];
+  PetscInt nrec = 8;
+  double rec[8];
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(PetscStrncpy(dir, o->output_dir.c_str(), sizeof dir));
+  PetscOptionsBegin(comm, nullptr, "Sphere scene (MODEL.md 3); lengths in r0, moduli in E", "");
+  PetscCall(PetscOptionsReal("-gamma_l", "size R0/r0, [5, 1e4]", "", o->gamma_L, &o->gamma_L, nullptr));
+  PetscCall(PetscOptionsReal("-gamma_w", "adhesion strength E/w0, > 0", "", o->gamma_W, &o->gamma_W, nullptr));
+  PetscCall(PetscOptionsReal("-E1", "sphere Young's modulus, > 0", "", o->E1, &o->E1, nullptr));
+  PetscCall(PetscOptionsReal("-nu1", "sphere Poisson ratio, (-1, 0.5)", "", o->nu1, &o->nu1, nullptr));
+  PetscCall(PetscOptionsReal("-E2", "half-space Young's modulus, > 0", "", o->E2, &o->E2, nullptr));
+  PetscCall(PetscOptionsReal("-nu2", "half-space Poisson ratio, (-1, 0.5)", "", o->nu2, &o->nu2, nullptr));
+  PetscCall(PetscOptionsBool("-rigid_flat", "rigid flat instead of the block (same E*)", "", o->rigid_flat ? PETSC_TRUE : PETSC_FALSE, &set, nullptr));
+  o->rigid_flat = set;
+  PetscCall(PetscOptionsReal("-h", "element size at the contact, r0, (0, 2]", "", o->mesh.h, &o->mesh.h, nullptr));
+  PetscCall(PetscOptionsReal("-fine_extent", "radius of the zone of size h, R0, (0, 0.75]", "", o->mesh.fine_extent, &o->mesh.fine_extent, nullptr));
+  PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", o->mesh.growth, &o->mesh.growth, nullptr));
+  PetscCall(PetscOptionsReal("-block_width", "half-space block width, R0, >= 1", "", o->mesh.block_width, &o->mesh.block_width, nullptr));
+  PetscCall(PetscOptionsReal("-block_depth", "half-space block depth, R0, >= 1", "", o->mesh.block_depth, &o->mesh.block_depth, nullptr));
+  PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per element", "", o->quadrature, &o->quadrature, nullptr));
+  PetscCall(PetscOptionsString("-formulation", "SF (surface force); BF is not available yet", "", form, form, sizeof form, nullptr));
+  PetscCall(PetscOptionsString("-kinematics", "finite or small", "", kin, kin, sizeof kin, nullptr));
+  PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0, > 2 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
+  PetscCall(PetscOptionsReal("-lambda", "Maugis parameter of the comparison, > 0", "", o->lambda, &o->lambda, nullptr));
+  for (size_t i = 0; i < o->record_a.size(); ++i) rec[i] = o->record_a[i];
+  nrec = static_cast<PetscInt>(o->record_a.size());
+  PetscCall(PetscOptionsRealArray("-record_a", "Maugis contact radii of the recorded states, R0", "", rec, &nrec, &set));
+  if (set) o->record_a.assign(rec, rec + nrec);
+  PetscCall(PetscOptionsReal("-u_start", "first approach (apart), r0, < -1", "", o->u_start, &o->u_start, nullptr));
+  PetscCall(PetscOptionsReal("-ds_max", "largest path step", "", o->path.ds_max, &o->path.ds_max, nullptr));
+  PetscCall(PetscOptionsReal("-ds_min", "smallest path step before the run stops", "", o->path.ds_min, &o->path.ds_min, nullptr));
+  PetscCall(PetscOptionsInt("-max_steps", "most path steps", "", o->path.max_steps, &o->path.max_steps, nullptr));
+  PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
+  PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
+  PetscOptionsEnd();
+  PetscCheck(std::string(form) == "SF", comm, PETSC_ERR_USER_INPUT,
+             "-formulation %s: only SF (surface force) is available in this version", form);
+  PetscCheck(std::string(kin) == "finite" || std::string(kin) == "small", comm, PETSC_ERR_USER_INPUT,
+             "-kinematics must be finite or small, got %s", kin);
+  o->kinematics = std::string(kin) == "small" ? Kinematics::small : Kinematics::finite;
+  o->partitioner = part;
+  o->output_dir = dir;
+  o->mesh.R = o->R();
+  o->path.u_start = o->u_start;
+  o->path.u_stop = o->u_start;
+  PetscCall(guard(comm, [&] { o->validate(); }));
+  PetscFunctionReturn(0);
+}
+
+CellMesh sphere_mesh(const SphereSceneOptions& o) {
+  SphereMeshOptions m = o.mesh;
+  m.R = o.R();
+  m.rigid_flat = o.rigid_flat;
+  return sphere_scene_mesh(m);
+}
+
+ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {
+  ProblemSpec spec;
+  spec.materials = {NeoHookean{o.sphere_modulus(), o.nu1}, NeoHookean{o.E2, o.nu2}};
+  spec.kinematics = o.kinematics;
+  spec.law = scene_law(o);
+  spec.contact_gauss = o.quadrature;
+  if (o.rigid_flat) {
+    // (r, 0, z) embedding: the flat z = 0 with normal +z.
+    spec.contacts = {ContactSpec{sphere_body, 0, std::make_shared<HalfSpace>(Vec3::Zero(), Vec3(0, 0, 1))}};
+  } else {
+    spec.contacts = {ContactSpec{sphere_body, block_body, nullptr}, ContactSpec{block_body, sphere_body, nullptr}};
+  }
+  spec.load_body = sphere_body;
+  spec.load_direction = Vec3(0, 0, 1);  // the block pushes the sphere up when compressive
+  return spec;
+}
+
+maugis::Model sphere_maugis(const SphereSceneOptions& o) {
+  maugis::Parameters p;
+  p.R = o.R();
+  p.E1 = o.E1;
+  p.nu1 = o.nu1;
+  p.E2 = o.E2;
+  p.nu2 = o.nu2;
+  InteractionLaw law;
+  law.w0 = o.w0();
+  p.dgamma = work_of_adhesion(law);
+  p.lambda = o.lambda;
+  return maugis::Model(p);
+}
+
+PathOptions sphere_path_options(const SphereSceneOptions& o, const maugis::Model& model) {
+  PathOptions p = o.path;
+  p.record.clear();
+  const double gap = equilibrium_gap(InteractionLaw{});
+  double last = 0;
+  for (double a : o.record_a) {
+    const maugis::ContactState s = model.at_contact_radius(a * o.R());
+    RecordTarget t;
+    t.label = "a=" + std::to_string(a);
+    if (s.r_s > 0) {  // pair by contact radius: CGC's sign change of the traction is Maugis' r_s
+      t.quantity = RecordTarget::Quantity::a;
+      t.value = s.r_s;
+    } else {  // no compressive zone in Maugis: pair by approach on the same branch
+      const double A = a * o.R() / model.length_scale();
+      t.quantity = RecordTarget::Quantity::u;
+      t.value = s.delta - gap;
+      t.branch = maugis::slope(model.lambda(), A).dDbar_dA > 0 ? RecordTarget::Branch::stable
+                                                                : RecordTarget::Branch::unstable;
+    }
+    last = std::max(last, s.r_s);
+    p.record.push_back(t);
+  }
+  p.a_turn = last > 0 ? last : 0.42 * o.R();
+  return p;
+}
+
+}  // namespace cgc
