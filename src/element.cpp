@@ -62,14 +62,22 @@ struct Hex {
     for (int a = 0; a < 8; ++a) f.segment<3>(3 * a) += w * P * p.g.col(a);
   }
 
-  // K(3a + i, 3b + k) += w g(J, a) A(3i + J, 3k + L) g(L, b), using the sparsity of B.
+  // K(3a + i, 3b + k) += w g(J, a) A(3i + J, 3k + L) g(L, b), using the sparsity of B, for the
+  // blocks a >= b only (complete_tangent mirrors them: A is symmetric): with
+  // c = A(:, 3k + L) g(L, b) and C(J, i) = c(3i + J), column 3b + k of block a is C^T g_a.
   static void add_tangent(const Mat9& A, const Point<8>& p, double w, Matrix& K) {
-    Eigen::Matrix<double, 9, 24> AB;
     for (int b = 0; b < 8; ++b)
-      for (int k = 0; k < 3; ++k) AB.col(3 * b + k) = A.middleCols<3>(3 * k) * p.g.col(b);
-    for (int a = 0; a < 8; ++a)
-      for (int i = 0; i < 3; ++i)
-        K.row(3 * a + i) += w * p.g.col(a).transpose() * AB.middleRows<3>(3 * i);
+      for (int k = 0; k < 3; ++k) {
+        const Vec9 c = w * (A.middleCols<3>(3 * k) * p.g.col(b));
+        const Mat3 Ct = Eigen::Map<const Mat3>(c.data()).transpose();
+        for (int a = b; a < 8; ++a) K.block<3, 1>(3 * a, 3 * b + k) += Ct * p.g.col(a);
+      }
+  }
+  // Upper blocks from the lower ones.
+  static void complete_tangent(Matrix& K) {
+    for (int b = 1; b < 8; ++b)
+      K.block<3, 24>(3 * b - 3, 0).rightCols(24 - 3 * b) =
+          K.block<24, 3>(0, 3 * b - 3).bottomRows(24 - 3 * b).transpose();
   }
 };
 
@@ -81,7 +89,6 @@ struct Axisym {
   using Matrix = AxisymMatrix;
   using Natural = Eigen::Vector2d;
   using Shape = Eigen::Matrix<double, 4, 1>;
-  using Operator = Eigen::Matrix<double, 9, 8>;
 
   static Natural node(int a) {
     static constexpr int s[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
@@ -119,23 +126,33 @@ struct Axisym {
   }
   static bool orientation_ok(const Mat3& F) { return F(2, 2) > 0 && F.determinant() > 0; }
 
-  // B = dvec(F)/d(dofs), row-major vec(F) as in material.hpp.
+  // The nonzero components of vec(F) (material.hpp's order): F_rR, F_rZ, F_zR, F_zZ, F_tt.
+  static constexpr int active[5] = {flat(0, 0), flat(0, 1), flat(1, 0), flat(1, 1), flat(2, 2)};
+  using Operator = Eigen::Matrix<double, 5, 8>;
+
+  // B = d(active components of F) / d(dofs).
   static Operator gradient_operator(const Point<4>& p) {
     Operator B = Operator::Zero();
-    for (int b = 0; b < 4; ++b)
-      for (int k = 0; k < 2; ++k)
-        for (int J = 0; J < 2; ++J) B(flat(k, J), 2 * b + k) = p.g(J, b);
-    for (int b = 0; b < 4; ++b) B(flat(2, 2), 2 * b) = p.g(2, b);
+    for (int b = 0; b < 4; ++b) {
+      B(0, 2 * b) = B(2, 2 * b + 1) = p.g(0, b);
+      B(1, 2 * b) = B(3, 2 * b + 1) = p.g(1, b);
+      B(4, 2 * b) = p.g(2, b);
+    }
     return B;
   }
 
   static void add_force(const Mat3& P, const Point<4>& p, double w, Vector& f) {
-    f += w * gradient_operator(p).transpose() * flatten(P);
+    const Eigen::Matrix<double, 5, 1> P5(P(0, 0), P(0, 1), P(1, 0), P(1, 1), P(2, 2));
+    f.noalias() += w * gradient_operator(p).transpose() * P5;
   }
   static void add_tangent(const Mat9& A, const Point<4>& p, double w, Matrix& K) {
+    Eigen::Matrix<double, 5, 5> A5;
+    for (int r = 0; r < 5; ++r)
+      for (int c = 0; c < 5; ++c) A5(r, c) = w * A(active[r], active[c]);
     const Operator B = gradient_operator(p);
-    K += w * B.transpose() * A * B;
+    K.noalias() += B.transpose().lazyProduct((A5 * B).eval());
   }
+  static void complete_tangent(Matrix&) {}  // add_tangent fills all of K
 };
 
 // The condensed volumetric energy of the element as a function of theta, with its derivatives:
@@ -220,15 +237,18 @@ ElementStatus evaluate(const NeoHookean& m, Kinematics kin, const typename El::C
     add_point<El>(m, kin, vol, s.F[q], s.points[q], energy, f, b, K);
   // Pi_e = ... + V U(v/V): dPi = U' dv, d2Pi = U''/V dv dv^T + U' d2v.
   f += vol.dU * b;
-  if (K) *K += (vol.d2U / s.V) * b * b.transpose();
+  if (K) {
+    El::complete_tangent(*K);
+    *K += (vol.d2U / s.V) * b * b.transpose();
+  }
   return ElementStatus::ok;
 }
 
 Mat3 point_stress(const NeoHookean& m, Kinematics kin, double pressure, const Mat3& F) {
   const Mat3 I = Mat3::Identity();
   if (kin == Kinematics::small) return pressure * I + small_strain_deviatoric_stress(m, F - I);
-  const double J = F.determinant();
-  const Mat3 b_bar = std::pow(J, -2.0 / 3.0) * F * F.transpose();
+  const double J = F.determinant(), c = std::cbrt(J);
+  const Mat3 b_bar = F * F.transpose() / (c * c);
   return pressure * I + m.mu() / J * (b_bar - b_bar.trace() / 3.0 * I);
 }
 

@@ -11,6 +11,19 @@ constexpr int flat(int i, int j) { return 3 * i + j; }
 constexpr double delta(int i, int j) { return i == j ? 1.0 : 0.0; }
 
 Mat3 deviator(const Mat3& S) { return S - S.trace() / 3.0 * Mat3::Identity(); }
+
+// J^(-2/3) of the isochoric split (E7).
+double isochoric_factor(double J) { return std::pow(J, -2.0 / 3.0); }
+
+// T(3i + J, 3k + L) = G_iL G_kJ: the derivative -dG_iJ/dF_kL of G = F^-T.
+Mat9 crossed_product(const Mat3& G) {
+  Mat9 T;
+  for (int k = 0; k < 3; ++k)
+    for (int l = 0; l < 3; ++l)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) T(flat(i, j), flat(k, l)) = G(i, l) * G(k, j);
+  return T;
+}
 }  // namespace
 
 Vec9 flatten(const Mat3& S) {
@@ -43,46 +56,34 @@ double volumetric_modulus(const NeoHookean& m, double J) {
 
 // (E7) W_iso = mu/2 (a I1 - 3), a = J^(-2/3), I1 = F:F.
 double isochoric_energy(const NeoHookean& m, const Mat3& F) {
-  const double a = std::pow(F.determinant(), -2.0 / 3.0);
-  return 0.5 * m.mu() * (a * F.squaredNorm() - 3.0);
+  return 0.5 * m.mu() * (isochoric_factor(F.determinant()) * F.squaredNorm() - 3.0);
 }
 
 // P_iso = mu a (F - I1/3 G), from da/dF = -2/3 a G.
 Mat3 isochoric_piola(const NeoHookean& m, const Mat3& F) {
-  const double a = std::pow(F.determinant(), -2.0 / 3.0);
   const Mat3 G = F.inverse().transpose();
-  return m.mu() * a * (F - F.squaredNorm() / 3.0 * G);
+  return m.mu() * isochoric_factor(F.determinant()) * (F - F.squaredNorm() / 3.0 * G);
 }
 
-// dP_iso/dF = mu a [I4 - 2/3 (F (x) G + G (x) F) + 2/9 I1 G (x) G + I1/3 G_iL G_kJ], using
-// dG_iJ/dF_kL = -G_iL G_kJ.
+// dP_iso/dF = mu a [I - 2/3 (f g^T + g f^T) + 2/9 I1 g g^T + I1/3 T], f = vec F, g = vec G,
+// T = crossed_product(G).
 Mat9 isochoric_tangent(const NeoHookean& m, const Mat3& F) {
-  const double a = std::pow(F.determinant(), -2.0 / 3.0);
   const Mat3 G = F.inverse().transpose();
   const double I1 = F.squaredNorm();
-  Mat9 A;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k)
-        for (int l = 0; l < 3; ++l)
-          A(flat(i, j), flat(k, l)) =
-              delta(i, k) * delta(j, l) - 2.0 / 3.0 * (F(i, j) * G(k, l) + G(i, j) * F(k, l)) +
-              2.0 / 9.0 * I1 * G(i, j) * G(k, l) + I1 / 3.0 * G(i, l) * G(k, j);
-  return m.mu() * a * A;
+  const Vec9 f = flatten(F), g = flatten(G);
+  Mat9 A = I1 / 3.0 * crossed_product(G);
+  A.noalias() += (2.0 / 9.0 * I1) * g * g.transpose();
+  A.noalias() -= (2.0 / 3.0) * (f * g.transpose() + g * f.transpose());
+  A.diagonal().array() += 1.0;
+  return m.mu() * isochoric_factor(F.determinant()) * A;
 }
 
 Mat3 determinant_gradient(const Mat3& F) { return F.determinant() * F.inverse().transpose(); }
 
 Mat9 determinant_hessian(const Mat3& F) {
-  const double J = F.determinant();
   const Mat3 G = F.inverse().transpose();
-  Mat9 H;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k)
-        for (int l = 0; l < 3; ++l)
-          H(flat(i, j), flat(k, l)) = J * (G(i, j) * G(k, l) - G(i, l) * G(k, j));
-  return H;
+  const Vec9 g = flatten(G);
+  return F.determinant() * (g * g.transpose() - crossed_product(G));
 }
 
 double strain_energy(const NeoHookean& m, const Mat3& F) {
@@ -104,7 +105,7 @@ Mat9 material_tangent(const NeoHookean& m, const Mat3& F) {
 
 Mat3 cauchy_stress(const NeoHookean& m, const Mat3& F) {
   const double J = F.determinant();
-  const Mat3 b_bar = std::pow(J, -2.0 / 3.0) * F * F.transpose();
+  const Mat3 b_bar = isochoric_factor(J) * F * F.transpose();
   return volumetric_pressure(m, J) * Mat3::Identity() + m.mu() / J * deviator(b_bar);
 }
 
