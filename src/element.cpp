@@ -247,9 +247,7 @@ ElementStatus evaluate(const NeoHookean& m, Kinematics kin, const typename El::C
 Mat3 point_stress(const NeoHookean& m, Kinematics kin, double pressure, const Mat3& F) {
   const Mat3 I = Mat3::Identity();
   if (kin == Kinematics::small) return pressure * I + small_strain_deviatoric_stress(m, F - I);
-  const double J = F.determinant(), c = std::cbrt(J);
-  const Mat3 b_bar = F * F.transpose() / (c * c);
-  return pressure * I + m.mu() / J * (b_bar - b_bar.trace() / 3.0 * I);
+  return pressure * I + isochoric_cauchy_stress(m, F);
 }
 
 template <class El, int NG>

@@ -103,10 +103,14 @@ Mat9 material_tangent(const NeoHookean& m, const Mat3& F) {
          volumetric_pressure(m, J) * determinant_hessian(F) + isochoric_tangent(m, F);
 }
 
-Mat3 cauchy_stress(const NeoHookean& m, const Mat3& F) {
+Mat3 isochoric_cauchy_stress(const NeoHookean& m, const Mat3& F) {
   const double J = F.determinant();
-  const Mat3 b_bar = isochoric_factor(J) * F * F.transpose();
-  return volumetric_pressure(m, J) * Mat3::Identity() + m.mu() / J * deviator(b_bar);
+  return m.mu() / J * deviator(isochoric_factor(J) * F * F.transpose());
+}
+
+Mat3 cauchy_stress(const NeoHookean& m, const Mat3& F) {
+  return volumetric_pressure(m, F.determinant()) * Mat3::Identity() +
+         isochoric_cauchy_stress(m, F);
 }
 
 double small_strain_deviatoric_energy(const NeoHookean& m, const Mat3& H) {

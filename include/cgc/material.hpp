@@ -38,6 +38,7 @@ double volumetric_modulus(const NeoHookean& m, double J);
 double isochoric_energy(const NeoHookean& m, const Mat3& F);
 Mat3 isochoric_piola(const NeoHookean& m, const Mat3& F);
 Mat9 isochoric_tangent(const NeoHookean& m, const Mat3& F);
+Mat3 isochoric_cauchy_stress(const NeoHookean& m, const Mat3& F);  // (mu/J) dev(J^(-2/3) F F^T)
 
 // Derivatives of J = det F: dJ/dF = J F^-T and d2J/dFdF = J (G_iJ G_kL - G_iL G_kJ), G = F^-T.
 Mat3 determinant_gradient(const Mat3& F);

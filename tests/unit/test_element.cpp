@@ -138,7 +138,7 @@ TEMPLATE_TEST_CASE("Q1P0 force and tangent against finite differences", "[elemen
   CAPTURE(seed, nu, name(kin), err[0], err[1], err[2]);
   CHECK(err[0] < fd_tol);
   CHECK(err[1] < fd_tol);
-  CHECK(err[2] < 1e-13);  // B^T A B with symmetric A: roundoff only
+  CHECK(err[2] < 1e-13);  // B^T A B with symmetric A: roundoff (hex: mirrored, exact)
 }
 
 TEMPLATE_TEST_CASE("small kinematics: linear force, quadratic energy, finite tangent at rest",

@@ -176,6 +176,8 @@ TEST_CASE("Cauchy stress: P F^T / J, pure dilatation and simple shear closed for
   CHECK(rel_error(sigma, (first_piola(m, F) * F.transpose() / F.determinant()).eval(), m.mu()) <
         1e-13);
   CHECK(rel_error(sigma, sigma.transpose().eval(), m.mu()) < 1e-13);
+  CHECK(rel_error(isochoric_cauchy_stress(m, F),
+                  (isochoric_piola(m, F) * F.transpose() / F.determinant()).eval(), m.mu()) < 1e-13);
 
   // Pure dilatation F = l I: sigma = U'(J) I, with U'(J) = dU/dJ of (E8) = K/2 (J - 1/J).
   for (double l : {0.7, 1.0, 1.25}) {
