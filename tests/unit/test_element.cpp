@@ -443,7 +443,8 @@ TEST_CASE("patch test: distorted axisymmetric quads reproduce a homogeneous defo
   const double nu = GENERATE(0.3, 0.4999);
   const NeoHookean m{1.0, nu};
   // The homogeneous axisymmetric states r = l R, z = b Z + c (F = diag(l, b, l) in (r, z, theta)).
-  const double l = kin == Kinematics::finite ? 1.3 : 1.02, b = kin == Kinematics::finite ? 0.8 : 0.99;
+  const bool finite = kin == Kinematics::finite;
+  const double l = finite ? 1.3 : 1.02, b = finite ? 0.8 : 0.99;
   auto map = [&](const Eigen::Vector2d& X) -> Eigen::Vector2d {
     return Eigen::Vector2d(l * X(0), b * X(1) + 0.4);
   };

@@ -111,7 +111,8 @@ TEST_CASE("first Piola stress is the derivative of the energy", "[material]") {
   const NeoHookean m{1.7, nu};
   const Mat3 F = random_F(gen);
   CAPTURE(seed, nu, F.determinant());
-  const double e_iso = rel_error(isochoric_piola(m, F), fd_gradient(isochoric_energy, m, F), m.mu());
+  const double e_iso =
+      rel_error(isochoric_piola(m, F), fd_gradient(isochoric_energy, m, F), m.mu());
   const double e_full = rel_error(first_piola(m, F), fd_gradient(strain_energy, m, F), m.mu());
   const double e_det = rel_error(determinant_gradient(F),
                                  fd_gradient([](const NeoHookean&, const Mat3& G) {
@@ -176,8 +177,8 @@ TEST_CASE("Cauchy stress: P F^T / J, pure dilatation and simple shear closed for
   CHECK(rel_error(sigma, (first_piola(m, F) * F.transpose() / F.determinant()).eval(), m.mu()) <
         1e-13);
   CHECK(rel_error(sigma, sigma.transpose().eval(), m.mu()) < 1e-13);
-  CHECK(rel_error(isochoric_cauchy_stress(m, F),
-                  (isochoric_piola(m, F) * F.transpose() / F.determinant()).eval(), m.mu()) < 1e-13);
+  const Mat3 sigma_iso = isochoric_piola(m, F) * F.transpose() / F.determinant();
+  CHECK(rel_error(isochoric_cauchy_stress(m, F), sigma_iso, m.mu()) < 1e-13);
 
   // Pure dilatation F = l I: sigma = U'(J) I, with U'(J) = dU/dJ of (E8) = K/2 (J - 1/J).
   for (double l : {0.7, 1.0, 1.25}) {
