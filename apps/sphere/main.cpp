@@ -42,6 +42,7 @@ static PetscErrorCode run() {
                      }));
   PetscCall(PetscTime(&t1));
   PetscCall(report.finish(problem, path, t1 - t0));
+  PetscCall(cgc::warn_unused_options(comm));
   PetscFunctionReturn(0);
 }
 

@@ -22,8 +22,11 @@ PetscErrorCode guard(MPI_Comm comm, F&& f) {
   PetscFunctionReturn(0);
 }
 
-// Fails naming the first option in the database that no component has read. Call it once every
-// component has read its options (after SNESSetFromOptions and friends).
+// Fails naming the first option in the database that no component has read, outside the
+// families PETSc reads lazily (snes_, ksp_, pc_, ...). Call it once every component has read
+// its options (after SNESSetFromOptions).
 PetscErrorCode reject_unknown_options(MPI_Comm comm);
+// At the end of a run: a warning for every option nobody read, the PETSc families included.
+PetscErrorCode warn_unused_options(MPI_Comm comm);
 
 }  // namespace cgc
