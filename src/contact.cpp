@@ -216,10 +216,13 @@ FaceContact<Face> face_contact(const typename Face::Nodes& x, const InteractionL
   FaceContact<Face> out;
   CouplingBuffer<Face> buffer(coupling);
   const bool cut = std::isfinite(law.cutoff);
+  int hint = -1;  // neighbouring quadrature points mostly project onto the same element
   for_each_point<Face>(x, n_gauss, [&](const FacePoint<Face>& p, double w) {
     // With a cut-off the search stops at it: points beyond cost one near-empty grid look-up.
-    const std::optional<SurfaceProjection> s = cut ? neighbour.project(p.x, law.cutoff) : neighbour.project(p.x);
+    const std::optional<SurfaceProjection> s =
+        cut ? neighbour.project_within(p.x, law.cutoff, hint) : neighbour.project(p.x, hint);
     if (!s || s->closest.r >= law.cutoff) return;
+    hint = s->element;
     const LawValue T = surface_traction(law, s->closest.r);
     add_force(p, w, s->closest, T, out, points);
     if (linearise == Linearise::no) return;

@@ -333,12 +333,14 @@ void NeighbourSurface::update(const std::vector<double>& coords) {
   build_grid();
 }
 
-// A uniform grid of cells about one element across, each listing the elements whose bounding
-// box (which holds the bilinear patch: its shape functions are non-negative) overlaps it.
+// A uniform grid of cells about one element across; each element is listed once, in the cell of
+// its bounding-box centre (the box holds the bilinear patch: its shape functions are
+// non-negative), and reaches at most `pad` beyond that cell.
 void NeighbourSurface::build_grid() {
   const int ne = n_elements(), npe = nodes_per_element();
   boxes_.resize(ne);
   Vec3 lo = Vec3::Constant(inf), hi = Vec3::Constant(-inf);
+  grid_.pad.setZero();
   double mean_size = 0;
   for (int e = 0; e < ne; ++e) {
     Box& b = boxes_[e];
@@ -347,8 +349,11 @@ void NeighbourSurface::build_grid() {
       b.lo = b.lo.cwiseMin(nodes_[elements_[e][a]]);
       b.hi = b.hi.cwiseMax(nodes_[elements_[e][a]]);
     }
+    if (!((b.hi - b.lo).maxCoeff() > 0))
+      throw std::invalid_argument("NeighbourSurface: element " + std::to_string(e) + " has all its nodes at one point");
     lo = lo.cwiseMin(b.lo);
     hi = hi.cwiseMax(b.hi);
+    grid_.pad = grid_.pad.cwiseMax(0.5 * (b.hi - b.lo));
     mean_size += (b.hi - b.lo).maxCoeff() / ne;
   }
   const Vec3 ext = hi - lo;
@@ -358,31 +363,32 @@ void NeighbourSurface::build_grid() {
   // A flat or curved surface fills few cells of its box: cap the cell count at a few per element.
   while (static_cast<double>(cells(0)) * cells(1) * cells(2) > 4.0 * ne + 64) h *= 1.25;
   grid_.lo = lo;
-  grid_.shell_step = inf;
   for (int a = 0; a < 3; ++a) {
     grid_.n[a] = cells(a);
     grid_.h(a) = grid_.n[a] > 1 ? ext(a) / grid_.n[a] : std::max(ext(a), 1.0);
-    if (grid_.n[a] > 1) grid_.shell_step = std::min(grid_.shell_step, grid_.h(a));
   }
-  auto cell = [&](double v, int a) {
-    return std::clamp(static_cast<int>(std::floor((v - grid_.lo(a)) / grid_.h(a))), 0, grid_.n[a] - 1);
-  };
   const int ncell = grid_.n[0] * grid_.n[1] * grid_.n[2];
+  std::vector<int> cell_of(ne);
   grid_.start.assign(ncell + 1, 0);
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<int> fill(grid_.start.begin(), grid_.start.end() - 1);
-    if (pass == 1) grid_.items.resize(grid_.start[ncell]);
-    for (int e = 0; e < ne; ++e)
-      for (int i = cell(boxes_[e].lo(0), 0); i <= cell(boxes_[e].hi(0), 0); ++i)
-        for (int j = cell(boxes_[e].lo(1), 1); j <= cell(boxes_[e].hi(1), 1); ++j)
-          for (int k = cell(boxes_[e].lo(2), 2); k <= cell(boxes_[e].hi(2), 2); ++k) {
-            const int c = (i * grid_.n[1] + j) * grid_.n[2] + k;
-            if (pass == 0) ++grid_.start[c + 1];
-            else grid_.items[fill[c]++] = e;
-          }
-    if (pass == 0)
-      for (int c = 0; c < ncell; ++c) grid_.start[c + 1] += grid_.start[c];
+  for (int e = 0; e < ne; ++e) {
+    cell_of[e] = grid_.cell(0.5 * (boxes_[e].lo + boxes_[e].hi));
+    ++grid_.start[cell_of[e] + 1];
   }
+  for (int c = 0; c < ncell; ++c) grid_.start[c + 1] += grid_.start[c];
+  std::vector<int> fill(grid_.start.begin(), grid_.start.end() - 1);
+  grid_.items.resize(ne);
+  for (int e = 0; e < ne; ++e) grid_.items[fill[cell_of[e]]++] = e;
+}
+
+std::array<int, 3> NeighbourSurface::Grid::index(const Vec3& x) const {
+  std::array<int, 3> c{};
+  for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<int>(std::floor((x(a) - lo(a)) / h(a))), 0, n[a] - 1);
+  return c;
+}
+
+int NeighbourSurface::Grid::cell(const Vec3& x) const {
+  const std::array<int, 3> c = index(x);
+  return (c[0] * n[1] + c[1]) * n[2] + c[2];
 }
 
 NeighbourSurface::Candidate NeighbourSurface::candidate(const Vec3& x, int e) const {
@@ -402,43 +408,67 @@ void NeighbourSurface::consider(const Vec3& x, int e, double limit2,
   const double reach2 = std::min(limit2, best ? best->dist2 : inf) * (1 + 4e-12);
   if (box_distance2(x, boxes_[e].lo, boxes_[e].hi) > reach2) return;
   const Candidate c = candidate(x, e);
+
   if (c.dist2 > limit2) return;
   if (!best || better(c, *best)) best = c;
 }
 
-// Ring search: shells of cells at growing Chebyshev index distance k from the cell of x; a cell
-// in shell k lies at least (k - 1) * shell_step from x, which ends the search.
-std::optional<NeighbourSurface::Candidate> NeighbourSurface::search(const Vec3& x, double limit) const {
+void NeighbourSurface::visit_cell(const Vec3& x, const std::array<int, 3>& ijk, double limit2, int skip,
+                                  std::optional<Candidate>& best) const {
+  const Vec3 lo = grid_.lo + grid_.h.cwiseProduct(Vec3(ijk[0], ijk[1], ijk[2])) - grid_.pad;
+  const double reach2 = std::min(limit2, best ? best->dist2 : inf) * (1 + 4e-12);
+  if (box_distance2(x, lo, lo + grid_.h + 2 * grid_.pad) > reach2) return;
+  const int cell = (ijk[0] * grid_.n[1] + ijk[1]) * grid_.n[2] + ijk[2];
+  for (int q = grid_.start[cell]; q < grid_.start[cell + 1]; ++q)
+    if (grid_.items[q] != skip) consider(x, grid_.items[q], limit2, best);
+}
+
+// Shells of cells at growing Chebyshev index distance k from the cell of x until a first
+// candidate turns up (at once with a hint); then every cell that the ball through that
+// candidate, padded by the element extent, touches.
+std::optional<NeighbourSurface::Candidate> NeighbourSurface::search(const Vec3& x, double limit, int hint) const {
   std::optional<Candidate> best;
   const double limit2 = limit * limit;
-  if (box_distance2(x, grid_.lo, grid_.lo + grid_.h.cwiseProduct(Vec3(grid_.n[0], grid_.n[1], grid_.n[2]))) > limit2)
-    return best;
-  std::array<int, 3> c{};
-  int kmax = 0;
-  for (int a = 0; a < 3; ++a) {
-    c[a] = std::clamp(static_cast<int>(std::floor((x(a) - grid_.lo(a)) / grid_.h(a))), 0, grid_.n[a] - 1);
-    kmax = std::max({kmax, c[a], grid_.n[a] - 1 - c[a]});
-  }
-  auto visit = [&](int i, int j, int k) {
-    const Vec3 lo = grid_.lo + grid_.h.cwiseProduct(Vec3(i, j, k));
-    const double reach2 = std::min(limit2, best ? best->dist2 : inf) * (1 + 4e-12);
-    if (box_distance2(x, lo, lo + grid_.h) > reach2) return;
-    const int cell = (i * grid_.n[1] + j) * grid_.n[2] + k;
-    for (int q = grid_.start[cell]; q < grid_.start[cell + 1]; ++q) consider(x, grid_.items[q], limit2, best);
+  const Vec3 hi = grid_.lo + grid_.h.cwiseProduct(Vec3(grid_.n[0], grid_.n[1], grid_.n[2]));
+  if (box_distance2(x, grid_.lo, hi) > limit2) return best;
+  if (hint >= 0 && hint < n_elements()) consider(x, hint, limit2, best);
+  const std::array<int, 3> c = grid_.index(x);
+  // Shell k reaches along axis a only while the grid extends k cells from c there; its cells
+  // then lie at least (k - 1) h_a - pad_a away. No axis left: the grid is exhausted.
+  auto shell_bound = [&](int k) {
+    double bound = inf;
+    for (int a = 0; a < 3; ++a)
+      if (c[a] - k >= 0 || c[a] + k < grid_.n[a]) bound = std::min(bound, (k - 1) * grid_.h(a) - grid_.pad(a));
+    return bound;
   };
-  for (int k = 0; k <= kmax; ++k) {
-    const double reach = std::min(limit, best ? std::sqrt(best->dist2) : inf);
-    if (k >= 1 && (k - 1) * grid_.shell_step > reach) break;
-    for (int i = std::max(0, c[0] - k); i <= std::min(grid_.n[0] - 1, c[0] + k); ++i)
-      for (int j = std::max(0, c[1] - k); j <= std::min(grid_.n[1] - 1, c[1] + k); ++j) {
+  auto lo_k = [&](int a, int k) { return std::max(0, c[a] - k); };
+  auto hi_k = [&](int a, int k) { return std::min(grid_.n[a] - 1, c[a] + k); };
+  int k = 0;
+  for (; !best; ++k) {
+    if (k > 0 && !(shell_bound(k) <= limit)) return best;
+    for (int i = lo_k(0, k); i <= hi_k(0, k); ++i)
+      for (int j = lo_k(1, k); j <= hi_k(1, k); ++j) {
         if (std::abs(i - c[0]) == k || std::abs(j - c[1]) == k) {
-          for (int l = std::max(0, c[2] - k); l <= std::min(grid_.n[2] - 1, c[2] + k); ++l) visit(i, j, l);
-        } else {
-          if (c[2] - k >= 0) visit(i, j, c[2] - k);
-          if (c[2] + k < grid_.n[2]) visit(i, j, c[2] + k);
+          for (int l = lo_k(2, k); l <= hi_k(2, k); ++l) visit_cell(x, {i, j, l}, limit2, hint, best);
+        } else {  // inside the rim only the two caps along z belong to the shell
+          if (c[2] - k >= 0) visit_cell(x, {i, j, c[2] - k}, limit2, hint, best);
+          if (c[2] + k < grid_.n[2]) visit_cell(x, {i, j, c[2] + k}, limit2, hint, best);
         }
       }
   }
+  const double reach = std::sqrt(best->dist2);
+  std::array<int, 3> from{}, to{};
+  for (int a = 0; a < 3; ++a) {
+    Vec3 offset = Vec3::Zero();
+    offset(a) = reach + grid_.pad(a);
+    from[a] = grid_.index(x - offset)[a];
+    to[a] = grid_.index(x + offset)[a];
+  }
+  for (int i = from[0]; i <= to[0]; ++i)
+    for (int j = from[1]; j <= to[1]; ++j)
+      for (int l = from[2]; l <= to[2]; ++l)
+        if (std::max({std::abs(i - c[0]), std::abs(j - c[1]), std::abs(l - c[2])}) >= k)  // not yet seen
+          visit_cell(x, {i, j, l}, limit2, hint, best);
   return best;
 }
 
@@ -463,10 +493,12 @@ SurfaceProjection NeighbourSurface::finish(const Vec3& x, const Candidate& c) co
   return p;
 }
 
-SurfaceProjection NeighbourSurface::project(const Vec3& x) const { return finish(x, *search(x, inf)); }
+SurfaceProjection NeighbourSurface::project(const Vec3& x, int hint) const {
+  return finish(x, *search(x, inf, hint));
+}
 
-std::optional<SurfaceProjection> NeighbourSurface::project(const Vec3& x, double max_distance) const {
-  const std::optional<Candidate> c = search(x, max_distance);
+std::optional<SurfaceProjection> NeighbourSurface::project_within(const Vec3& x, double max_distance, int hint) const {
+  const std::optional<Candidate> c = search(x, max_distance, hint);
   if (!c) return std::nullopt;
   return finish(x, *c);
 }

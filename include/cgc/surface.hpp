@@ -64,10 +64,12 @@ public:
   void update(const std::vector<double>& coords);
 
   // The closest point over all elements (bucket search; grows with the distance to the surface).
-  SurfaceProjection project(const Vec3& x) const;
+  // `hint`: an element likely to be near (e.g. that of a neighbouring query point), tried first;
+  // it only speeds the search up, the result is the same.
+  SurfaceProjection project(const Vec3& x, int hint = -1) const;
   // The closest point if it lies within max_distance of x, nothing otherwise; cheap when no
   // element is near (the use: max_distance = the law's cut-off).
-  std::optional<SurfaceProjection> project(const Vec3& x, double max_distance) const;
+  std::optional<SurfaceProjection> project_within(const Vec3& x, double max_distance, int hint = -1) const;
   // Reference search over every element, O(number of elements) per query.
   SurfaceProjection project_brute_force(const Vec3& x) const;
 
@@ -80,14 +82,18 @@ private:
   struct Grid {
     Vec3 lo = Vec3::Zero(), h = Vec3::Ones();
     std::array<int, 3> n{1, 1, 1};
-    double shell_step = 0;   // smallest cell size along an axis with more than one cell
-    std::vector<int> start;  // CSR: cell c holds items[start[c] .. start[c+1])
+    Vec3 pad = Vec3::Zero();  // largest half-extent of an element box: how far it leaves its cell
+    std::vector<int> start;   // CSR: cell c holds items[start[c] .. start[c+1])
     std::vector<int> items;
+    std::array<int, 3> index(const Vec3& x) const;  // cell indices, clamped to the grid
+    int cell(const Vec3& x) const;
   };
 
   Candidate candidate(const Vec3& x, int e) const;
   void consider(const Vec3& x, int e, double limit2, std::optional<Candidate>& best) const;
-  std::optional<Candidate> search(const Vec3& x, double limit) const;
+  void visit_cell(const Vec3& x, const std::array<int, 3>& ijk, double limit2, int skip,
+                  std::optional<Candidate>& best) const;
+  std::optional<Candidate> search(const Vec3& x, double limit, int hint) const;
   SurfaceProjection finish(const Vec3& x, const Candidate& c) const;
   void build_grid();
 

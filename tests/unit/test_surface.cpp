@@ -303,8 +303,10 @@ TEST_CASE("surface: bucket search equals brute force, bounded search honours its
       // The same minimum; ties (shared edges) may pick another element with the same point.
       CHECK(p.closest.r == Approx(b.closest.r).margin(1e-12));
       CHECK((p.x_p - b.x_p).norm() < 1e-9);
+      const int hint = static_cast<int>(rng() % 1600);  // any hint, near or far, changes nothing
+      CHECK(s.project(x, hint).closest.r == Approx(b.closest.r).margin(1e-12));
       const double limit = 0.5;
-      const auto bounded = s.project(x, limit);
+      const auto bounded = s.project_within(x, limit);
       CHECK(bounded.has_value() == (std::abs(b.closest.r) <= limit));
       if (bounded) CHECK(bounded->closest.r == Approx(b.closest.r).margin(1e-12));
     }
@@ -323,7 +325,7 @@ TEST_CASE("surface: bucket search equals brute force, bounded search honours its
       const SurfaceProjection p = s.project(x), b = s.project_brute_force(x);
       CAPTURE(x.transpose());
       CHECK(p.closest.r == Approx(b.closest.r).margin(1e-12));
-      const auto bounded = s.project(x, 0.3);
+      const auto bounded = s.project_within(x, 0.3);
       CHECK(bounded.has_value() == (std::abs(b.closest.r) <= 0.3));
     }
   }
@@ -347,6 +349,8 @@ TEST_CASE("surface: invalid input is rejected", "[surface]") {
                   std::invalid_argument);
   CHECK_THROWS_AS(NeighbourSurface(SurfaceKind::axisymmetric, {0, 0, 1, 0}, {0, 1}, {0}),
                   std::invalid_argument);
+  CHECK_THROWS_AS(NeighbourSurface(SurfaceKind::axisymmetric, {1, 0, 1, 0}, {0, 1}, {0, 1}),
+                  std::invalid_argument);  // a segment of zero length
   NeighbourSurface s(SurfaceKind::axisymmetric, {0, 0, 1, 0}, {0, 1}, {0, 1});
   CHECK_THROWS_AS(s.update({0, 0, 1}), std::invalid_argument);
 }
