@@ -4,6 +4,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace cgc {
 
@@ -53,7 +54,8 @@ std::vector<double> fractions(const std::vector<double>& nodes) {
   return f;
 }
 
-// Builds a CellMesh from patches, merging nodes that coincide.
+// Builds a CellMesh from patches, merging nodes of one body that coincide (never across bodies:
+// the sphere's pole and the block's corner share a position in the reference configuration).
 class MeshBuilder {
 public:
   explicit MeshBuilder(double tol) : tol_(tol) { mesh_.dim = 2; }
@@ -61,7 +63,7 @@ public:
   // Adds the patch's cells to `body`; returns the mesh node id of every patch node.
   std::vector<int> add(const Patch& p, int body) {
     std::vector<int> id(p.nodes.size());
-    for (size_t k = 0; k < p.nodes.size(); ++k) id[k] = node(p.nodes[k]);
+    for (size_t k = 0; k < p.nodes.size(); ++k) id[k] = node(p.nodes[k], body);
     for (int j = 0; j < p.ny; ++j)
       for (int i = 0; i < p.nx; ++i) {
         const int n0 = j * (p.nx + 1) + i;
@@ -82,8 +84,8 @@ public:
   }
 
 private:
-  int node(Point2 x) {
-    const auto key = std::make_pair(std::llround(x.r / tol_), std::llround(x.z / tol_));
+  int node(Point2 x, int body) {
+    const auto key = std::make_tuple(body, std::llround(x.r / tol_), std::llround(x.z / tol_));
     auto it = index_.find(key);
     if (it != index_.end()) return it->second;
     const int id = mesh_.num_nodes();
@@ -94,7 +96,7 @@ private:
 
   double tol_;
   CellMesh mesh_;
-  std::map<std::pair<long long, long long>, int> index_;
+  std::map<std::tuple<int, long long, long long>, int> index_;
 };
 
 Point2 on_sphere(double R, double theta) { return {R * std::sin(theta), R - R * std::cos(theta)}; }

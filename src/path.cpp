@@ -16,6 +16,7 @@ void PathOptions::validate() const {
   need(ds_max > 0 && ds_min > 0 && ds_min < ds_max, "path: need 0 < ds_min < ds_max");
   need(growth >= 1, "path: growth must be >= 1");
   need(easy_iterations >= 1 && max_steps >= 2, "path: easy_iterations >= 1 and max_steps >= 2");
+  need(max_iterations > easy_iterations, "path: max_iterations must exceed easy_iterations");
   need(limit_ds >= ds_min && limit_ds <= ds_max, "path: limit_ds must lie in [ds_min, ds_max]");
   need(a_turn >= 0, "path: a_turn (contact radius to turn at) must be >= 0");
   need(a_turn > 0 || u_turn > u_start, "path: u_turn must exceed u_start when a_turn is 0");
@@ -103,7 +104,9 @@ PetscErrorCode PathFollower::setup() {
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(PCSetType(pc, PCLU));
   PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
-  PetscCall(SNESSetTolerances(snes_, 1e-10, 1e-9, 1e-14, 30, 100000));
+  // Forces are in E r0^2; the roundoff floor of the assembled residual is about 1e-9 on the
+  // scene meshes, so the absolute tolerance sits above it (all overridable with -snes_*).
+  PetscCall(SNESSetTolerances(snes_, 1e-8, 1e-10, 1e-12, 30, 100000));
   PetscCall(SNESSetFromOptions(snes_));
   PetscFunctionReturn(0);
 }
@@ -149,11 +152,10 @@ PetscErrorCode PathFollower::function(Vec X, Vec F) {
   if (mode_ == Mode::displacement) {
     c = u - u_target_;
   } else {
-    PetscScalar dot;
-    PetscCall(VecWAXPY(D_, -1.0, Xpred_, X));
-    PetscCall(VecPointwiseMult(D_, D_, W_));
-    PetscCall(VecDot(D_, T_, &dot));
-    c = PetscRealPart(dot);
+    PetscCall(component(X, control_, &c));
+    double pred;
+    PetscCall(component(Xpred_, control_, &pred));
+    c -= pred;
   }
   const PetscScalar* x;
   PetscScalar* f;
@@ -171,23 +173,61 @@ PetscErrorCode PathFollower::function(Vec X, Vec F) {
   PetscFunctionReturn(0);
 }
 
-// Row N of the bordered matrix: the derivative of the constraint c(x, u). With `values` false
-// only its pattern (zeros) goes in.
-static PetscErrorCode constraint_row(Mat J, PetscInt N, Vec W, Vec T, bool arclength, bool values) {
+// Row N of the bordered matrix, the derivative of the constraint: 1 at the controlled entry
+// (u itself under displacement control). With `values` false it is the pattern of every entry
+// that can become the controlled one.
+static PetscErrorCode constraint_row(Mat J, PetscInt N, Vec W, PetscInt control, bool values) {
   PetscInt lo, hi;
-  const PetscScalar *w, *t;
+  const PetscScalar* w;
   PetscFunctionBeginUser;
   PetscCall(VecGetOwnershipRange(W, &lo, &hi));
-  PetscCall(VecGetArrayRead(W, &w));
-  PetscCall(VecGetArrayRead(T, &t));
-  for (PetscInt i = lo; i < hi; ++i) {
-    const bool is_u = i == N;
-    if (!is_u && w[i - lo] == 0.0) continue;
-    PetscScalar v = values ? (arclength ? w[i - lo] * t[i - lo] : (is_u ? 1.0 : 0.0)) : 0.0;
-    PetscCall(MatSetValue(J, N, i, v, ADD_VALUES));
+  if (values) {
+    if (control >= lo && control < hi) PetscCall(MatSetValue(J, N, control, 1.0, ADD_VALUES));
+    PetscFunctionReturn(0);
   }
+  PetscCall(VecGetArrayRead(W, &w));
+  for (PetscInt i = lo; i < hi; ++i)
+    if (i == N || w[i - lo] != 0.0) PetscCall(MatSetValue(J, N, i, 0.0, ADD_VALUES));
   PetscCall(VecRestoreArrayRead(W, &w));
-  PetscCall(VecRestoreArrayRead(T, &t));
+  PetscFunctionReturn(0);
+}
+
+// Entry i of a vector of the bordered layout, on every rank.
+PetscErrorCode PathFollower::component(Vec X, PetscInt i, double* value) const {
+  PetscInt lo, hi;
+  double mine = 0;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetOwnershipRange(X, &lo, &hi));
+  if (i >= lo && i < hi) {
+    const PetscScalar* x;
+    PetscCall(VecGetArrayRead(X, &x));
+    mine = PetscRealPart(x[i - lo]);
+    PetscCall(VecRestoreArrayRead(X, &x));
+  }
+  PetscCallMPI(MPI_Allreduce(&mine, value, 1, MPI_DOUBLE, MPI_SUM, comm_));
+  PetscFunctionReturn(0);
+}
+
+// The entry of the tangent that changes fastest (among those with a metric weight): the
+// parameter of the next step.
+PetscErrorCode PathFollower::choose_control() {
+  PetscInt lo, hi;
+  const PetscScalar *t, *w;
+  struct {
+    double value;
+    int index;
+  } mine = {-1.0, -1}, best;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetOwnershipRange(T_, &lo, &hi));
+  PetscCall(VecGetArrayRead(T_, &t));
+  PetscCall(VecGetArrayRead(W_, &w));
+  for (PetscInt i = lo; i < hi; ++i)
+    if (PetscRealPart(w[i - lo]) > 0 && std::abs(PetscRealPart(t[i - lo])) > mine.value)
+      mine = {std::abs(PetscRealPart(t[i - lo])), static_cast<int>(i)};
+  PetscCall(VecRestoreArrayRead(W_, &w));
+  PetscCall(VecRestoreArrayRead(T_, &t));
+  PetscCallMPI(MPI_Allreduce(&mine, &best, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm_));
+  control_ = best.index;
   PetscFunctionReturn(0);
 }
 
@@ -203,7 +243,7 @@ PetscErrorCode PathFollower::jacobian(Vec X, Mat J) {
   PetscCall(sys_.jacobian(xview_, u, J, N_, &domain_error));
   PetscCall(VecResetArray(xview_));
   PetscCall(VecRestoreArrayRead(X, &x));
-  PetscCall(constraint_row(J, N_, W_, T_, mode_ == Mode::arclength, true));
+  PetscCall(constraint_row(J, N_, W_, mode_ == Mode::displacement ? N_ : control_, true));
   PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
   if (domain_error) PetscCall(SNESSetJacobianDomainError(snes_));
@@ -228,7 +268,7 @@ PetscErrorCode PathFollower::rebuild_matrix(Vec X) {
   PetscCall(sys_.pattern(xview_, u, pre, N_));
   PetscCall(VecResetArray(xview_));
   PetscCall(VecRestoreArrayRead(X, &x));
-  PetscCall(constraint_row(pre, N_, W_, T_, true, false));
+  PetscCall(constraint_row(pre, N_, W_, N_, false));
   PetscCall(MatAssemblyBegin(pre, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(pre, MAT_FINAL_ASSEMBLY));
   PetscCall(MatDestroy(&J_));
@@ -275,14 +315,20 @@ PetscErrorCode PathFollower::weighted_norm(Vec d, double* norm) const {
   PetscFunctionReturn(0);
 }
 
-// One pseudo-arclength step of size ds from the last accepted state Xk along T.
+// One step of length ds from the last accepted state Xk along T, with the fastest-changing
+// entry of T held at its predicted value.
 PetscErrorCode PathFollower::arclength_step(double ds, int* its, bool* ok) {
   PetscFunctionBeginUser;
-  mode_ = Mode::arclength;
+  mode_ = Mode::local;
+  PetscCall(choose_control());
   PetscCall(VecWAXPY(Xpred_, ds, T_, Xk_));
   PetscCall(VecCopy(Xpred_, X_));
   PetscCall(solve(X_, its, ok));
-  if (!*ok) PetscFunctionReturn(0);
+  // A corrector that needs many iterations has usually left the branch it started on.
+  if (!*ok || *its > opt_.max_iterations) {
+    *ok = false;
+    PetscFunctionReturn(0);
+  }
   Vec d;
   double norm;
   PetscScalar along;
@@ -292,10 +338,10 @@ PetscErrorCode PathFollower::arclength_step(double ds, int* its, bool* ok) {
   PetscCall(VecPointwiseMult(D_, d, W_));
   PetscCall(VecDot(D_, T_, &along));
   PetscCall(VecDestroy(&d));
-  // On the hyperplane along/norm is the cosine of the turn from the tangent: a limit point
-  // between two steps turns the secant by tens of degrees, a fall onto another part of the path
-  // turns it backwards.
-  *ok = norm > 0 && PetscRealPart(along) > 0.3 * norm;
+  // along/norm is the cosine of the turn from the tangent: a limit point between two steps
+  // turns the secant by tens of degrees; a corrector that fell onto another part of the path
+  // turns it further or lands far from the predictor.
+  *ok = norm > 0 && PetscRealPart(along) > 0.3 * norm && norm < 3 * ds;
   PetscFunctionReturn(0);
 }
 
@@ -476,7 +522,7 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
       PetscCall(on_state(*target, path_.back(), Xk_));
     }
     if (c.its <= opt_.easy_iterations) ds = std::min(ds * opt_.growth, opt_.ds_max);
-    else ds = std::min(ds, last_ds_);
+    else if (c.its > opt_.easy_iterations + 3) ds = std::max(0.5 * ds, opt_.ds_min);
     if (turn_reached(path_.back())) {
       retracting_ = true;
       PetscCall(VecScale(T_, -1.0));

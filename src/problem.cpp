@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "cgc/options.hpp"
 #include "cgc/plex.hpp"
 #include "cgc/surface.hpp"
 
@@ -387,8 +388,11 @@ PetscErrorCode Problem::build_surfaces() {
     PetscCallMPI(MPI_Allgather(&n, 1, MPI_INT, s->counts.data(), 1, MPI_INT, comm()));
     for (int r = 1; r < size; ++r) s->displs[r] = s->displs[r - 1] + s->counts[r - 1];
     s->coords.assign(nn * dim_, 0.0);
-    s->mesh = std::make_unique<NeighbourSurface>(dim_ == 2 ? SurfaceKind::axisymmetric : SurfaceKind::quad3d,
-                                                 s->coords, connectivity, ids);
+    PetscCall(gather_positions(*s, nullptr));
+    PetscCall(guard(comm(), [&] {
+      s->mesh = std::make_unique<NeighbourSurface>(dim_ == 2 ? SurfaceKind::axisymmetric : SurfaceKind::quad3d,
+                                                   s->coords, connectivity, ids);
+    }));
     surfaces_[cs.neighbour - 1] = std::move(s);
   }
   PetscCall(ISRestoreIndices(numbering, &gnum));
@@ -406,22 +410,32 @@ PetscErrorCode Problem::fill_local(Vec x, double u) {
   PetscFunctionReturn(0);
 }
 
+// The current positions of a surface's nodes on every rank (displacement null: reference).
+PetscErrorCode Problem::gather_positions(Surface& s, const PetscScalar* displacement) {
+  PetscFunctionBeginUser;
+  std::vector<double> mine;
+  mine.reserve(s.owned_local.size() * dim_);
+  for (PetscInt v : s.owned_local)
+    for (int c = 0; c < dim_; ++c) {
+      const PetscInt d = node_offset_[v] + c;
+      mine.push_back(reference_[d] + (displacement ? PetscRealPart(displacement[d]) : 0.0));
+    }
+  std::vector<double> all(s.coords.size());
+  PetscCallMPI(MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(), s.counts.data(),
+                              s.displs.data(), MPI_DOUBLE, comm()));
+  for (size_t i = 0; i < s.slot_of_rank_data.size(); ++i)
+    for (int c = 0; c < dim_; ++c) s.coords[s.slot_of_rank_data[i] * dim_ + c] = all[i * dim_ + c];
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode Problem::update_surfaces() {
   const PetscScalar* xl;
   PetscFunctionBeginUser;
   PetscCall(VecGetArrayRead(x_local_, &xl));
   for (auto& s : surfaces_) {
     if (!s) continue;
-    std::vector<double> mine;
-    mine.reserve(s->owned_local.size() * dim_);
-    for (PetscInt v : s->owned_local)
-      for (int c = 0; c < dim_; ++c) mine.push_back(reference_[node_offset_[v] + c] + PetscRealPart(xl[node_offset_[v] + c]));
-    std::vector<double> all(s->coords.size());
-    PetscCallMPI(MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(),
-                                s->counts.data(), s->displs.data(), MPI_DOUBLE, comm()));
-    for (size_t i = 0; i < s->slot_of_rank_data.size(); ++i)
-      for (int c = 0; c < dim_; ++c) s->coords[s->slot_of_rank_data[i] * dim_ + c] = all[i * dim_ + c];
-    s->mesh->update(s->coords);
+    PetscCall(gather_positions(*s, xl));
+    PetscCall(guard(comm(), [&] { s->mesh->update(s->coords); }));
   }
   PetscCall(VecRestoreArrayRead(x_local_, &xl));
   PetscFunctionReturn(0);

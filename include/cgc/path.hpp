@@ -1,9 +1,13 @@
 #pragma once
 // Path following for displacement-controlled contact (MODEL.md §3-4): the prescribed
 // displacement u becomes an unknown of a bordered system that SNES solves, [R(x,u); c(x,u)] = 0.
-// c is either u - u_target (plain displacement control) or the pseudo-arclength condition
-// t . W (X - X_pred) = 0 (secant tangent t, diagonal metric W), which passes limit points of u,
-// so S-shaped P(u) curves are traced with their unstable parts. Stability along the traced path
+// c is either u - u_target (plain displacement control) or, to pass limit points of u, a local
+// parametrisation (Rheinboldt): the entry j of X = [x; u] that changed most along the secant
+// tangent t holds its predicted value, c = X_j - (X_k + ds t)_j. Near a limit point of u some
+// surface displacement takes over from u, so S-shaped P(u) curves are traced with their unstable
+// parts; the bordered row has a single entry, so the matrix stays as sparse as the stiffness.
+// Candidates for j and the step length ds use a diagonal metric W (the system's weights on x,
+// 1 on u). Stability along the traced path
 // (under displacement control) changes at each limit point of u; the physical quasi-static path
 // then jumps at those points to the stable branch at the same u.
 #include <petscsnes.h>
@@ -29,10 +33,12 @@ struct RecordTarget {
 struct PathOptions {
   double u_start = -2.0;      // first state (bodies apart), in r0
   double du_first = 0.05;     // first step in u, in r0
-  double ds_max = 0.5;        // largest arclength step
+  double ds_max = 0.25;       // largest step, in the metric W
   double ds_min = 1e-5;       // below this the run stops with a diagnosis
   double growth = 1.5;        // step growth after an easy step
-  int easy_iterations = 5;    // Newton iterations that count as easy
+  int easy_iterations = 4;    // Newton iterations that count as easy (the step grows) ...
+  int max_iterations = 10;    // ... and beyond which a step is repeated shorter (halved
+                              // already above easy + 3)
   int max_steps = 5000;
   // A step across a limit point of u is repeated shorter until it is at most this long, so
   // that jumps are located to about limit_ds^2 times the path's curvature there.
@@ -89,7 +95,7 @@ public:
   Vec state() const { return X_; }  // the last converged [x; u]
 
 private:
-  enum class Mode { displacement, arclength };
+  enum class Mode { displacement, local };
   struct Candidate {  // a converged state not yet accepted
     double u = 0;
     Observation obs;
@@ -108,6 +114,8 @@ private:
   PetscErrorCode solve_at_u(double u, Vec guess, int* its, bool* ok);
   PetscErrorCode arclength_step(double ds, int* its, bool* ok);
   PetscErrorCode weighted_norm(Vec d, double* norm) const;
+  PetscErrorCode component(Vec X, PetscInt i, double* value) const;
+  PetscErrorCode choose_control();
   PetscErrorCode try_step(double ds, Candidate* c, bool* ok);
   PetscErrorCode land_on(const RecordTarget& target, double ds, Candidate* c, bool* ok);
   const RecordTarget* crossed_target(const Candidate& c) const;
@@ -129,6 +137,7 @@ private:
   bool retracting_ = false;
   double last_ds_ = 0;  // weighted length of the last accepted step
   double u_target_ = 0;
+  PetscInt control_ = -1;  // the entry of X held fixed in a local-parametrisation step
   std::vector<PathPoint> path_;
   std::vector<bool> recorded_;  // per record target
   bool completed_ = false;

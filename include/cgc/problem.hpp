@@ -87,6 +87,7 @@ private:
   };
   PetscErrorCode fill_local(Vec x, double u);
   PetscErrorCode update_surfaces();
+  PetscErrorCode gather_positions(Surface& s, const PetscScalar* displacement);
   PetscErrorCode prepare(Vec x, double u);
   PetscErrorCode assemble(const Request& q);
   template <int D>

@@ -77,6 +77,16 @@ TEST_CASE("sphere scene mesh: areas, orientation, contact faces", "[mesh]") {
     min_len = std::min(min_len, std::hypot(tr, tz));
   }
   CHECK(min_len == Approx(opt.h).epsilon(1e-3));
+  // The bodies share no node, although the pole and the block's corner coincide.
+  std::vector<int> body_of(m.num_nodes(), 0);
+  int shared = 0;
+  for (int c = 0; c < m.num_cells(); ++c)
+    for (int k = 0; k < 4; ++k) {
+      int& b = body_of[m.cells[4 * c + k]];
+      shared += b != 0 && b != m.cell_body[c];
+      b = m.cell_body[c];
+    }
+  CHECK(shared == 0);
   REQUIRE_THROWS_WITH(([&] { auto o = opt; o.h = -1; cgc::sphere_scene_mesh(o); }()),
                       Catch::Contains("h (element size"));
 }
