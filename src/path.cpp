@@ -18,6 +18,7 @@ void PathOptions::validate() const {
   need(easy_iterations >= 1 && max_steps >= 2, "path: easy_iterations >= 1 and max_steps >= 2");
   need(max_iterations > easy_iterations, "path: max_iterations must exceed easy_iterations");
   need(limit_ds >= ds_min && limit_ds <= ds_max, "path: limit_ds must lie in [ds_min, ds_max]");
+  need(turn_cos > 0 && turn_cos < 1, "path: turn_cos must lie in (0, 1)");
   need(a_turn >= 0, "path: a_turn (contact radius to turn at) must be >= 0");
   need(a_turn > 0 || u_turn > u_start, "path: u_turn must exceed u_start when a_turn is 0");
   need(u_stop < u_turn, "path: u_stop must lie below u_turn");
@@ -69,7 +70,7 @@ PathFollower::PathFollower(EquilibriumSystem& system, const PathOptions& options
 PathFollower::~PathFollower() {
   SNESDestroy(&snes_);
   MatDestroy(&J_);
-  for (Vec* v : {&X_, &F_, &Xk_, &T_, &Xpred_, &W_, &D_, &xview_, &rview_}) VecDestroy(v);
+  for (Vec* v : {&X_, &F_, &Xk_, &T_, &Xpred_, &W_, &D_, &D2_, &G_, &xview_, &rview_}) VecDestroy(v);
 }
 
 PetscErrorCode PathFollower::setup() {
@@ -82,7 +83,7 @@ PetscErrorCode PathFollower::setup() {
   PetscCall(VecGetLocalSize(tmpl, &n_local_));
   PetscCall(VecGetSize(tmpl, &N_));
   PetscCall(VecCreateMPI(comm_, n_local_ + (rank_ == last_ ? 1 : 0), N_ + 1, &X_));
-  for (Vec* v : {&F_, &Xk_, &T_, &Xpred_, &W_, &D_}) PetscCall(VecDuplicate(X_, v));
+  for (Vec* v : {&F_, &Xk_, &T_, &Xpred_, &W_, &D_, &D2_, &G_}) PetscCall(VecDuplicate(X_, v));
   PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &xview_));
   PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &rview_));
 
@@ -94,6 +95,24 @@ PetscErrorCode PathFollower::setup() {
   PetscCall(VecResetArray(xview_));
   if (rank_ == last_) w[n_local_] = 1.0;
   PetscCall(VecRestoreArray(W_, &w));
+
+  // The rigid motion of the driven body per unit u: the guess at u = 1 less the guess at 0.
+  Vec g0, g1;
+  PetscScalar* g;
+  const PetscScalar* dg;
+  PetscCall(VecDuplicate(tmpl, &g0));
+  PetscCall(VecDuplicate(tmpl, &g1));
+  PetscCall(sys_.initial_guess(0.0, g0));
+  PetscCall(sys_.initial_guess(1.0, g1));
+  PetscCall(VecAXPY(g1, -1.0, g0));
+  PetscCall(VecGetArray(G_, &g));
+  PetscCall(VecGetArrayRead(g1, &dg));
+  for (PetscInt i = 0; i < n_local_; ++i) g[i] = dg[i];
+  if (rank_ == last_) g[n_local_] = 0.0;
+  PetscCall(VecRestoreArrayRead(g1, &dg));
+  PetscCall(VecRestoreArray(G_, &g));
+  PetscCall(VecDestroy(&g0));
+  PetscCall(VecDestroy(&g1));
 
   PetscCall(SNESCreate(comm_, &snes_));
   PetscCall(SNESSetFunction(snes_, F_, form_function, this));
@@ -152,10 +171,11 @@ PetscErrorCode PathFollower::function(Vec X, Vec F) {
   if (mode_ == Mode::displacement) {
     c = u - u_target_;
   } else {
-    PetscCall(component(X, control_, &c));
-    double pred;
-    PetscCall(component(Xpred_, control_, &pred));
-    c -= pred;
+    double x_j, pred_j, pred_u;
+    PetscCall(component(X, control_, &x_j));
+    PetscCall(component(Xpred_, control_, &pred_j));
+    PetscCall(component(Xpred_, N_, &pred_u));
+    c = control_ == N_ ? x_j - pred_j : (x_j - u * g_control_) - (pred_j - pred_u * g_control_);
   }
   const PetscScalar* x;
   PetscScalar* f;
@@ -174,15 +194,17 @@ PetscErrorCode PathFollower::function(Vec X, Vec F) {
 }
 
 // Row N of the bordered matrix, the derivative of the constraint: 1 at the controlled entry
-// (u itself under displacement control). With `values` false it is the pattern of every entry
-// that can become the controlled one.
-static PetscErrorCode constraint_row(Mat J, PetscInt N, Vec W, PetscInt control, bool values) {
+// and -g there at u (the controlled quantity is x_j - u g_j); u alone under displacement
+// control. With `values` false it is the pattern of every entry that can become the
+// controlled one.
+static PetscErrorCode constraint_row(Mat J, PetscInt N, Vec W, PetscInt control, double g, bool values) {
   PetscInt lo, hi;
   const PetscScalar* w;
   PetscFunctionBeginUser;
   PetscCall(VecGetOwnershipRange(W, &lo, &hi));
   if (values) {
     if (control >= lo && control < hi) PetscCall(MatSetValue(J, N, control, 1.0, ADD_VALUES));
+    if (control != N && N >= lo && N < hi) PetscCall(MatSetValue(J, N, N, -g, ADD_VALUES));
     PetscFunctionReturn(0);
   }
   PetscCall(VecGetArrayRead(W, &w));
@@ -208,8 +230,29 @@ PetscErrorCode PathFollower::component(Vec X, PetscInt i, double* value) const {
   PetscFunctionReturn(0);
 }
 
-// The entry of the tangent that changes fastest (among those with a metric weight): the
-// parameter of the next step.
+// d - d_N G: the part of a change of state that is not the rigid motion of the driven body.
+PetscErrorCode PathFollower::deformation(Vec d, Vec out) const {
+  double d_u;
+  PetscFunctionBeginUser;
+  PetscCall(component(d, N_, &d_u));
+  PetscCall(VecWAXPY(out, -d_u, G_, d));
+  PetscFunctionReturn(0);
+}
+
+// The metric of the path: W-weighted over the deformation parts of a and b (u has weight 1).
+PetscErrorCode PathFollower::metric_dot(Vec a, Vec b, double* out) const {
+  PetscScalar s;
+  PetscFunctionBeginUser;
+  PetscCall(deformation(a, D_));
+  PetscCall(deformation(b, D2_));
+  PetscCall(VecPointwiseMult(D_, D_, W_));
+  PetscCall(VecDot(D_, D2_, &s));
+  *out = PetscRealPart(s);
+  PetscFunctionReturn(0);
+}
+
+// The entry of the tangent's deformation that changes fastest (among those with a metric
+// weight, u included): the parameter of the next step.
 PetscErrorCode PathFollower::choose_control() {
   PetscInt lo, hi;
   const PetscScalar *t, *w;
@@ -218,16 +261,18 @@ PetscErrorCode PathFollower::choose_control() {
     int index;
   } mine = {-1.0, -1}, best;
   PetscFunctionBeginUser;
-  PetscCall(VecGetOwnershipRange(T_, &lo, &hi));
-  PetscCall(VecGetArrayRead(T_, &t));
+  PetscCall(deformation(T_, D_));
+  PetscCall(VecGetOwnershipRange(D_, &lo, &hi));
+  PetscCall(VecGetArrayRead(D_, &t));
   PetscCall(VecGetArrayRead(W_, &w));
   for (PetscInt i = lo; i < hi; ++i)
     if (PetscRealPart(w[i - lo]) > 0 && std::abs(PetscRealPart(t[i - lo])) > mine.value)
       mine = {std::abs(PetscRealPart(t[i - lo])), static_cast<int>(i)};
   PetscCall(VecRestoreArrayRead(W_, &w));
-  PetscCall(VecRestoreArrayRead(T_, &t));
+  PetscCall(VecRestoreArrayRead(D_, &t));
   PetscCallMPI(MPI_Allreduce(&mine, &best, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm_));
   control_ = best.index;
+  PetscCall(component(G_, control_, &g_control_));
   PetscFunctionReturn(0);
 }
 
@@ -243,7 +288,7 @@ PetscErrorCode PathFollower::jacobian(Vec X, Mat J) {
   PetscCall(sys_.jacobian(xview_, u, J, N_, &domain_error));
   PetscCall(VecResetArray(xview_));
   PetscCall(VecRestoreArrayRead(X, &x));
-  PetscCall(constraint_row(J, N_, W_, mode_ == Mode::displacement ? N_ : control_, true));
+  PetscCall(constraint_row(J, N_, W_, mode_ == Mode::displacement ? N_ : control_, g_control_, true));
   PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
   if (domain_error) PetscCall(SNESSetJacobianDomainError(snes_));
@@ -268,7 +313,7 @@ PetscErrorCode PathFollower::rebuild_matrix(Vec X) {
   PetscCall(sys_.pattern(xview_, u, pre, N_));
   PetscCall(VecResetArray(xview_));
   PetscCall(VecRestoreArrayRead(X, &x));
-  PetscCall(constraint_row(pre, N_, W_, N_, false));
+  PetscCall(constraint_row(pre, N_, W_, N_, 0.0, false));
   PetscCall(MatAssemblyBegin(pre, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(pre, MAT_FINAL_ASSEMBLY));
   PetscCall(MatDestroy(&J_));
@@ -307,11 +352,10 @@ PetscErrorCode PathFollower::solve_at_u(double u, Vec guess, int* its, bool* ok)
 }
 
 PetscErrorCode PathFollower::weighted_norm(Vec d, double* norm) const {
-  PetscScalar s;
+  double s;
   PetscFunctionBeginUser;
-  PetscCall(VecPointwiseMult(D_, d, W_));
-  PetscCall(VecDot(D_, d, &s));
-  *norm = std::sqrt(PetscRealPart(s));
+  PetscCall(metric_dot(d, d, &s));
+  *norm = std::sqrt(s);
   PetscFunctionReturn(0);
 }
 
@@ -326,22 +370,23 @@ PetscErrorCode PathFollower::arclength_step(double ds, int* its, bool* ok) {
   PetscCall(solve(X_, its, ok));
   // A corrector that needs many iterations has usually left the branch it started on.
   if (!*ok || *its > opt_.max_iterations) {
+    PetscCall(PetscInfo(snes_, "step ds %g failed: converged %d after %d iterations\n", ds, (int)*ok, *its));
     *ok = false;
     PetscFunctionReturn(0);
   }
   Vec d;
-  double norm;
-  PetscScalar along;
+  double norm, along;
   PetscCall(VecDuplicate(X_, &d));
   PetscCall(VecWAXPY(d, -1.0, Xk_, X_));
   PetscCall(weighted_norm(d, &norm));
-  PetscCall(VecPointwiseMult(D_, d, W_));
-  PetscCall(VecDot(D_, T_, &along));
+  PetscCall(metric_dot(d, T_, &along));
   PetscCall(VecDestroy(&d));
-  // along/norm is the cosine of the turn from the tangent: a limit point between two steps
-  // turns the secant by tens of degrees; a corrector that fell onto another part of the path
-  // turns it further or lands far from the predictor.
-  *ok = norm > 0 && PetscRealPart(along) > 0.3 * norm && norm < 3 * ds;
+  // along/norm is the cosine of the turn from the tangent at Xk: it goes to 1 with ds on a
+  // smooth path, so a large turn means the step was too long for the path's curvature there
+  // (a sharp limit point), and a corrector that fell onto another part of the path turns it
+  // even further or lands far from the predictor.
+  *ok = norm > 0 && along > opt_.turn_cos * norm && norm < 3 * ds;
+  if (!*ok) PetscCall(PetscInfo(snes_, "step ds %g rejected: length %g, along the tangent %g\n", ds, norm, along));
   PetscFunctionReturn(0);
 }
 
@@ -377,6 +422,7 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
     PetscCall(weighted_norm(T_, &norm));
     PetscCall(VecScale(T_, 1.0 / norm));
     last_ds_ = norm;
+    if (c.its > 0) PetscCall(exact_tangent());
   }
   PetscCall(VecCopy(X_, Xk_));
   path_.push_back(pt);
@@ -384,6 +430,36 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
     PetscCall(PetscPrintf(comm_, "step %4d  u %+.6f  P %+.6e  a %8.4f  its %2d  %6.2f s  %s\n", pt.step,
                         pt.u, pt.P, pt.a, pt.newton_its, pt.seconds, pt.branch().c_str()));
   PetscCall(on_point(pt));
+  PetscFunctionReturn(0);
+}
+
+// The tangent of the path at the state just converged: the bordered Jacobian's factorisation
+// (from the last Newton iterate) applied to e_N, since dR = 0 along the path and the
+// constraint row fixes the scale. Oriented like the secant in T_; T_ stays the secant if the
+// solve fails. Near a sharply turning limit point the secant can be tens of degrees off.
+PetscErrorCode PathFollower::exact_tangent() {
+  KSP ksp;
+  KSPConvergedReason reason;
+  Vec b, t;
+  PetscFunctionBeginUser;
+  PetscCall(VecDuplicate(X_, &b));
+  PetscCall(VecDuplicate(X_, &t));
+  PetscCall(VecZeroEntries(b));
+  if (rank_ == last_) PetscCall(VecSetValue(b, N_, 1.0, INSERT_VALUES));
+  PetscCall(VecAssemblyBegin(b));
+  PetscCall(VecAssemblyEnd(b));
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(KSPSolve(ksp, b, t));
+  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  double norm = 0;
+  if (reason > 0) PetscCall(weighted_norm(t, &norm));
+  if (reason > 0 && std::isfinite(norm) && norm > 0) {
+    double along;
+    PetscCall(metric_dot(t, T_, &along));
+    PetscCall(VecAXPBY(T_, (along < 0 ? -1.0 : 1.0) / norm, 0.0, t));
+  }
+  PetscCall(VecDestroy(&b));
+  PetscCall(VecDestroy(&t));
   PetscFunctionReturn(0);
 }
 
@@ -504,6 +580,7 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
       continue;
     }
     if (crosses_limit(c) && ds > opt_.limit_ds) {
+      PetscCall(PetscInfo(snes_, "step ds %g crosses a limit point: shortened\n", ds));
       ds = std::max(0.25 * ds, opt_.limit_ds);
       continue;
     }
@@ -511,7 +588,8 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
     const RecordTarget* target = crossed_target(c);
     if (target) {
       PetscCall(land_on(*target, ds, &c, &record));
-      if (!record) {  // no landing within 10 secant steps: retry from a shorter step
+      if (!record) {  // no landing: retry from a shorter step
+        PetscCall(PetscInfo(snes_, "landing on %s failed from ds %g\n", target->label.c_str(), ds));
         ds *= 0.5;
         continue;
       }

@@ -139,6 +139,7 @@ PetscErrorCode create_plex(MPI_Comm comm, const CellMesh& mesh, Partitioner part
     PetscCall(DMDestroy(dm));
     *dm = dist;
   }
+  PetscCall(DMViewFromOptions(*dm, nullptr, "-dm_view"));
   PetscFunctionReturn(0);
 }
 

@@ -67,8 +67,9 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
   PetscCall(PetscOptionsReal("-nu1", "sphere Poisson ratio, (-1, 0.5)", "", o->nu1, &o->nu1, nullptr));
   PetscCall(PetscOptionsReal("-E2", "half-space Young's modulus, > 0", "", o->E2, &o->E2, nullptr));
   PetscCall(PetscOptionsReal("-nu2", "half-space Poisson ratio, (-1, 0.5)", "", o->nu2, &o->nu2, nullptr));
-  PetscCall(PetscOptionsBool("-rigid_flat", "rigid flat instead of the block (same E*)", "", o->rigid_flat ? PETSC_TRUE : PETSC_FALSE, &set, nullptr));
-  o->rigid_flat = set;
+  PetscBool rigid = o->rigid_flat ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsBool("-rigid_flat", "rigid flat instead of the block (same E*)", "", rigid, &rigid, nullptr));
+  o->rigid_flat = rigid;
   PetscCall(PetscOptionsReal("-h", "element size at the contact, r0, (0, 2]", "", o->mesh.h, &o->mesh.h, nullptr));
   PetscCall(PetscOptionsReal("-fine_extent", "radius of the zone of size h, R0, (0, 0.75]", "", o->mesh.fine_extent, &o->mesh.fine_extent, nullptr));
   PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", o->mesh.growth, &o->mesh.growth, nullptr));

@@ -2,12 +2,14 @@
 // Path following for displacement-controlled contact (MODEL.md §3-4): the prescribed
 // displacement u becomes an unknown of a bordered system that SNES solves, [R(x,u); c(x,u)] = 0.
 // c is either u - u_target (plain displacement control) or, to pass limit points of u, a local
-// parametrisation (Rheinboldt): the entry j of X = [x; u] that changed most along the secant
-// tangent t holds its predicted value, c = X_j - (X_k + ds t)_j. Near a limit point of u some
+// parametrisation (Rheinboldt): the entry j of X = [x; u] that changes fastest along the path's
+// tangent t (from the factored bordered Jacobian) holds its predicted value, c = X_j - (X_k + ds t)_j. Near a limit point of u some
 // surface displacement takes over from u, so S-shaped P(u) curves are traced with their unstable
 // parts; the bordered row has a single entry, so the matrix stays as sparse as the stiffness.
 // Candidates for j and the step length ds use a diagonal metric W (the system's weights on x,
-// 1 on u). Stability along the traced path
+// 1 on u) on the deformation: a change of state less the rigid motion of the driven body that
+// the change of u implies (the system's initial guess per unit u), so that a body translating
+// far from contact counts through u alone and the local deformation at contact is not diluted. Stability along the traced path
 // (under displacement control) changes at each limit point of u; the physical quasi-static path
 // then jumps at those points to the stable branch at the same u.
 #include <petscsnes.h>
@@ -43,6 +45,9 @@ struct PathOptions {
   // A step across a limit point of u is repeated shorter until it is at most this long, so
   // that jumps are located to about limit_ds^2 times the path's curvature there.
   double limit_ds = 0.01;
+  // A step is repeated shorter when its secant turns from the tangent by more than
+  // acos(turn_cos) (25 degrees): it keeps the steps short where the path bends sharply.
+  double turn_cos = 0.9;
   double a_turn = 0.0;        // approach until a >= a_turn (0: until u >= u_turn)
   double u_turn = 1e300;
   double u_stop = -2.0;       // retraction ends at u <= u_stop on a stable branch
@@ -116,6 +121,9 @@ private:
   PetscErrorCode weighted_norm(Vec d, double* norm) const;
   PetscErrorCode component(Vec X, PetscInt i, double* value) const;
   PetscErrorCode choose_control();
+  PetscErrorCode deformation(Vec d, Vec out) const;
+  PetscErrorCode metric_dot(Vec a, Vec b, double* out) const;
+  PetscErrorCode exact_tangent();
   PetscErrorCode try_step(double ds, Candidate* c, bool* ok);
   PetscErrorCode land_on(const RecordTarget& target, double ds, Candidate* c, bool* ok);
   const RecordTarget* crossed_target(const Candidate& c) const;
@@ -131,13 +139,16 @@ private:
   PetscInt n_local_ = 0, N_ = 0;  // x dofs on this rank; global index of u
   SNES snes_ = nullptr;
   Mat J_ = nullptr;
-  Vec X_ = nullptr, F_ = nullptr, Xk_ = nullptr, T_ = nullptr, Xpred_ = nullptr, W_ = nullptr, D_ = nullptr;
+  Vec X_ = nullptr, F_ = nullptr, Xk_ = nullptr, T_ = nullptr, Xpred_ = nullptr, W_ = nullptr;
+  Vec D_ = nullptr, D2_ = nullptr;  // work vectors
+  Vec G_ = nullptr;  // rigid motion of the driven body per unit u (0 at u)
   Vec xview_ = nullptr, rview_ = nullptr;
   Mode mode_ = Mode::displacement;
   bool retracting_ = false;
   double last_ds_ = 0;  // weighted length of the last accepted step
   double u_target_ = 0;
   PetscInt control_ = -1;  // the entry of X held fixed in a local-parametrisation step
+  double g_control_ = 0;   // G at that entry
   std::vector<PathPoint> path_;
   std::vector<bool> recorded_;  // per record target
   bool completed_ = false;

@@ -127,12 +127,13 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
   CHECK(recorded[1].second.a == Approx(0.74).margin(opt.record_tol));
   CHECK(recorded[1].second.stable);
 
-  // Every traced state is an equilibrium (the relation u(z) holds to SNES's tolerance) and
-  // consecutive states are close: the path is continuous, no branch was skipped.
+  // Every traced state is an equilibrium and consecutive states are close: the path is
+  // continuous, no branch was skipped. SNES stops at a residual norm of 1e-8 (its default
+  // atol here), a residual r moves z by r / (k - T') and u(z) by at most r / k = 2e-8.
   cgc::InteractionLaw law;
   for (size_t i = 1; i < pts.size(); ++i) {
     CAPTURE(i, pts[i].u, pts[i].a);
-    CHECK(std::abs(u_of_height(pts[i].a) - pts[i].u) < 1e-8);
+    CHECK(std::abs(u_of_height(pts[i].a) - pts[i].u) < 3e-8);
     CHECK(std::hypot(pts[i].u - pts[i - 1].u, pts[i].a - pts[i - 1].a) < 2.5 * opt.ds_max);
   }
 
