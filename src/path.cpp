@@ -295,7 +295,8 @@ PetscErrorCode PathFollower::jacobian(Vec X, Mat J) {
   PetscFunctionReturn(0);
 }
 
-// The Jacobian's pattern follows the contact pairs: rebuilt from the state at each step.
+// The Jacobian's pattern from the contact pairs of the first state; pairs that appear later add
+// their entries as they come (the factorisation's symbolic phase reruns only then).
 PetscErrorCode PathFollower::rebuild_matrix(Vec X) {
   double u;
   Mat pre;
@@ -322,7 +323,6 @@ PetscErrorCode PathFollower::rebuild_matrix(Vec X) {
   PetscCall(MatSetSizes(J_, n, n, N_ + 1, N_ + 1));
   PetscCall(MatPreallocatorPreallocate(pre, PETSC_TRUE, J_));
   PetscCall(MatDestroy(&pre));
-  // Pairs that appear during the Newton iterations of a step still fit, at the cost of a malloc.
   PetscCall(MatSetOption(J_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
   PetscCall(SNESSetJacobian(snes_, J_, J_, form_jacobian, this));
   PetscFunctionReturn(0);
@@ -332,7 +332,7 @@ PetscErrorCode PathFollower::solve(Vec X, int* its, bool* ok) {
   SNESConvergedReason reason;
   PetscInt n;
   PetscFunctionBeginUser;
-  PetscCall(rebuild_matrix(X));
+  if (!J_) PetscCall(rebuild_matrix(X));
   PetscCall(SNESSolve(snes_, nullptr, X));
   PetscCall(SNESGetConvergedReason(snes_, &reason));
   PetscCall(SNESGetIterationNumber(snes_, &n));
