@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages cgc needs (only those missing), then configures and builds.
+# libopenblas0-serial replaces the reference BLAS under PETSc/MUMPS (twice as fast factorisations;
+# serial, so two MPI ranks on two cores do not oversubscribe them with threads).
 # Usage: scripts/setup.sh [build-dir]   (default: build)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -8,6 +10,7 @@ build=${1:-$here/build}
 packages=(build-essential cmake ninja-build pkg-config
           petsc-dev libeigen3-dev libgsl-dev libhdf5-openmpi-dev libmetis-dev catch2
           openmpi-bin libopenmpi-dev
+          libopenblas0-serial
           python3 python3-numpy python3-matplotlib python3-h5py hyperfine)
 missing=()
 for p in "${packages[@]}"; do

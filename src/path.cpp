@@ -30,8 +30,8 @@ std::string PathPoint::branch() const {
 }
 
 namespace {
-// The first state after `from` where the path crosses u on a stable branch.
-bool landing(const std::vector<PathPoint>& path, size_t from, double u, Jump* j) {
+// The first state after `from` where the path crosses u on a stable branch; its index in *at.
+bool landing(const std::vector<PathPoint>& path, size_t from, double u, Jump* j, size_t* at) {
   for (size_t k = from + 1; k < path.size(); ++k) {
     const PathPoint &p = path[k - 1], &q = path[k];
     if (!q.stable || !p.stable || (p.u - u) * (q.u - u) > 0 || p.u == q.u) continue;
@@ -39,25 +39,34 @@ bool landing(const std::vector<PathPoint>& path, size_t from, double u, Jump* j)
     j->P_to = p.P + t * (q.P - p.P);
     j->a_to = p.a + t * (q.a - p.a);
     j->landed = true;
+    *at = k;
     return true;
   }
   return false;
 }
 }  // namespace
 
+// The experiment follows the stable branch to a limit point, jumps to the first stable state at
+// the same u further along the traced path, and goes on from there: limit points in the part it
+// jumped over (a discrete surface snapping node by node makes small ones) are never met.
 std::vector<Jump> find_jumps(const std::vector<PathPoint>& path) {
   std::vector<Jump> jumps;
-  for (size_t k = 1; k < path.size(); ++k) {
+  size_t k = 1;
+  while (k < path.size()) {
     const PathPoint &p = path[k - 1], &q = path[k];
-    // Leaving a stable branch for an unstable one in the same direction of travel: a limit point.
-    if (!(p.stable && !q.stable && p.retracting == q.retracting)) continue;
+    if (!(p.stable && !q.stable && p.retracting == q.retracting)) {
+      ++k;
+      continue;
+    }
     Jump j;
     j.kind = p.retracting ? "pull-off" : "jump-in";
     j.u = p.u;
     j.P_from = p.P;
     j.a_from = p.a;
-    landing(path, k, j.u, &j);
+    size_t at = path.size();
+    landing(path, k, j.u, &j, &at);
     jumps.push_back(j);
+    k = at + 1;
   }
   return jumps;
 }

@@ -29,7 +29,7 @@ struct SphereSceneOptions {
   double cutoff = 1e300;     // law cut-off, in r0 (1e300: none)
   double lambda = 1.3;       // Maugis parameter of the comparison
   std::vector<double> record_a = {0.050, 0.186, 0.329, 0.420};  // Maugis contact radii, in R0
-  double u_start = -2.0;     // first approach (bodies apart), in r0
+  double u_start = -5.0;     // first approach (bodies apart, before the jump-in), in r0
   std::string partitioner = "metis";
   std::string output_dir = "results/sphere";
   PathOptions path;

@@ -1,0 +1,134 @@
+// The sphere scene end to end on a coarse mesh: the traced path passes both instabilities with
+// every state in equilibrium, and 1 rank equals 2 ranks.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "cgc/sphere_scene.hpp"
+
+namespace {
+
+// The coarse CI variant: rigid flat, small-strain bulk, 1 r0 elements at the contact.
+cgc::SphereSceneOptions coarse_scene() {
+  cgc::SphereSceneOptions o;
+  o.rigid_flat = true;
+  o.kinematics = cgc::Kinematics::small;
+  o.mesh.h = 1.0;
+  o.mesh.fine_extent = 0.5;
+  o.mesh.growth = 1.3;
+  o.quadrature = 4;
+  o.u_start = -5.0;
+  o.path.u_start = o.path.u_stop = o.u_start;
+  o.path.progress = false;
+  o.mesh.R = o.R();
+  o.validate();
+  return o;
+}
+
+struct Traced {
+  std::vector<cgc::PathPoint> path;
+  std::vector<double> residual;  // equilibrium residual norm at every state
+  bool completed = false;
+};
+
+Traced trace(MPI_Comm comm, const cgc::SphereSceneOptions& o) {
+  Traced t;
+  DM dm;
+  REQUIRE(cgc::create_plex(comm, cgc::sphere_mesh(o), cgc::Partitioner::metis, &dm) == 0);
+  cgc::Problem problem(dm, cgc::sphere_problem_spec(o));
+  DMDestroy(&dm);
+  REQUIRE(problem.setup() == 0);
+  cgc::PathFollower path(problem, cgc::sphere_path_options(o, cgc::sphere_maugis(o)));
+  REQUIRE(path.setup() == 0);
+  Vec x, r;
+  VecDuplicate(problem.template_vector(), &r);
+  PetscInt n;
+  VecGetLocalSize(r, &n);
+  auto on_point = [&](const cgc::PathPoint& p) {
+    // Re-evaluate R(x, u) at the accepted state (the x part of the bordered state).
+    const PetscScalar* a;
+    bool dom = false;
+    PetscReal norm;
+    VecGetArrayRead(path.state(), &a);
+    VecCreateMPIWithArray(comm, 1, n, PETSC_DECIDE, a, &x);
+    problem.residual(x, p.u, r, &dom);
+    VecNorm(r, NORM_2, &norm);
+    VecDestroy(&x);
+    VecRestoreArrayRead(path.state(), &a);
+    t.residual.push_back(dom ? 1e300 : norm);
+    return PetscErrorCode(0);
+  };
+  REQUIRE(path.run(on_point, [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); }) == 0);
+  VecDestroy(&r);
+  t.path = path.path();
+  t.completed = path.completed();
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in equilibrium") {
+  const cgc::SphereSceneOptions o = coarse_scene();
+  const Traced t = trace(PETSC_COMM_WORLD, o);
+  REQUIRE(t.completed);
+  const double R = o.R();
+  // SNES stops at a residual norm of 1e-8 E r0^2 (its atol): every accepted state is that close
+  // to equilibrium, re-evaluated independently of the solver.
+  for (size_t i = 0; i < t.residual.size(); ++i) {
+    CAPTURE(i, t.path[i].u);
+    CHECK(t.residual[i] < 1e-8);
+  }
+  // The path is continuous: no step moves u by more than the largest step (ds_max = 0.25 r0 in
+  // the metric, u counts fully in it), and the approach reaches the turning contact radius.
+  double a_max = 0;
+  for (size_t i = 1; i < t.path.size(); ++i) {
+    CHECK(std::abs(t.path[i].u - t.path[i - 1].u) <= 3 * o.path.ds_max);
+    a_max = std::max(a_max, t.path[i].a);
+  }
+  CHECK(a_max > 0.35 * R);
+  // The experiment jumps in on approach and pulls off on retraction, each landing on a stable
+  // branch: the first jump-in lands in contact, the last pull-off apart. (On this coarse mesh
+  // the surface snaps ring by ring: small extra limit points can catch the retraction once
+  // more before it separates.)
+  const auto jumps = cgc::find_jumps(t.path);
+  REQUIRE(jumps.size() >= 2);
+  for (const auto& j : jumps) {
+    CAPTURE(j.kind, j.u, j.P_from, j.P_to, j.a_to);
+    CHECK(j.landed);
+  }
+  CHECK(jumps.front().kind == "jump-in");
+  CHECK(jumps.front().a_to > 0);
+  CHECK(jumps.back().kind == "pull-off");
+  CHECK(jumps.back().a_to == 0);
+}
+
+TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
+  const cgc::SphereSceneOptions o = coarse_scene();
+  PetscMPIInt rank, size;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  std::vector<double> serial;  // u, P of every state of the 1-rank run, on every rank
+  int n = 0;
+  if (rank == 0) {
+    const Traced t = trace(PETSC_COMM_SELF, o);
+    for (const auto& p : t.path) serial.insert(serial.end(), {p.u, p.P});
+    n = static_cast<int>(t.path.size());
+  }
+  MPI_Bcast(&n, 1, MPI_INT, 0, PETSC_COMM_WORLD);
+  serial.resize(2 * n);
+  MPI_Bcast(serial.data(), 2 * n, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+  const Traced t = trace(PETSC_COMM_WORLD, o);
+  CAPTURE(size);
+  REQUIRE(static_cast<int>(t.path.size()) == n);
+  // The partition changes the order of the sums in assembly and in the factorisation: the
+  // states agree to roundoff amplified by the conditioning, far below 1e-8 relative to the
+  // largest load (observed ~1e-11).
+  double Pmax = 0;
+  for (int i = 0; i < n; ++i) Pmax = std::max(Pmax, std::abs(serial[2 * i + 1]));
+  for (int i = 0; i < n; ++i) {
+    CAPTURE(i);
+    CHECK(std::abs(t.path[i].u - serial[2 * i]) < 1e-8 * std::abs(o.u_start));
+    CHECK(std::abs(t.path[i].P - serial[2 * i + 1]) < 1e-8 * Pmax);
+  }
+}
