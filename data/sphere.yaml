@@ -1,0 +1,23 @@
+# The sphere scene (MODEL.md §3) with its defaults: apps/sphere -options_file data/sphere.yaml
+# Reduced units: lengths in r0, moduli in E (the sphere's Young's modulus).
+gamma_l: 52.5        # R0 / r0 (R0 = 21 nm, r0 = 0.4 nm)
+gamma_w: 11.55       # E / w0, adhesion strength
+E1: 1.0              # sphere
+nu1: 0.0
+E2: 1.0              # half-space block
+nu2: 0.0
+rigid_flat: false    # true: the reduced model, a sphere on a rigid flat with the same E*
+h: 0.5               # element size at the contact, r0
+fine_extent: 0.6     # radius of the zone of size h, R0
+growth: 1.15         # element size ratio outside it
+block_width: 3.0     # R0
+block_depth: 3.0     # R0
+quadrature: 6        # contact Gauss points per element
+formulation: SF
+kinematics: finite   # or small
+lambda: 1.3          # Maugis parameter of the comparison
+record_a: 0.050,0.186,0.329,0.420   # Maugis contact radii of the recorded states, R0
+u_start: -5.0        # first approach, r0 (apart, before the jump-in)
+ds_max: 0.25
+partitioner: metis
+output_dir: results/sphere
