@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
-# Set-up (packages, configure, build), then the main job.
-# Until apps/sphere exists, the main job is the Maugis-Dugdale oracle for the sphere scene's
-# parameters: its curve and pressures go to results/maugis/.
+# Set-up (packages, configure, build), then the main job: the sphere scene (MODEL.md §3) with its
+# defaults on 2 MPI ranks, its curve, states and summary in results/sphere/, and the figures.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$here/build
 "$here/scripts/setup.sh" "$build"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 cd "$here"
-"$build/apps/maugis" -options_file data/maugis_sphere.yaml -output_dir results/maugis
-/usr/bin/python3 scripts/plot_maugis.py results/maugis
+mpirun --oversubscribe -n 2 "$build/apps/sphere" -options_file data/sphere.yaml -output_dir results/sphere
+/usr/bin/python3 scripts/plot_sphere.py results/sphere
