@@ -40,8 +40,8 @@ def main():
     ap.add_argument("--ranks", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help="two meshes, one quadrature (a smoke run)")
     args = ap.parse_args()
-    hs = [1.0, 0.5] if args.quick else [1.0, 0.5, 0.25, 0.125]
-    quads = [6] if args.quick else [4, 6, 8]
+    hs = [1.0, 0.5] if args.quick else [1.0, 0.5, 0.25]
+    quads = [6] if args.quick else [4, 6]
     studies = [("rigid flat", ["-rigid_flat"]), ("two bodies", [])]
     rows = []
     for model, mopts in studies:

@@ -1,0 +1,92 @@
+// The indent scene (MODEL.md §4): a rigid Vickers pyramid pressed into a thin Neo-Hookean film
+// to 0.5 R0 of travel and pulled out again, weak to very strong adhesion.
+#include <petscsys.h>
+#include <petsctime.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cgc/indent_scene.hpp"
+#include "cgc/options.hpp"
+#include "cgc/output.hpp"
+
+static const char help[] =
+    "cgc indent scene: Vickers pyramid into a film bonded to a rigid substrate.\n"
+    "Writes curve.csv and summary.json to -output_dir.\n\n";
+
+// The summary of the traced path (lengths in R0, forces in E R0^2).
+static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFollower& path, double wall) {
+  const double R0 = o.R0(), F = o.E * R0 * R0;
+  double P_max_travel = NAN, P_attract = 0, P_pulloff = 0, best = 1e300;
+  long its = 0;
+  for (const cgc::PathPoint& p : path.path()) {
+    its += p.newton_its;
+    if (!p.retracting && std::abs(p.u - o.u_max * R0) < best) best = std::abs(p.u - o.u_max * R0), P_max_travel = p.P;
+    if (!p.retracting && p.u < o.gap * R0) P_attract = std::min(P_attract, p.P);
+    if (p.retracting) P_pulloff = std::min(P_pulloff, p.P);
+  }
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  PetscMPIInt size;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  cgc::Json s;
+  s.set("gamma_w", o.gamma_W)
+      .set("elements_per_R0", static_cast<long>(o.mesh.elements_per_R0))
+      .set("P_at_u_max_over_ER02", P_max_travel / F)
+      .set("most_attractive_before_contact_over_ER02", P_attract / F)
+      .set("pulloff_over_ER02", P_pulloff / F)
+      .set("completed", std::string(path.completed() ? "yes" : "no: " + path.diagnosis()))
+      .set("wall_seconds", wall)
+      .set("newton_iterations", its)
+      .set("steps", static_cast<long>(path.path().size()))
+      .set("ranks", static_cast<long>(size))
+      .set("peak_memory_MB_rank0", ru.ru_maxrss / 1024.0);
+  return s;
+}
+
+static PetscErrorCode run() {
+  PetscLogDouble t0, t1;
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  cgc::IndentSceneOptions opt;
+  PetscCall(cgc::read_indent_options(comm, &opt));
+  PetscCall(cgc::make_directory(comm, opt.output_dir));
+
+  cgc::CellMesh mesh;
+  PetscCall(cgc::guard(comm, [&] { mesh = cgc::indent_mesh(opt); }));
+  DM dm;
+  PetscCall(cgc::create_plex(comm, mesh, cgc::partitioner_from_name(opt.partitioner), &dm));
+  cgc::Problem problem(dm, cgc::indent_problem_spec(opt));
+  PetscCall(DMDestroy(&dm));
+  PetscCall(problem.setup());
+
+  cgc::PathFollower path(problem, cgc::indent_path_options(opt));
+  PetscCall(path.setup());
+  PetscCall(cgc::reject_unknown_options(comm));
+  cgc::CsvFile curve;
+  PetscCall(curve.open(comm, opt.output_dir + "/curve.csv", "u_over_R0,P_over_ER02,branch,newton_its,seconds"));
+  const double R0 = opt.R0(), F = opt.E * R0 * R0;
+  PetscCall(path.run(
+      [&](const cgc::PathPoint& p) {
+        return curve.row(cgc::csv_values({p.u / R0, p.P / F}) + "," + p.branch() + "," +
+                         std::to_string(p.newton_its) + "," + cgc::csv_values({p.seconds}));
+      },
+      [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); }));
+  PetscCall(PetscTime(&t1));
+  cgc::Json summary = summarise(opt, path, t1 - t0);
+  summary.set("dofs", static_cast<long>(problem.global_dofs()));
+  PetscCall(cgc::write_text(comm, opt.output_dir + "/summary.json", summary.str() + "\n"));
+  PetscCall(PetscPrintf(comm, "indent: %s, %d states, %.1f s\n", path.completed() ? "completed" : path.diagnosis().c_str(),
+                        static_cast<int>(path.path().size()), t1 - t0));
+  PetscCall(cgc::warn_unused_options(comm));
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char** argv) {
+  PetscCall(PetscInitialize(&argc, &argv, nullptr, help));
+  PetscCall(run());
+  PetscCall(PetscFinalize());
+  return 0;
+}

@@ -1,0 +1,44 @@
+#pragma once
+// The indent scene (MODEL.md §4): a rigid Vickers pyramid pressed into a Neo-Hookean film bonded
+// to a rigid substrate, quarter model with symmetry planes. Reduced units: r0 = 1, E = 1.
+// In the assembled problem the pyramid stays put and the substrate rises by u: the same relative
+// motion as the indenter's travel u (displacements differ by the rigid translation u e_z).
+#include <petscsys.h>
+
+#include <string>
+
+#include "cgc/element.hpp"
+#include "cgc/mesh.hpp"
+#include "cgc/path.hpp"
+#include "cgc/plex.hpp"
+#include "cgc/problem.hpp"
+
+namespace cgc {
+
+struct IndentSceneOptions {
+  double gamma_L = 25.0;     // R0 / r0, the film thickness
+  double gamma_W = 1000.0;   // E / w0 (reference cases 1000, 10, 2.17)
+  double E = 1.0, nu = 0.499;
+  IndentMeshOptions mesh;    // R0 set from gamma_L; elements_per_R0 from -mesh
+  double gap = 0.06;         // initial gap between tip and film, in R0
+  double u_max = 0.5;        // indenter travel at the turn, in R0
+  double u_end = -0.2;       // unloading ends here (the indenter pulled off), in R0
+  int quadrature = 8;
+  Kinematics kinematics = Kinematics::finite;
+  double cutoff = 1e300;
+  double azimuth = 0.0;      // pyramid rotation about its axis, degrees
+  std::string partitioner = "metis";
+  std::string output_dir = "results/indent";
+  PathOptions path;
+
+  void validate() const;
+  double R0() const { return gamma_L; }
+  double w0() const { return E / gamma_W; }
+};
+
+PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* opt);
+CellMesh indent_mesh(const IndentSceneOptions& opt);
+ProblemSpec indent_problem_spec(const IndentSceneOptions& opt);
+PathOptions indent_path_options(const IndentSceneOptions& opt);
+
+}  // namespace cgc

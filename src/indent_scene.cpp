@@ -1,0 +1,118 @@
+#include "cgc/indent_scene.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "cgc/obstacle.hpp"
+#include "cgc/options.hpp"
+
+namespace cgc {
+
+namespace {
+void need(bool ok, const std::string& msg) {
+  if (!ok) throw std::invalid_argument(msg);
+}
+}  // namespace
+
+void IndentSceneOptions::validate() const {
+  need(gamma_L >= 5 && gamma_L <= 1e4, "-gamma_l (R0/r0) must be in [5, 1e4]");
+  need(gamma_W > 0 && std::isfinite(gamma_W), "-gamma_w (E/w0) must be > 0");
+  need(E > 0, "-E must be > 0");
+  need(nu > -1 && nu < 0.5, "-nu must be in (-1, 0.5)");
+  need(quadrature >= 1 && quadrature <= max_contact_gauss,
+       "-quadrature must be in [1, " + std::to_string(max_contact_gauss) + "]");
+  // The traction changes over a fraction of r0: the contact points must be closer than that.
+  need(R0() / mesh.elements_per_R0 / quadrature <= 0.5,
+       "-mesh / -quadrature: contact point spacing R0/(N q) must be <= 0.5 r0 to resolve the law");
+  need(gap > 0 && gap < 0.5, "-gap (initial gap, R0) must be in (0, 0.5)");
+  need(u_max > gap && u_max < 0.9, "-u_max (indenter travel, R0) must be in (gap, 0.9)");
+  need(u_end < gap, "-u_end must lie below the initial gap (the indenter ends apart)");
+  need(cutoff > 2, "-cutoff must be > 2 r0");
+  partitioner_from_name(partitioner);
+  IndentMeshOptions m = mesh;
+  m.R0 = R0();
+  m.validate();
+  path.validate();
+}
+
+PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
+  char mesh[32] = "coarse", kin[32] = "finite", part[32] = "metis", dir[PETSC_MAX_PATH_LEN];
+  PetscFunctionBeginUser;
+  PetscCall(PetscStrncpy(dir, o->output_dir.c_str(), sizeof dir));
+  PetscOptionsBegin(comm, nullptr, "Indent scene (MODEL.md 4); lengths in r0 or R0 as stated, moduli in E", "");
+  PetscCall(PetscOptionsReal("-gamma_l", "film thickness R0/r0, [5, 1e4]", "", o->gamma_L, &o->gamma_L, nullptr));
+  PetscCall(PetscOptionsReal("-gamma_w", "adhesion strength E/w0, > 0 (cases 1000, 10, 2.17)", "", o->gamma_W, &o->gamma_W, nullptr));
+  PetscCall(PetscOptionsReal("-E", "film Young's modulus, > 0", "", o->E, &o->E, nullptr));
+  PetscCall(PetscOptionsReal("-nu", "film Poisson ratio, (-1, 0.5)", "", o->nu, &o->nu, nullptr));
+  PetscCall(PetscOptionsString("-mesh", "coarse (10 elements along R0), fine (25) or a number", "", mesh, mesh, sizeof mesh, nullptr));
+  PetscCall(PetscOptionsReal("-fine_extent", "half-width of the uniform zone under the indenter, R0", "", o->mesh.fine_extent, &o->mesh.fine_extent, nullptr));
+  PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", o->mesh.growth, &o->mesh.growth, nullptr));
+  PetscCall(PetscOptionsReal("-gap", "initial tip-film gap, R0", "", o->gap, &o->gap, nullptr));
+  PetscCall(PetscOptionsReal("-u_max", "indenter travel at the turn, R0", "", o->u_max, &o->u_max, nullptr));
+  PetscCall(PetscOptionsReal("-u_end", "travel where unloading ends, R0", "", o->u_end, &o->u_end, nullptr));
+  PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per direction", "", o->quadrature, &o->quadrature, nullptr));
+  PetscCall(PetscOptionsString("-kinematics", "finite or small", "", kin, kin, sizeof kin, nullptr));
+  PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
+  PetscCall(PetscOptionsReal("-azimuth", "pyramid rotation about its axis, degrees", "", o->azimuth, &o->azimuth, nullptr));
+  PetscCall(PetscOptionsReal("-ds_max", "largest path step", "", o->path.ds_max, &o->path.ds_max, nullptr));
+  PetscCall(PetscOptionsInt("-max_steps", "most path steps", "", o->path.max_steps, &o->path.max_steps, nullptr));
+  PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
+  PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
+  PetscOptionsEnd();
+  const std::string m = mesh;
+  if (m == "coarse") o->mesh.elements_per_R0 = 10;
+  else if (m == "fine") o->mesh.elements_per_R0 = 25;
+  else {
+    char* end = nullptr;
+    const long n = std::strtol(mesh, &end, 10);
+    PetscCheck(end && *end == '\0' && n >= 2 && n <= 200, comm, PETSC_ERR_USER_INPUT,
+               "-mesh must be coarse, fine or a number of elements along R0 in [2, 200], got %s", mesh);
+    o->mesh.elements_per_R0 = static_cast<int>(n);
+  }
+  PetscCheck(std::string(kin) == "finite" || std::string(kin) == "small", comm, PETSC_ERR_USER_INPUT,
+             "-kinematics must be finite or small, got %s", kin);
+  o->kinematics = std::string(kin) == "small" ? Kinematics::small : Kinematics::finite;
+  o->partitioner = part;
+  o->output_dir = dir;
+  o->mesh.R0 = o->R0();
+  PetscCall(guard(comm, [&] { o->validate(); }));
+  PetscFunctionReturn(0);
+}
+
+CellMesh indent_mesh(const IndentSceneOptions& o) {
+  IndentMeshOptions m = o.mesh;
+  m.R0 = o.R0();
+  return indent_scene_mesh(m);
+}
+
+ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
+  ProblemSpec spec;
+  spec.materials = {NeoHookean{o.E, o.nu}};
+  spec.kinematics = o.kinematics;
+  spec.law.w0 = o.w0();
+  if (o.cutoff < 1e299) {
+    spec.law.cutoff = o.cutoff;
+    spec.law.taper = 0.1 * o.cutoff;
+  }
+  spec.contact_gauss = o.quadrature;
+  auto pyramid = std::make_shared<VickersPyramid>(Vec3(0, 0, o.gap * o.R0()), VickersPyramid::vickers_half_angle, o.azimuth);
+  spec.contacts = {ContactSpec{film_body, 0, pyramid}};
+  spec.load_body = film_body;
+  // P > 0 when the indenter pushes the film down; the quarter model carries a quarter of it.
+  spec.load_direction = Vec3(0, 0, -4);
+  return spec;
+}
+
+PathOptions indent_path_options(const IndentSceneOptions& o) {
+  PathOptions p = o.path;
+  p.u_start = 0.0;
+  p.du_first = 0.005 * o.R0();
+  p.a_turn = 0.0;
+  p.u_turn = o.u_max * o.R0();
+  p.u_stop = o.u_end * o.R0();
+  p.record.clear();
+  return p;
+}
+
+}  // namespace cgc
