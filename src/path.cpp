@@ -484,8 +484,16 @@ PetscErrorCode PathFollower::try_step(double ds, Candidate* c, bool* ok) {
 }
 
 namespace {
-double quantity_of(const RecordTarget& t, double u, double a) {
-  return t.quantity == RecordTarget::Quantity::u ? u : a;
+double quantity_of(const RecordTarget& t, double u, const Observation& obs) {
+  switch (t.quantity) {
+    case RecordTarget::Quantity::u: return u;
+    case RecordTarget::Quantity::P: return obs.P;
+    default: return obs.a;
+  }
+}
+Observation observed(const PathPoint& p) { return Observation{p.P, p.a}; }
+const char* quantity_name(RecordTarget::Quantity q) {
+  return q == RecordTarget::Quantity::u ? "u" : q == RecordTarget::Quantity::P ? "P" : "a";
 }
 }  // namespace
 
@@ -499,7 +507,7 @@ const RecordTarget* PathFollower::crossed_target(const Candidate& c) const {
     const RecordTarget& t = opt_.record[i];
     if (recorded_[i]) continue;
     if (t.branch != RecordTarget::Branch::any && (t.branch == RecordTarget::Branch::stable) != stable) continue;
-    const double q0 = quantity_of(t, p.u, p.a) - t.value, q1 = quantity_of(t, c.u, c.obs.a) - t.value;
+    const double q0 = quantity_of(t, p.u, observed(p)) - t.value, q1 = quantity_of(t, c.u, c.obs) - t.value;
     if (q0 * q1 <= 0 && q0 != q1) return &t;
   }
   return nullptr;
@@ -510,15 +518,15 @@ const RecordTarget* PathFollower::crossed_target(const Candidate& c) const {
 PetscErrorCode PathFollower::land_on(const RecordTarget& target, double ds, Candidate* c, bool* ok) {
   PetscFunctionBeginUser;
   const PathPoint& p = path_.back();
-  double s0 = 0, f0 = quantity_of(target, p.u, p.a) - target.value;
-  double s1 = ds, f1 = quantity_of(target, c->u, c->obs.a) - target.value;
+  double s0 = 0, f0 = quantity_of(target, p.u, observed(p)) - target.value;
+  double s1 = ds, f1 = quantity_of(target, c->u, c->obs) - target.value;
   *ok = std::abs(f1) < opt_.record_tol;
   for (int iter = 0; iter < 20 && !*ok; ++iter) {
     const double s = s0 - f0 * (s1 - s0) / (f1 - f0);
     bool conv;
     PetscCall(try_step(s, c, &conv));
     if (!conv) PetscFunctionReturn(0);
-    const double f = quantity_of(target, c->u, c->obs.a) - target.value;
+    const double f = quantity_of(target, c->u, c->obs) - target.value;
     if (std::abs(f) < opt_.record_tol) *ok = true;
     else if (f * f1 > 0) s1 = s, f1 = f;
     else s0 = s, f0 = f;
@@ -574,6 +582,10 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
   PetscCall(start(on_point, &ok));
   if (!ok) PetscFunctionReturn(0);
   recorded_.assign(opt_.record.size(), false);
+  for (const RecordTarget& t : opt_.record)
+    PetscCall(PetscInfo(snes_, "record %s where %s = %g on the %s part\n", t.label.c_str(),
+                        quantity_name(t.quantity), t.value,
+                        t.branch == RecordTarget::Branch::any ? "any" : t.branch == RecordTarget::Branch::stable ? "stable" : "unstable"));
   double ds = last_ds_;
   while (static_cast<int>(path_.size()) < opt_.max_steps) {
     Candidate c;

@@ -146,7 +146,6 @@ maugis::Model sphere_maugis(const SphereSceneOptions& o) {
 PathOptions sphere_path_options(const SphereSceneOptions& o, const maugis::Model& model) {
   PathOptions p = o.path;
   p.record.clear();
-  const double gap = equilibrium_gap(InteractionLaw{});
   double last = 0;
   for (double a : o.record_a) {
     const maugis::ContactState s = model.at_contact_radius(a * o.R());
@@ -155,10 +154,10 @@ PathOptions sphere_path_options(const SphereSceneOptions& o, const maugis::Model
     if (s.r_s > 0) {  // pair by contact radius: CGC's sign change of the traction is Maugis' r_s
       t.quantity = RecordTarget::Quantity::a;
       t.value = s.r_s;
-    } else {  // no compressive zone in Maugis: pair by approach on the same branch
+    } else {  // no compressive zone in Maugis: pair by load on the same branch
       const double A = a * o.R() / model.length_scale();
-      t.quantity = RecordTarget::Quantity::u;
-      t.value = s.delta - gap;
+      t.quantity = RecordTarget::Quantity::P;
+      t.value = s.P;
       t.branch = maugis::slope(model.lambda(), A).dDbar_dA > 0 ? RecordTarget::Branch::stable
                                                                 : RecordTarget::Branch::unstable;
     }

@@ -24,7 +24,7 @@ namespace cgc {
 
 // A state to record on approach: where `quantity` reaches `value` on the chosen part of the path.
 struct RecordTarget {
-  enum class Quantity { u, a };
+  enum class Quantity { u, a, P };
   enum class Branch { any, stable, unstable };
   Quantity quantity = Quantity::a;
   double value = 0;
@@ -52,7 +52,7 @@ struct PathOptions {
   double u_turn = 1e300;
   double u_stop = -2.0;       // retraction ends at u <= u_stop on a stable branch
   std::vector<RecordTarget> record;  // states to record on approach
-  double record_tol = 1e-4;   // tolerance of their values (absolute, in r0)
+  double record_tol = 1e-4;   // tolerance of their values (absolute: r0, or E r0^2 for P)
   bool progress = true;       // print a line per accepted state
 
   void validate() const;      // throws std::invalid_argument naming the option

@@ -47,8 +47,9 @@ CellMesh sphere_mesh(const SphereSceneOptions& opt);
 ProblemSpec sphere_problem_spec(const SphereSceneOptions& opt);
 // The Maugis-Dugdale model of the scene: R, E* of the two bodies, dgamma of the law, lambda.
 maugis::Model sphere_maugis(const SphereSceneOptions& opt);
-// Path options: record states where the CGC contact radius equals Maugis' r_s at record_a,
-// turn after the last one, end apart again.
+// Path options: record states where the CGC contact radius equals Maugis' r_s at record_a
+// (where Maugis' pressure is tensile throughout, r_s = 0: where P equals Maugis' load on the
+// same branch), turn after the last one, end apart again.
 PathOptions sphere_path_options(const SphereSceneOptions& opt, const maugis::Model& model);
 
 }  // namespace cgc
