@@ -136,7 +136,8 @@ std::string dims_text(const std::vector<std::size_t>& dims) {
 
 // Every DataItem names "<h5 file name>:<dataset>" with the dataset's shape; returns their count.
 int check_data_items(const std::string& xmf_text, const std::string& h5) {
-  const std::regex item(R"re(<DataItem Dimensions="([^"]*)" NumberType="(\w+)" Precision="(\d)" Format="HDF">([^:<]*):([^<]*)</DataItem>)re");
+  const std::regex item(R"re(<DataItem Dimensions="([^"]*)" NumberType="(\w+)" Precision="(\d)" )re"
+                        R"re(Format="HDF">([^:<]*):([^<]*)</DataItem>)re");
   int count = 0;
   for (std::sregex_iterator it(xmf_text.begin(), xmf_text.end(), item), end; it != end; ++it, ++count) {
     const std::smatch& m = *it;
