@@ -9,3 +9,6 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 cd "$here"
 mpirun --oversubscribe -n 2 "$build/apps/sphere" -options_file data/sphere.yaml -output_dir results/sphere
 /usr/bin/python3 scripts/plot_sphere.py results/sphere
+# The bodies near the contact at the four recorded states, coloured by sigma_z (in E).
+/usr/bin/python3 scripts/plot_fields.py results/sphere/fields.h5 sigma_z results/sphere/sigma_z.png \
+  --xlim 0 30 --ylim -15 25 --label "a/R0"

@@ -496,6 +496,24 @@ private:
 
 }  // namespace
 
+// Contact force per dof and the face's current area shared among its nodes (axisymmetric:
+// the ring's area), stored after the dofs at index ndofs + local vertex.
+template <class FaceT>
+void Problem::add_nodal_contact(const typename FaceT::Nodes& x, const std::array<PetscInt, FaceT::ndof>& dof,
+                                const Eigen::Matrix<double, FaceT::ndof, 1>& force,
+                                const std::array<PetscInt, 4>& nodes, std::vector<double>* out) const {
+  constexpr int D = FaceT::dim;
+  double area;
+  if constexpr (D == 2) {
+    area = 2 * 3.14159265358979323846 * 0.5 * (x(0, 0) + x(0, 1)) * (x.col(1) - x.col(0)).norm();
+  } else {
+    area = 0.5 * (x.col(2) - x.col(0)).cross(x.col(3) - x.col(1)).norm();
+  }
+  const size_t ndofs = dof_global_.size();
+  for (int i = 0; i < FaceT::ndof; ++i) (*out)[dof[i]] += force(i);
+  for (int a = 0; a < FaceT::nodes; ++a) (*out)[ndofs + nodes[a]] += area / FaceT::nodes;
+}
+
 template <int D>
 PetscErrorCode Problem::assemble_bulk(const Request& q, const PetscScalar* xl, PetscScalar* rl) {
   constexpr int npc = D == 2 ? 4 : 8, nd = D * npc;
@@ -565,6 +583,7 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
       for (int i = 0; i < nf; ++i) rl[dof[i]] += res.force(i);
     if (q.J) PetscCall((add_block<nf, nf>(q.J, gidx, gidx, res.tangent, drive, q.col_u)));
     if (q.load_force && face.body == spec_.load_body) *q.load_force += res.total_force;
+    if (q.nodal_contact) add_nodal_contact<FaceT>(x, dof, res.force, face.nodes, q.nodal_contact);
   }
   PetscFunctionReturn(0);
 }
@@ -723,6 +742,172 @@ PetscErrorCode Problem::arclength_weights(Vec w) {
   PetscCheck(total > 0, comm(), PETSC_ERR_ARG_WRONG, "no contact surface dofs for the arclength metric");
   PetscCall(VecScale(w, 1.0 / total));
   PetscFunctionReturn(0);
+}
+
+}  // namespace cgc
+
+namespace cgc {
+
+namespace {
+ElementStatus q1p0_centre_stress(const NeoHookean& m, Kinematics k, const AxisymCoords& X, const AxisymCoords& x,
+                                 Mat3* sigma) {
+  AxisymStress s;
+  const ElementStatus st = axisym_q1p0_stress(m, k, X, x, s);
+  *sigma = s.centre;
+  return st;
+}
+ElementStatus q1p0_centre_stress(const NeoHookean& m, Kinematics k, const HexCoords& X, const HexCoords& x,
+                                 Mat3* sigma) {
+  HexStress s;
+  const ElementStatus st = hex_q1p0_stress(m, k, X, x, s);
+  *sigma = s.centre;
+  return st;
+}
+
+// Concatenates every rank's values on rank 0.
+PetscErrorCode gather_to_root(MPI_Comm comm, const std::vector<double>& mine, std::vector<double>* all) {
+  PetscMPIInt size, rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  const int n = static_cast<int>(mine.size());
+  std::vector<int> counts(size), displs(size, 0);
+  PetscCallMPI(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm));
+  for (int r = 1; r < size; ++r) displs[r] = displs[r - 1] + counts[r - 1];
+  all->assign(rank == 0 ? displs.back() + counts.back() : 0, 0.0);
+  PetscCallMPI(MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all->data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm));
+  PetscFunctionReturn(0);
+}
+}  // namespace
+
+template <int D>
+PetscErrorCode Problem::cell_stresses(const PetscScalar* xl, std::vector<Mat3>* sigma) const {
+  constexpr int npc = D == 2 ? 4 : 8;
+  PetscFunctionBeginUser;
+  sigma->clear();
+  for (const Cell& cell : cells_) {
+    Eigen::Matrix<double, D, npc> X, x;
+    for (int j = 0; j < npc; ++j)
+      for (int c = 0; c < D; ++c) {
+        const PetscInt d = node_offset_[cell.nodes[j]] + c;
+        X(c, j) = reference_[d];
+        x(c, j) = X(c, j) + PetscRealPart(xl[d]);
+      }
+    Mat3 s;
+    if (q1p0_centre_stress(spec_.materials[cell.body - 1], spec_.kinematics, X, x, &s) != ElementStatus::ok)
+      s.setConstant(NAN);
+    sigma->push_back(s);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Problem::field_mesh(Vec x, double u, FieldMesh* out, const Vec3* radial_centre) {
+  bool ignored = false;
+  IS numbering;
+  const PetscInt* gnum;
+  PetscInt vStart, vEnd;
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm(), &rank));
+  PetscCall(prepare(x, u));
+  PetscCall(DMPlexGetDepthStratum(dm_, 0, &vStart, &vEnd));
+  const size_t ndofs = dof_global_.size(), nv = vEnd - vStart;
+  std::vector<double> nodal(ndofs + nv, 0.0);
+  Request q;
+  q.domain_error = &ignored;
+  q.nodal_contact = &nodal;
+  PetscCall(assemble(q));
+  const PetscScalar* xl;
+  std::vector<Mat3> sigma;
+  PetscCall(VecGetArrayRead(x_local_, &xl));
+  if (dim_ == 2) PetscCall(cell_stresses<2>(xl, &sigma));
+  else PetscCall(cell_stresses<3>(xl, &sigma));
+  PetscCall(DMPlexGetVertexNumbering(dm_, &numbering));
+  PetscCall(ISGetIndices(numbering, &gnum));
+  auto gid = [&](PetscInt v) { return static_cast<double>(gnum[v] < 0 ? -(gnum[v] + 1) : gnum[v]); };
+  // Owned vertices: id, reference position, displacement. Contact: id, force, area (all local
+  // vertices, summed on rank 0 since faces of two ranks share vertices).
+  std::vector<double> verts, contact, cells;
+  for (PetscInt v = 0; v < static_cast<PetscInt>(nv); ++v) {
+    if (gnum[v] >= 0) {
+      verts.push_back(gid(v));
+      for (int c = 0; c < dim_; ++c) verts.push_back(reference_[node_offset_[v] + c]);
+      for (int c = 0; c < dim_; ++c) verts.push_back(PetscRealPart(xl[node_offset_[v] + c]));
+    }
+    if (nodal[ndofs + v] > 0) {
+      contact.push_back(gid(v));
+      for (int c = 0; c < dim_; ++c) contact.push_back(nodal[node_offset_[v] + c]);
+      contact.push_back(nodal[ndofs + v]);
+    }
+  }
+  const int npc = dim_ == 2 ? 4 : 8;
+  for (size_t k = 0; k < cells_.size(); ++k) {
+    for (int j = 0; j < npc; ++j) cells.push_back(gid(cells_[k].nodes[j]));
+    cells.push_back(cells_[k].body);
+    for (int i = 0; i < 9; ++i) cells.push_back(sigma[k](i / 3, i % 3));
+    double sr = NAN;
+    if (radial_centre) {
+      Vec3 centre = Vec3::Zero();
+      for (int j = 0; j < npc; ++j)
+        for (int c = 0; c < dim_; ++c) {
+          const PetscInt d = node_offset_[cells_[k].nodes[j]] + c;
+          centre(c) += (reference_[d] + PetscRealPart(xl[d])) / npc;
+        }
+      const Vec3 e = (centre - *radial_centre).normalized();
+      sr = e.dot(sigma[k] * e);
+    }
+    cells.push_back(sr);
+  }
+  PetscCall(ISRestoreIndices(numbering, &gnum));
+  PetscCall(VecRestoreArrayRead(x_local_, &xl));
+  std::vector<double> all_v, all_c, all_cells;
+  PetscCall(gather_to_root(comm(), verts, &all_v));
+  PetscCall(gather_to_root(comm(), contact, &all_c));
+  PetscCall(gather_to_root(comm(), cells, &all_cells));
+  *out = FieldMesh();
+  out->dim = dim_;
+  if (rank != 0) PetscFunctionReturn(0);
+  assemble_field_mesh(all_v, all_c, all_cells, radial_centre != nullptr, out);
+  PetscFunctionReturn(0);
+}
+
+// Rank 0: the gathered records into a FieldMesh (layouts as packed in field_mesh).
+void Problem::assemble_field_mesh(const std::vector<double>& verts, const std::vector<double>& contact,
+                                  const std::vector<double>& cells, bool radial, FieldMesh* out) const {
+  const int D = dim_, npc = D == 2 ? 4 : 8, vrec = 1 + 2 * D, crec = 2 + D, cellrec = npc + 11;
+  const size_t n = verts.size() / vrec;
+  out->coords.assign(n * D, 0.0);
+  Field disp{"displacement", D, std::vector<double>(n * D, 0.0)};
+  Field traction{"contact_traction", D, std::vector<double>(n * D, 0.0)};
+  std::vector<double> area(n, 0.0);
+  for (size_t k = 0; k < n; ++k) {
+    const size_t id = static_cast<size_t>(verts[k * vrec]);
+    for (int c = 0; c < D; ++c) {
+      disp.values[id * D + c] = verts[k * vrec + 1 + D + c];
+      out->coords[id * D + c] = verts[k * vrec + 1 + c] + disp.values[id * D + c];
+    }
+  }
+  for (size_t k = 0; k < contact.size() / crec; ++k) {
+    const size_t id = static_cast<size_t>(contact[k * crec]);
+    for (int c = 0; c < D; ++c) traction.values[id * D + c] += contact[k * crec + 1 + c];
+    area[id] += contact[k * crec + 1 + D];
+  }
+  // f_c is the residual term -int N t da: the traction on the body is -f_c / area.
+  for (size_t id = 0; id < n; ++id)
+    for (int c = 0; c < D; ++c) traction.values[id * D + c] = area[id] > 0 ? -traction.values[id * D + c] / area[id] : 0.0;
+  out->point_fields = {disp, traction};
+  const size_t nc = cells.size() / cellrec;
+  Field stress{"cauchy_stress", 9, {}}, sz{"sigma_z", 1, {}}, body{"body", 1, {}}, sr{"sigma_r", 1, {}};
+  for (size_t k = 0; k < nc; ++k) {
+    const double* rec = &cells[k * cellrec];
+    for (int j = 0; j < npc; ++j) out->cells.push_back(static_cast<int>(rec[j]));
+    body.values.push_back(rec[npc]);
+    stress.values.insert(stress.values.end(), rec + npc + 1, rec + npc + 10);
+    sz.values.push_back(rec[npc + 1 + (D == 2 ? 4 : 8)]);  // (z, z): axisymmetric order (r, z, theta)
+    sr.values.push_back(rec[npc + 10]);
+  }
+  out->cell_fields = {stress, sz, body};
+  if (radial) out->cell_fields.push_back(sr);
 }
 
 }  // namespace cgc

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "cgc/options.hpp"
+
 namespace cgc {
 
 namespace {
@@ -108,6 +110,9 @@ PetscErrorCode SphereReport::state(Problem& problem, const RecordTarget& target,
   PetscCall(VecGetArrayRead(x, &arr));
   PetscCall(VecCreateMPIWithArray(comm_, 1, n, PETSC_DECIDE, arr, &xv));
   PetscCall(problem.pressure_profile(xv, p.u, sphere_body, &samples));
+  FieldMesh fields;
+  PetscCall(problem.field_mesh(xv, p.u, &fields));
+  fields_.emplace_back(a_maugis / R, std::move(fields));
   PetscCall(VecDestroy(&xv));
   PetscCall(VecRestoreArrayRead(x, &arr));
   const maugis::ContactState ms = model_.at_contact_radius(a_maugis);
@@ -165,6 +170,13 @@ PetscErrorCode SphereReport::finish(Problem& problem, const PathFollower& path, 
       .set("dofs", static_cast<long>(problem.global_dofs()))
       .set("ranks", static_cast<long>(size));
   PetscCall(write_text(comm_, dir_ + "summary.json", summary.str() + "\n"));
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  // Recorded in path order; ParaView wants the state values increasing.
+  std::sort(fields_.begin(), fields_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (!fields_.empty()) PetscCall(guard(comm_, [&] {
+      if (rank == 0) write_xdmf(dir_ + "fields", fields_);
+    }));
   PetscCall(PetscPrintf(comm_, "sphere: %s; pull-off P/(E R0^2) = %.6e (Maugis %.6e), %ld Newton iterations, %.1f s\n",
                         path.completed() ? "completed" : path.diagnosis().c_str(), c.pulloff_load / F, pl.P / F, its,
                         wall_seconds));

@@ -10,6 +10,7 @@
 
 #include "cgc/contact.hpp"
 #include "cgc/element.hpp"
+#include "cgc/fields.hpp"
 #include "cgc/law.hpp"
 #include "cgc/material.hpp"
 #include "cgc/obstacle.hpp"
@@ -59,6 +60,11 @@ public:
 
   // The contact tractions on `body`'s faces at (x, u), sorted by radius, on every rank.
   PetscErrorCode pressure_profile(Vec x, double u, int body, std::vector<PressureSample>* out);
+  // The whole mesh at (x, u) on rank 0 (empty elsewhere), for output: current coordinates;
+  // point fields displacement and contact_traction (the nodal contact force per tributary
+  // area); cell fields cauchy_stress (9, row-major; axisymmetric order r, z, theta), sigma_z,
+  // body and, if `radial_centre` is given, sigma_r (radial from that point, e.g. a tip).
+  PetscErrorCode field_mesh(Vec x, double u, FieldMesh* out, const Vec3* radial_centre = nullptr);
   // The full displacement (constrained dofs included) as a local vector of the DM.
   PetscErrorCode local_displacement(Vec x, double u, Vec local);
   DM dm() const { return dm_; }
@@ -84,10 +90,19 @@ private:
     Vec3* load_force = nullptr;                  // contact force on load_body (this rank)
     std::vector<PressureSample>* samples = nullptr;  // tractions on sample_body (this rank)
     int sample_body = 0;
+    std::vector<double>* nodal_contact = nullptr;  // per local dof: contact force; per vertex: area
   };
   PetscErrorCode fill_local(Vec x, double u);
   PetscErrorCode update_surfaces();
   PetscErrorCode gather_positions(Surface& s, const PetscScalar* displacement);
+  template <class FaceT>
+  void add_nodal_contact(const typename FaceT::Nodes& x, const std::array<PetscInt, FaceT::ndof>& dof,
+                         const Eigen::Matrix<double, FaceT::ndof, 1>& force, const std::array<PetscInt, 4>& nodes,
+                         std::vector<double>* out) const;
+  void assemble_field_mesh(const std::vector<double>& verts, const std::vector<double>& contact,
+                           const std::vector<double>& cells, bool radial, FieldMesh* out) const;
+  template <int D>
+  PetscErrorCode cell_stresses(const PetscScalar* xl, std::vector<Mat3>* sigma) const;
   PetscErrorCode prepare(Vec x, double u);
   PetscErrorCode assemble(const Request& q);
   template <int D>

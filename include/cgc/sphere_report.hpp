@@ -1,11 +1,13 @@
 #pragma once
 // The sphere scene's results beside Maugis-Dugdale: curve.csv as the path grows, maugis.csv,
-// states.csv (pressure profiles at the recorded states) and summary.json with the errors
+// states.csv (pressure profiles at the recorded states), fields.h5/.xmf (the bodies at those
+// states: displacement, Cauchy stress, sigma_z, contact traction) and summary.json with the errors
 // against Maugis (MODEL.md §3: P(a) relative to |P_c| for 0.05 <= a <= 0.2 R0, pull-off forces,
 // approach) and the cost of the run.
 #include <string>
 #include <vector>
 
+#include "cgc/fields.hpp"
 #include "cgc/output.hpp"
 #include "cgc/path.hpp"
 #include "cgc/problem.hpp"
@@ -49,6 +51,7 @@ private:
   std::string dir_;
   CsvFile curve_, states_;
   Json recorded_;
+  std::vector<std::pair<double, FieldMesh>> fields_;  // rank 0: the recorded states, by Maugis a/R0
 };
 
 }  // namespace cgc
