@@ -20,6 +20,9 @@ void IndentSceneOptions::validate() const {
   need(gamma_W > 0 && std::isfinite(gamma_W), "-gamma_w (E/w0) must be > 0");
   need(E > 0, "-E must be > 0");
   need(nu > -1 && nu < 0.5, "-nu must be in (-1, 0.5)");
+  IndentMeshOptions m = mesh;
+  m.R0 = R0();
+  m.validate();
   need(quadrature >= 1 && quadrature <= max_contact_gauss,
        "-quadrature must be in [1, " + std::to_string(max_contact_gauss) + "]");
   // The traction changes over a fraction of r0: the contact points must be closer than that.
@@ -30,9 +33,6 @@ void IndentSceneOptions::validate() const {
   need(u_end < gap, "-u_end must lie below the initial gap (the indenter ends apart)");
   need(cutoff > 2, "-cutoff must be > 2 r0");
   partitioner_from_name(partitioner);
-  IndentMeshOptions m = mesh;
-  m.R0 = R0();
-  m.validate();
   path.validate();
 }
 

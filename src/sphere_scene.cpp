@@ -27,9 +27,10 @@ InteractionLaw scene_law(const SphereSceneOptions& o) {
 void SphereSceneOptions::validate() const {
   need(gamma_L >= 5 && gamma_L <= 1e4, "-gamma_l (R0/r0) must be in [5, 1e4]");
   need(gamma_W > 0 && std::isfinite(gamma_W), "-gamma_w (E/w0) must be > 0");
-  NeoHookean{E1, nu1}.validate();
-  if (!rigid_flat) NeoHookean{E2, nu2}.validate();
-  need(E2 > 0 && nu2 > -1 && nu2 < 0.5, "-E2 must be > 0 and -nu2 in (-1, 0.5)");
+  need(E1 > 0 && std::isfinite(E1), "-E1 (sphere Young's modulus) must be > 0");
+  need(nu1 > -1 && nu1 < 0.5, "-nu1 (sphere Poisson ratio) must be in (-1, 0.5)");
+  need(E2 > 0 && std::isfinite(E2), "-E2 (half-space Young's modulus) must be > 0");
+  need(nu2 > -1 && nu2 < 0.5, "-nu2 (half-space Poisson ratio) must be in (-1, 0.5)");
   need(quadrature >= 1 && quadrature <= max_contact_gauss,
        "-quadrature (contact Gauss points per element) must be in [1, " + std::to_string(max_contact_gauss) + "]");
   // The traction changes over a fraction of r0 (MODEL.md §2): elements and quadrature spacing

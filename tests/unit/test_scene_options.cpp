@@ -1,0 +1,52 @@
+// Bad scene options are rejected with a message naming the option.
+#include <catch2/catch.hpp>
+
+#include "cgc/indent_scene.hpp"
+#include "cgc/sphere_scene.hpp"
+
+using Catch::Contains;
+
+TEST_CASE("sphere scene options: defaults valid, bad values named", "[options]") {
+  cgc::SphereSceneOptions ok;
+  REQUIRE_NOTHROW(ok.validate());
+  auto bad = [&](auto change, const char* name) {
+    cgc::SphereSceneOptions o;
+    change(o);
+    CAPTURE(name);
+    REQUIRE_THROWS_WITH(o.validate(), Contains(name));
+  };
+  bad([](auto& o) { o.nu1 = 0.5; }, "-nu1");
+  bad([](auto& o) { o.nu2 = 0.7; }, "-nu2");
+  bad([](auto& o) { o.E1 = 0; }, "-E1");
+  bad([](auto& o) { o.gamma_W = -11.55; }, "-gamma_w");
+  bad([](auto& o) { o.gamma_L = 0; }, "-gamma_l");
+  bad([](auto& o) { o.mesh.h = 2.5; }, "-h");                       // cannot resolve r0
+  bad([](auto& o) { o.mesh.h = 1.0, o.quadrature = 1; }, "-quadrature");  // points 1 r0 apart
+  bad([](auto& o) { o.quadrature = 99; }, "-quadrature");
+  bad([](auto& o) { o.u_start = 0; }, "-u_start");
+  bad([](auto& o) { o.lambda = 0; }, "-lambda");
+  bad([](auto& o) { o.partitioner = "parmetis"; }, "partitioner");
+  bad([](auto& o) { o.mesh.growth = 3; }, "growth");
+  bad([](auto& o) { o.mesh.fine_extent = 0; }, "fine_extent");
+  bad([](auto& o) { o.mesh.block_width = 0.5; }, "block_width");
+  bad([](auto& o) { o.path.max_steps = 1; }, "-max_steps");
+}
+
+TEST_CASE("indent scene options: defaults valid, bad values named", "[options]") {
+  cgc::IndentSceneOptions ok;
+  ok.mesh.R0 = ok.R0();
+  REQUIRE_NOTHROW(ok.validate());
+  auto bad = [&](auto change, const char* name) {
+    cgc::IndentSceneOptions o;
+    o.mesh.R0 = o.R0();
+    change(o);
+    CAPTURE(name);
+    REQUIRE_THROWS_WITH(o.validate(), Contains(name));
+  };
+  bad([](auto& o) { o.nu = 0.5; }, "-nu");
+  bad([](auto& o) { o.gamma_W = 0; }, "-gamma_w");
+  bad([](auto& o) { o.mesh.elements_per_R0 = 4; }, "-mesh / -quadrature");  // 6 r0 elements, 8 points
+  bad([](auto& o) { o.mesh.elements_per_R0 = 1; }, "elements along R0");
+  bad([](auto& o) { o.u_max = 0.01; }, "-u_max");
+  bad([](auto& o) { o.gap = 0; }, "-gap");
+}
