@@ -90,11 +90,7 @@ ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
   ProblemSpec spec;
   spec.materials = {NeoHookean{o.E, o.nu}};
   spec.kinematics = o.kinematics;
-  spec.law.w0 = o.w0();
-  if (o.cutoff < 1e299) {
-    spec.law.cutoff = o.cutoff;
-    spec.law.taper = 0.1 * o.cutoff;
-  }
+  spec.law = scene_law(o.w0(), o.cutoff);
   spec.contact_gauss = o.quadrature;
   auto pyramid = std::make_shared<VickersPyramid>(Vec3(0, 0, o.gap * o.R0()), VickersPyramid::vickers_half_angle, o.azimuth);
   spec.contacts = {ContactSpec{film_body, 0, pyramid}};

@@ -27,6 +27,16 @@ LawValue tapered(const InteractionLaw& law, double r, LawValue f) {
 }
 }  // namespace
 
+InteractionLaw scene_law(double w0, double cutoff) {
+  InteractionLaw law;
+  law.w0 = w0;
+  if (cutoff < 1e299) {
+    law.cutoff = cutoff;
+    law.taper = 0.1 * cutoff;
+  }
+  return law;
+}
+
 void InteractionLaw::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
   if (!(r0 > 0)) fail("interaction law: r0 must be > 0, got " + std::to_string(r0));

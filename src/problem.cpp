@@ -910,4 +910,15 @@ void Problem::assemble_field_mesh(const std::vector<double>& verts, const std::v
   if (radial) out->cell_fields.push_back(sr);
 }
 
+PetscErrorCode make_problem(MPI_Comm comm, const CellMesh& mesh, Partitioner partitioner, ProblemSpec spec,
+                            std::unique_ptr<Problem>* problem) {
+  DM dm;
+  PetscFunctionBeginUser;
+  PetscCall(create_plex(comm, mesh, partitioner, &dm));
+  *problem = std::make_unique<Problem>(dm, std::move(spec));
+  PetscCall(DMDestroy(&dm));
+  PetscCall((*problem)->setup());
+  PetscFunctionReturn(0);
+}
+
 }  // namespace cgc

@@ -12,16 +12,6 @@ namespace {
 void need(bool ok, const std::string& msg) {
   if (!ok) throw std::invalid_argument(msg);
 }
-
-InteractionLaw scene_law(const SphereSceneOptions& o) {
-  InteractionLaw law;
-  law.w0 = o.w0();
-  if (o.cutoff < 1e299) {
-    law.cutoff = o.cutoff;
-    law.taper = 0.1 * o.cutoff;
-  }
-  return law;
-}
 }  // namespace
 
 void SphereSceneOptions::validate() const {
@@ -117,7 +107,7 @@ ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {
   ProblemSpec spec;
   spec.materials = {NeoHookean{o.sphere_modulus(), o.nu1}, NeoHookean{o.E2, o.nu2}};
   spec.kinematics = o.kinematics;
-  spec.law = scene_law(o);
+  spec.law = scene_law(o.w0(), o.cutoff);
   spec.contact_gauss = o.quadrature;
   if (o.rigid_flat) {
     // (r, 0, z) embedding: the flat z = 0 with normal +z.

@@ -56,13 +56,10 @@ static PetscErrorCode run() {
 
   cgc::CellMesh mesh;
   PetscCall(cgc::guard(comm, [&] { mesh = cgc::indent_mesh(opt); }));
-  DM dm;
-  PetscCall(cgc::create_plex(comm, mesh, cgc::partitioner_from_name(opt.partitioner), &dm));
-  cgc::Problem problem(dm, cgc::indent_problem_spec(opt));
-  PetscCall(DMDestroy(&dm));
-  PetscCall(problem.setup());
+  std::unique_ptr<cgc::Problem> problem;
+  PetscCall(cgc::make_problem(comm, mesh, cgc::partitioner_from_name(opt.partitioner), cgc::indent_problem_spec(opt), &problem));
 
-  cgc::PathFollower path(problem, cgc::indent_path_options(opt));
+  cgc::PathFollower path(*problem, cgc::indent_path_options(opt));
   PetscCall(path.setup());
   PetscCall(cgc::reject_unknown_options(comm));
   cgc::CsvFile curve;
@@ -76,7 +73,7 @@ static PetscErrorCode run() {
       [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); }));
   PetscCall(PetscTime(&t1));
   cgc::Json summary = summarise(opt, path, t1 - t0);
-  summary.set("dofs", static_cast<long>(problem.global_dofs()));
+  summary.set("dofs", static_cast<long>(problem->global_dofs()));
   PetscCall(cgc::write_text(comm, opt.output_dir + "/summary.json", summary.str() + "\n"));
   PetscCall(PetscPrintf(comm, "indent: %s, %d states, %.1f s\n", path.completed() ? "completed" : path.diagnosis().c_str(),
                         static_cast<int>(path.path().size()), t1 - t0));

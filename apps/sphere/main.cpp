@@ -23,25 +23,22 @@ static PetscErrorCode run() {
 
   cgc::CellMesh mesh;
   PetscCall(cgc::guard(comm, [&] { mesh = cgc::sphere_mesh(opt); }));
-  DM dm;
-  PetscCall(cgc::create_plex(comm, mesh, cgc::partitioner_from_name(opt.partitioner), &dm));
-  cgc::Problem problem(dm, cgc::sphere_problem_spec(opt));
-  PetscCall(DMDestroy(&dm));
-  PetscCall(problem.setup());
+  std::unique_ptr<cgc::Problem> problem;
+  PetscCall(cgc::make_problem(comm, mesh, cgc::partitioner_from_name(opt.partitioner), cgc::sphere_problem_spec(opt), &problem));
 
   const cgc::maugis::Model model = cgc::sphere_maugis(opt);
   cgc::SphereReport report(comm, opt, model);
   PetscCall(report.open());
-  cgc::PathFollower path(problem, cgc::sphere_path_options(opt, model));
+  cgc::PathFollower path(*problem, cgc::sphere_path_options(opt, model));
   PetscCall(path.setup());
   PetscCall(cgc::reject_unknown_options(comm));
 
   PetscCall(path.run([&](const cgc::PathPoint& p) { return report.point(p); },
                      [&](const cgc::RecordTarget& t, const cgc::PathPoint& p, Vec x) {
-                       return report.state(problem, t, p, x);
+                       return report.state(*problem, t, p, x);
                      }));
   PetscCall(PetscTime(&t1));
-  PetscCall(report.finish(problem, path, t1 - t0));
+  PetscCall(report.finish(*problem, path, t1 - t0));
   PetscCall(cgc::warn_unused_options(comm));
   PetscFunctionReturn(0);
 }

@@ -18,6 +18,10 @@ struct InteractionLaw {
   void validate() const;  // throws std::invalid_argument naming the bad parameter
 };
 
+// The law of adhesion energy density w0 cut at `cutoff` (>= 1e299: no cut) with a taper over
+// its last tenth, the scenes' choice.
+InteractionLaw scene_law(double w0, double cutoff);
+
 // A scalar law value and its derivative d/dr.
 struct LawValue {
   double value;

@@ -13,7 +13,9 @@
 #include "cgc/fields.hpp"
 #include "cgc/law.hpp"
 #include "cgc/material.hpp"
+#include "cgc/mesh.hpp"
 #include "cgc/obstacle.hpp"
+#include "cgc/plex.hpp"
 #include "cgc/system.hpp"
 
 namespace cgc {
@@ -123,5 +125,10 @@ private:
   std::vector<Face> faces_;
   std::vector<std::unique_ptr<Surface>> surfaces_;  // neighbour surfaces, by body id - 1
 };
+
+// The usual way in: `mesh` (read on rank 0) distributed by `partitioner`, assembled with
+// `spec`, set up.
+PetscErrorCode make_problem(MPI_Comm comm, const CellMesh& mesh, Partitioner partitioner, ProblemSpec spec,
+                            std::unique_ptr<Problem>* problem);
 
 }  // namespace cgc

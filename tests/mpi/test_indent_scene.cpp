@@ -18,11 +18,9 @@ std::vector<cgc::PathPoint> indent(MPI_Comm comm) {
   o.path.progress = false;
   o.mesh.R0 = o.R0();
   o.validate();
-  DM dm;
-  REQUIRE(cgc::create_plex(comm, cgc::indent_mesh(o), cgc::Partitioner::metis, &dm) == 0);
-  cgc::Problem problem(dm, cgc::indent_problem_spec(o));
-  DMDestroy(&dm);
-  REQUIRE(problem.setup() == 0);
+  std::unique_ptr<cgc::Problem> owner;
+  REQUIRE(cgc::make_problem(comm, cgc::indent_mesh(o), cgc::Partitioner::metis, cgc::indent_problem_spec(o), &owner) == 0);
+  cgc::Problem& problem = *owner;
   cgc::PathFollower path(problem, cgc::indent_path_options(o));
   REQUIRE(path.setup() == 0);
   REQUIRE(path.run([](const cgc::PathPoint&) { return PetscErrorCode(0); },

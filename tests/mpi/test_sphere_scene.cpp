@@ -34,11 +34,9 @@ struct Traced {
 
 Traced trace(MPI_Comm comm, const cgc::SphereSceneOptions& o) {
   Traced t;
-  DM dm;
-  REQUIRE(cgc::create_plex(comm, cgc::sphere_mesh(o), cgc::Partitioner::metis, &dm) == 0);
-  cgc::Problem problem(dm, cgc::sphere_problem_spec(o));
-  DMDestroy(&dm);
-  REQUIRE(problem.setup() == 0);
+  std::unique_ptr<cgc::Problem> owner;
+  REQUIRE(cgc::make_problem(comm, cgc::sphere_mesh(o), cgc::Partitioner::metis, cgc::sphere_problem_spec(o), &owner) == 0);
+  cgc::Problem& problem = *owner;
   cgc::PathFollower path(problem, cgc::sphere_path_options(o, cgc::sphere_maugis(o)));
   REQUIRE(path.setup() == 0);
   Vec x, r;
