@@ -107,7 +107,8 @@ PathOptions indent_path_options(const IndentSceneOptions& o) {
   p.a_turn = 0.0;
   p.u_turn = o.u_max * o.R0();
   p.u_stop = o.u_end * o.R0();
-  p.record.clear();
+  // The fields are written at the turn, u = u_max (sigma_r about the tip).
+  p.record = {RecordTarget{RecordTarget::Quantity::u, o.u_max * o.R0(), RecordTarget::Branch::any, "u_max"}};
   return p;
 }
 

@@ -7,13 +7,42 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cgc/fields.hpp"
 #include "cgc/indent_scene.hpp"
 #include "cgc/options.hpp"
 #include "cgc/output.hpp"
 
 static const char help[] =
     "cgc indent scene: Vickers pyramid into a film bonded to a rigid substrate.\n"
-    "Writes curve.csv and summary.json to -output_dir.\n\n";
+    "Writes curve.csv, summary.json and fields.xmf/.h5 (at the turn) to -output_dir.\n\n";
+
+// The film at state x in the indenter's frame: the substrate fixed, the indenter lowered by u.
+static PetscErrorCode write_fields(cgc::Problem& problem, const cgc::IndentSceneOptions& o, const cgc::PathPoint& p,
+                                   Vec X) {
+  Vec x;
+  const PetscScalar* a;
+  PetscInt n;
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(VecGetLocalSize(problem.template_vector(), &n));
+  PetscCall(VecGetArrayRead(X, &a));
+  PetscCall(VecCreateMPIWithArray(comm, 1, n, PETSC_DECIDE, a, &x));
+  const cgc::Vec3 tip(0, 0, o.gap * o.R0());
+  cgc::FieldMesh mesh;
+  PetscCall(problem.field_mesh(x, p.u, &mesh, &tip));
+  PetscCall(VecDestroy(&x));
+  PetscCall(VecRestoreArrayRead(X, &a));
+  if (rank == 0) {
+    for (size_t i = 2; i < mesh.coords.size(); i += 3) mesh.coords[i] -= p.u;
+    for (size_t i = 2; i < mesh.point_fields[0].values.size(); i += 3) mesh.point_fields[0].values[i] -= p.u;
+  }
+  PetscCall(cgc::guard(comm, [&] {
+    if (rank == 0) cgc::write_xdmf(o.output_dir + "/fields", {{p.u / o.R0(), mesh}});
+  }));
+  PetscFunctionReturn(0);
+}
 
 // The summary of the traced path (lengths in R0, forces in E R0^2).
 static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFollower& path, double wall) {
@@ -70,7 +99,7 @@ static PetscErrorCode run() {
         return curve.row(cgc::csv_values({p.u / R0, p.P / F}) + "," + p.branch() + "," +
                          std::to_string(p.newton_its) + "," + cgc::csv_values({p.seconds}));
       },
-      [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); }));
+      [&](const cgc::RecordTarget&, const cgc::PathPoint& p, Vec X) { return write_fields(*problem, opt, p, X); }));
   PetscCall(PetscTime(&t1));
   cgc::Json summary = summarise(opt, path, t1 - t0);
   summary.set("dofs", static_cast<long>(problem->global_dofs()));
