@@ -31,8 +31,9 @@ std::vector<cgc::PathPoint> indent(MPI_Comm comm) {
 }  // namespace
 
 TEST_CASE("coarse indent: the 3D film solves into contact, 2 ranks equal 1 rank") {
-  PetscMPIInt rank;
+  PetscMPIInt rank, size;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
   std::vector<double> serial;
   int n = 0;
   if (rank == 0) {

@@ -5,15 +5,16 @@
 #include <cmath>
 #include <vector>
 
+#include "cgc/sphere_report.hpp"
 #include "cgc/sphere_scene.hpp"
 
 namespace {
 
 // The coarse CI variant: rigid flat, small-strain bulk, 1 r0 elements at the contact.
-cgc::SphereSceneOptions coarse_scene() {
+cgc::SphereSceneOptions coarse_scene(cgc::Kinematics kinematics = cgc::Kinematics::small) {
   cgc::SphereSceneOptions o;
   o.rigid_flat = true;
-  o.kinematics = cgc::Kinematics::small;
+  o.kinematics = kinematics;
   o.mesh.h = 1.0;
   o.mesh.fine_extent = 0.5;
   o.mesh.growth = 1.3;
@@ -99,6 +100,34 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
   CHECK(jumps.front().a_to > 0);
   CHECK(jumps.back().kind == "pull-off");
   CHECK(jumps.back().a_to == 0);
+
+  // Against Maugis-Dugdale (lambda = 1.3). Measured with small-strain kinematics and the rigid
+  // flat (docs/validation.md): at h = 0.25 r0 the CGC pull-off is 14.3 % stronger than Maugis'
+  // and P(a) departs from his by up to 14.3 % of |P_c| (0.05 <= a <= 0.2 R0) -- the Dugdale
+  // zone's difference from the smooth law, which does not shrink under refinement. This coarse
+  // mesh measured 13.2 % and 13.5 %: its discretisation moves them by about 1 %. The tolerance,
+  // 2.5 % of |P_c| around the refined values, holds that and the run-to-run spread of the limit
+  // points' sampling; a sign or factor error in the law, the contact force or E* moves them by
+  // far more.
+  const auto c = cgc::compare_with_maugis(t.path, cgc::sphere_maugis(o), R);
+  const double Pc = cgc::sphere_maugis(o).load_control_pulloff().P;
+  CHECK((c.pulloff_load - Pc) / std::abs(Pc) == Approx(-0.143).margin(0.025));
+  CHECK(c.P_error_max == Approx(0.143).margin(0.025));
+  CHECK(c.compared_states >= 5);
+}
+
+TEST_CASE("coarse sphere scene, finite strain: pull-off within its measured band") {
+  // Finite strain, same coarse mesh: at h = 0.25 r0 the pull-off is 9.9 % stronger than Maugis'
+  // (its kinematics account for 4 % of the 14 % above); this mesh measured 11.4 %. Band 2.5 % of
+  // |P_c| as above.
+  const cgc::SphereSceneOptions o = coarse_scene(cgc::Kinematics::finite);
+  const Traced t = trace(PETSC_COMM_WORLD, o);
+  REQUIRE(t.completed);
+  const auto c = cgc::compare_with_maugis(t.path, cgc::sphere_maugis(o), o.R());
+  const double Pc = cgc::sphere_maugis(o).load_control_pulloff().P;
+  CHECK((c.pulloff_load - Pc) / std::abs(Pc) == Approx(-0.099).margin(0.025));
+  CHECK(c.has_jumpin);
+  CHECK(c.has_pulloff_displacement);
 }
 
 TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
@@ -106,6 +135,7 @@ TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
   PetscMPIInt rank, size;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  if (size == 1) return;  // run under mpirun -n 2: rank 0 alone is the 1-rank reference
   std::vector<double> serial;  // u, P of every state of the 1-rank run, on every rank
   int n = 0;
   if (rank == 0) {
