@@ -103,6 +103,7 @@ ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
 PathOptions indent_path_options(const IndentSceneOptions& o) {
   PathOptions p = o.path;
   p.u_start = 0.0;
+  p.start_backoff = 0.02 * o.R0();  // strong adhesion: the film may jump to the tip at once
   p.du_first = 0.005 * o.R0();
   p.a_turn = 0.0;
   p.u_turn = o.u_max * o.R0();

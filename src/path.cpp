@@ -23,6 +23,7 @@ void PathOptions::validate() const {
   need(a_turn > 0 || u_turn > u_start, "path: u_turn must exceed u_start when a_turn is 0");
   need(u_stop < u_turn, "path: u_stop must lie below u_turn");
   need(record_tol > 0, "path: record_tol must be > 0");
+  need(start_backoff >= 0 && max_backoff >= 0, "path: start_backoff and max_backoff must be >= 0");
 }
 
 std::string PathPoint::branch() const {
@@ -354,6 +355,8 @@ PetscErrorCode PathFollower::solve_at_u(double u, Vec guess, int* its, bool* ok)
   PetscFunctionBeginUser;
   mode_ = Mode::displacement;
   u_target_ = u;
+  control_ = N_;
+  g_control_ = 0;
   PetscCall(VecCopy(guess, X_));
   PetscCall(set_u(X_, u));
   PetscCall(solve(X_, its, ok));
@@ -444,8 +447,8 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
 
 // The tangent of the path at the state just converged: the bordered Jacobian's factorisation
 // (from the last Newton iterate) applied to e_N, since dR = 0 along the path and the
-// constraint row fixes the scale. Oriented like the secant in T_; T_ stays the secant if the
-// solve fails. Near a sharply turning limit point the secant can be tens of degrees off.
+// constraint row fixes the scale. T_ stays the secant if the solve fails. Near a sharply
+// turning limit point the secant can be tens of degrees off the tangent.
 PetscErrorCode PathFollower::exact_tangent() {
   KSP ksp;
   KSPConvergedReason reason;
@@ -463,9 +466,15 @@ PetscErrorCode PathFollower::exact_tangent() {
   double norm = 0;
   if (reason > 0) PetscCall(weighted_norm(t, &norm));
   if (reason > 0 && std::isfinite(norm) && norm > 0) {
-    double along;
-    PetscCall(metric_dot(t, T_, &along));
-    PetscCall(VecAXPBY(T_, (along < 0 ? -1.0 : 1.0) / norm, 0.0, t));
+    // Orientation: the controlled entry of the last step keeps moving the way it was driven
+    // (the secant in T_ holds exactly that motion there). More robust than the angle to the
+    // secant, which a sharply turning limit point between two states can push past 90 degrees.
+    double t_j, secant_j;
+    PetscCall(deformation(t, D2_));
+    PetscCall(component(D2_, control_, &t_j));
+    PetscCall(deformation(T_, D2_));
+    PetscCall(component(D2_, control_, &secant_j));
+    PetscCall(VecAXPBY(T_, (t_j * secant_j < 0 ? -1.0 : 1.0) / norm, 0.0, t));
   }
   PetscCall(VecDestroy(&b));
   PetscCall(VecDestroy(&t));
@@ -534,33 +543,49 @@ PetscErrorCode PathFollower::land_on(const RecordTarget& target, double ds, Cand
   PetscFunctionReturn(0);
 }
 
-// Two states at fixed u start the path; their secant is the first tangent.
+// Two states at fixed u start the path; their secant is the first tangent. The first one backs
+// off from u_start while no equilibrium is found there (start_backoff > 0).
 PetscErrorCode PathFollower::start(const PointCallback& on_point, bool* ok) {
   PetscFunctionBeginUser;
   Vec guess;
   PetscCall(VecDuplicate(X_, &guess));
-  for (double u : {opt_.u_start, opt_.u_start + opt_.du_first}) {
-    PetscScalar* g;
-    PetscCall(VecGetArray(guess, &g));
-    PetscCall(VecPlaceArray(xview_, g));
-    PetscCall(sys_.initial_guess(u, xview_));
-    PetscCall(VecResetArray(xview_));
-    PetscCall(VecRestoreArray(guess, &g));
-    Candidate c;
-    double t0, t1;
-    PetscCall(PetscTime(&t0));
-    PetscCall(solve_at_u(u, guess, &c.its, ok));
-    PetscCall(PetscTime(&t1));
-    if (!*ok) {
-      diagnosis_ = "no equilibrium found at the starting displacement u = " + std::to_string(u) +
-                   " (start further apart: a larger negative u_start)";
-      break;
-    }
-    c.seconds = t1 - t0;
-    PetscCall(observe_state(X_, &c.u, &c.obs));
-    PetscCall(accept(c, on_point));
+  const int tries = opt_.start_backoff > 0 ? opt_.max_backoff + 1 : 1;
+  *ok = false;
+  for (int k = 0; k < tries && !*ok; ++k) {
+    u_started_ = opt_.u_start - k * opt_.start_backoff;
+    PetscCall(solve_from_guess(u_started_, guess, on_point, ok));
+    if (!*ok && k + 1 < tries)
+      PetscCall(PetscPrintf(comm_, "path: no equilibrium at u = %g, starting further back\n", u_started_));
   }
+  if (*ok && u_started_ != opt_.u_start)
+    PetscCall(PetscPrintf(comm_, "path: the state at u = %g jumps at once; the path starts at u = %g\n",
+                          opt_.u_start, u_started_));
+  if (*ok) PetscCall(solve_from_guess(u_started_ + opt_.du_first, guess, on_point, ok));
+  if (!*ok)
+    diagnosis_ = "no equilibrium found at the starting displacement u = " + std::to_string(u_started_) +
+                 " (start further apart: a larger negative u_start)";
   PetscCall(VecDestroy(&guess));
+  PetscFunctionReturn(0);
+}
+
+// A state at fixed u from the system's initial guess; accepted (and reported) if it converges.
+PetscErrorCode PathFollower::solve_from_guess(double u, Vec guess, const PointCallback& on_point, bool* ok) {
+  PetscFunctionBeginUser;
+  PetscScalar* g;
+  PetscCall(VecGetArray(guess, &g));
+  PetscCall(VecPlaceArray(xview_, g));
+  PetscCall(sys_.initial_guess(u, xview_));
+  PetscCall(VecResetArray(xview_));
+  PetscCall(VecRestoreArray(guess, &g));
+  Candidate c;
+  double t0, t1;
+  PetscCall(PetscTime(&t0));
+  PetscCall(solve_at_u(u, guess, &c.its, ok));
+  PetscCall(PetscTime(&t1));
+  if (!*ok) PetscFunctionReturn(0);
+  c.seconds = t1 - t0;
+  PetscCall(observe_state(X_, &c.u, &c.obs));
+  PetscCall(accept(c, on_point));
   PetscFunctionReturn(0);
 }
 

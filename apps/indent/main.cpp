@@ -65,6 +65,8 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
       .set("P_at_u_max_over_ER02", P_max_travel / F)
       .set("most_attractive_before_contact_over_ER02", P_attract / F)
       .set("pulloff_over_ER02", P_pulloff / F)
+      .set("path_start_u_over_R0", path.u_started() / R0)
+      .set("jumps_to_the_tip_at_the_initial_gap", std::string(path.u_started() < 0 ? "yes" : "no"))
       .set("completed", std::string(path.completed() ? "yes" : "no: " + path.diagnosis()))
       .set("wall_seconds", wall)
       .set("newton_iterations", its)

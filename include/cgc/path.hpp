@@ -34,6 +34,11 @@ struct RecordTarget {
 
 struct PathOptions {
   double u_start = -2.0;      // first state (bodies apart), in r0
+  // Where no equilibrium exists at u_start (strong adhesion: the surfaces jump together at
+  // once), the path starts further back, u_start - k start_backoff for k = 1..max_backoff; the
+  // experiment starting at u_start then jumps at once, which the traced path shows. 0: off.
+  double start_backoff = 0.0;
+  int max_backoff = 10;
   double du_first = 0.05;     // first step in u, in r0
   double ds_max = 0.25;       // largest step, in the metric W
   double ds_min = 1e-5;       // below this the run stops with a diagnosis
@@ -97,6 +102,7 @@ public:
   const std::vector<PathPoint>& path() const { return path_; }
   bool completed() const { return completed_; }
   const std::string& diagnosis() const { return diagnosis_; }
+  double u_started() const { return u_started_; }  // u_start, or where the back-off found a state
   Vec state() const { return X_; }  // the last converged [x; u]
 
 private:
@@ -129,6 +135,7 @@ private:
   const RecordTarget* crossed_target(const Candidate& c) const;
   PetscErrorCode accept(const Candidate& c, const PointCallback& on_point);
   PetscErrorCode start(const PointCallback& on_point, bool* ok);
+  PetscErrorCode solve_from_guess(double u, Vec guess, const PointCallback& on_point, bool* ok);
   bool turn_reached(const PathPoint& p) const;
   bool crosses_limit(const Candidate& c) const;
 
@@ -145,6 +152,7 @@ private:
   Vec xview_ = nullptr, rview_ = nullptr;
   Mode mode_ = Mode::displacement;
   bool retracting_ = false;
+  double u_started_ = 0;
   double last_ds_ = 0;  // weighted length of the last accepted step
   double u_target_ = 0;
   PetscInt control_ = -1;  // the entry of X held fixed in a local-parametrisation step
