@@ -232,8 +232,8 @@ TEST_CASE("bodyforce: flat ring carries pi (r2^2 - r1^2) [T(h) - T(h + H)] with 
 }
 
 TEST_CASE("bodyforce: a thick block agrees with the SF face, the difference is the far face's traction", "[bodyforce]") {
-  // A column of 14 hexahedra growing by 1.5 from 0.5 r0 (the near layers resolved at n = 10, error
-  // < 1e-9 each, measured above) through H = 1.5^14 - 1: BF - SF = -a b T(h + H) exactly
+  // A column of 14 hexahedra growing by 1.5 from 0.5 r0 (the near layers resolved at n = 12, error
+  // < 1e-12 each, measured above) through H = 1.5^14 - 1: BF - SF = -a b T(h + H) exactly
   // in the continuum, and T(h + H)/T(h) -> 0 like (h/H)^3.
   const double h = GENERATE(0.62, 0.8, 1.5), a = 1.1, b = 0.9, w0 = 1.0;
   CAPTURE(h);
@@ -241,7 +241,7 @@ TEST_CASE("bodyforce: a thick block agrees with the SF face, the difference is t
   const TestHalfSpace plane(Vec3(0, 0, 1));
   double z = h, dz = 0.5, bf = 0;
   for (int k = 0; k < 14; ++k, z += dz, dz *= 1.5)
-    bf += body_contact<HexCell>(box(a, b, z, z + dz), law, plane, 10, Linearise::no).total_force(2);
+    bf += body_contact<HexCell>(box(a, b, z, z + dz), law, plane, 12, Linearise::no).total_force(2);
   QuadFace::Nodes face;  // the block's near face, outward normal -z
   face.col(0) << 0, 0, h;
   face.col(1) << 0, b, h;
@@ -252,9 +252,10 @@ TEST_CASE("bodyforce: a thick block agrees with the SF face, the difference is t
   CAPTURE(z, sf, bf, far);
   CHECK(z > 250);  // a thick block: the far face's traction is below 1e-6 of the near face's
   CHECK(std::abs(far / sf) < 1e-6);
-  // BF - SF - (-far): the quadrature error of the first layers, < 1e-9 of the force (measured
-  // 1e-11 at h = 0.62); a mix-up of the far face would leave |far| ~ 1e-7 |sf| here.
-  CHECK(std::abs(bf - sf + far) < 1e-9 * std::abs(sf));
+  // BF - SF - (-far): the quadrature error of the first layers, < 1e-11 of the force (measured
+  // 1.6e-12 at h = 0.62, 1e-15 at 0.8 and 1.5); a mix-up of the far face would leave
+  // |far| ~ 1e-7 |sf| here.
+  CHECK(std::abs(bf - sf + far) < 1e-11 * std::abs(sf));
 }
 
 TEST_CASE("bodyforce: the axisymmetric ring equals a thin hexahedral wedge times 2 pi / theta", "[bodyforce]") {
