@@ -447,8 +447,8 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
 
 // The tangent of the path at the state just converged: the bordered Jacobian's factorisation
 // (from the last Newton iterate) applied to e_N, since dR = 0 along the path and the
-// constraint row fixes the scale. T_ stays the secant if the solve fails. Near a sharply
-// turning limit point the secant can be tens of degrees off the tangent.
+// constraint row fixes the scale; oriented like the secant in T_, which stays if the solve
+// fails. Near a sharply turning limit point the secant can be tens of degrees off the tangent.
 PetscErrorCode PathFollower::exact_tangent() {
   KSP ksp;
   KSPConvergedReason reason;
@@ -466,15 +466,9 @@ PetscErrorCode PathFollower::exact_tangent() {
   double norm = 0;
   if (reason > 0) PetscCall(weighted_norm(t, &norm));
   if (reason > 0 && std::isfinite(norm) && norm > 0) {
-    // Orientation: the controlled entry of the last step keeps moving the way it was driven
-    // (the secant in T_ holds exactly that motion there). More robust than the angle to the
-    // secant, which a sharply turning limit point between two states can push past 90 degrees.
-    double t_j, secant_j;
-    PetscCall(deformation(t, D2_));
-    PetscCall(component(D2_, control_, &t_j));
-    PetscCall(deformation(T_, D2_));
-    PetscCall(component(D2_, control_, &secant_j));
-    PetscCall(VecAXPBY(T_, (t_j * secant_j < 0 ? -1.0 : 1.0) / norm, 0.0, t));
+    double along;
+    PetscCall(metric_dot(t, T_, &along));
+    PetscCall(VecAXPBY(T_, (along < 0 ? -1.0 : 1.0) / norm, 0.0, t));
   }
   PetscCall(VecDestroy(&b));
   PetscCall(VecDestroy(&t));
@@ -647,6 +641,13 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
     }
     if (c.its <= opt_.easy_iterations) ds = std::min(ds * opt_.growth, opt_.ds_max);
     else if (c.its > opt_.easy_iterations + 3) ds = std::max(0.5 * ds, opt_.ds_min);
+    // Back below the start on the approach: the corrector turned onto the part already traced
+    // (a tangent oriented the wrong way at a sharp limit point). Stop rather than retrace it.
+    if (!retracting_ && path_.back().u < u_started_) {
+      diagnosis_ = "the path turned back below its start (u = " + std::to_string(path_.back().u) +
+                   ") before reaching the turn: a limit point too sharp for the step control";
+      break;
+    }
     if (turn_reached(path_.back())) {
       retracting_ = true;
       PetscCall(VecScale(T_, -1.0));

@@ -551,7 +551,10 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
   using FaceT = typename FaceOf<D>::type;
   constexpr int nf = FaceT::ndof;
   PetscFunctionBeginUser;
-  const Linearise lin = q.J ? Linearise::yes : Linearise::no;
+  // With BF the faces only sample the traction for output (contact radius, pressure).
+  const bool bf = spec_.formulation == Formulation::BF;
+  if (bf && !q.samples) PetscFunctionReturn(0);
+  const Linearise lin = q.J && !bf ? Linearise::yes : Linearise::no;
   for (const Face& face : faces_) {
     typename FaceT::Nodes x;
     std::array<PetscInt, nf> dof, gidx;
@@ -572,9 +575,10 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
     } else {
       const Surface& s = *surfaces_[face.contact->neighbour - 1];
       CouplingToMatrix<FaceT> coupling(q.J, gidx, s.dof_global, s.dof_drive, q.col_u);
-      res = face_contact<FaceT>(x, spec_.law, *s.mesh, spec_.contact_gauss, lin, q.J ? &coupling : nullptr, points);
+      res = face_contact<FaceT>(x, spec_.law, *s.mesh, spec_.contact_gauss, lin, q.J && !bf ? &coupling : nullptr, points);
       PetscCall(coupling.error);
     }
+    if (bf) continue;
     if (!res.force.allFinite() || !res.tangent.allFinite()) {
       *q.domain_error = true;  // a penetration the law cannot represent
       continue;
@@ -588,6 +592,92 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
   PetscFunctionReturn(0);
 }
 
+namespace {
+template <int D>
+struct CellOf;
+template <>
+struct CellOf<2> {
+  using type = AxisymCell;
+};
+template <>
+struct CellOf<3> {
+  using type = HexCell;
+};
+
+// Receives the neighbour couplings of one cell's body force and adds them to J.
+template <class CellT>
+class BodyCouplingToMatrix : public BodyCouplingSink<CellT> {
+public:
+  using Face = typename CellT::Face;
+  BodyCouplingToMatrix(Mat J, const std::array<PetscInt, CellT::ndof>& rows, const std::vector<PetscInt>& dof_global,
+                       const std::vector<double>& dof_drive, PetscInt col_u)
+      : J_(J), rows_(rows), dof_global_(dof_global), dof_drive_(dof_drive), col_u_(col_u) {}
+  void add(const BodyCouplingBlock<CellT>& b) override {
+    std::array<PetscInt, Face::ndof> cols;
+    Eigen::Matrix<double, Face::ndof, 1> drive;
+    for (int a = 0; a < Face::nodes; ++a)
+      for (int c = 0; c < Face::dim; ++c) {
+        cols[a * Face::dim + c] = dof_global_[b.node_ids[a] * Face::dim + c];
+        drive(a * Face::dim + c) = dof_drive_[b.node_ids[a] * Face::dim + c];
+      }
+    if (!error) error = add_block<CellT::ndof, Face::ndof>(J_, rows_, cols, b.block, drive, col_u_);
+  }
+  PetscErrorCode error = 0;
+
+private:
+  Mat J_;
+  const std::array<PetscInt, CellT::ndof>& rows_;
+  const std::vector<PetscInt>& dof_global_;
+  const std::vector<double>& dof_drive_;
+  PetscInt col_u_;
+};
+}  // namespace
+
+// The BF contact term (E3, E5): every cell of a contact body within the law's cut-off of its
+// neighbour integrates the body force through its volume.
+template <int D>
+PetscErrorCode Problem::assemble_body_force(const Request& q, const PetscScalar* xl, PetscScalar* rl) {
+  using CellT = typename CellOf<D>::type;
+  constexpr int npc = CellT::nodes, nd = CellT::ndof;
+  PetscFunctionBeginUser;
+  const Linearise lin = q.J ? Linearise::yes : Linearise::no;
+  for (const ContactSpec& cs : spec_.contacts)
+    for (const Cell& cell : cells_) {
+      if (cell.body != cs.body) continue;
+      typename CellT::Nodes x;
+      std::array<PetscInt, nd> dof, gidx;
+      Eigen::Matrix<double, nd, 1> drive;
+      for (int j = 0; j < npc; ++j)
+        for (int c = 0; c < D; ++c) {
+          const PetscInt d = node_offset_[cell.nodes[j]] + c;
+          dof[j * D + c] = d;
+          gidx[j * D + c] = dof_global_[d];
+          drive(j * D + c) = dof_drive_[d];
+          x(c, j) = reference_[d] + PetscRealPart(xl[d]);
+        }
+      BodyContact<CellT> res;
+      if (cs.obstacle) {
+        if (!cell_within<CellT>(x, *cs.obstacle, spec_.law.cutoff)) continue;
+        res = body_contact<CellT>(x, spec_.law, *cs.obstacle, spec_.body_gauss, lin);
+      } else {
+        const Surface& s = *surfaces_[cs.neighbour - 1];
+        if (!cell_within<CellT>(x, *s.mesh, spec_.law.cutoff)) continue;
+        BodyCouplingToMatrix<CellT> coupling(q.J, gidx, s.dof_global, s.dof_drive, q.col_u);
+        res = body_contact<CellT>(x, spec_.law, *s.mesh, spec_.body_gauss, lin, q.J ? &coupling : nullptr);
+        PetscCall(coupling.error);
+      }
+      if (!res.force.allFinite() || !res.tangent.allFinite()) {
+        *q.domain_error = true;
+        continue;
+      }
+      if (rl)
+        for (int i = 0; i < nd; ++i) rl[dof[i]] += res.force(i);
+      if (q.J) PetscCall((add_block<nd, nd>(q.J, gidx, gidx, res.tangent, drive, q.col_u)));
+      if (q.load_force && cs.body == spec_.load_body) *q.load_force += res.total_force;
+    }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode Problem::assemble(const Request& q) {
   const PetscScalar* xl;
   PetscScalar* rl = nullptr;
@@ -597,12 +687,15 @@ PetscErrorCode Problem::assemble(const Request& q) {
     PetscCall(VecZeroEntries(r_local_));
     PetscCall(VecGetArray(r_local_, &rl));
   }
+  const bool bf = spec_.formulation == Formulation::BF;
   if (dim_ == 2) {
     PetscCall(assemble_bulk<2>(q, xl, rl));
     PetscCall(assemble_contact<2>(q, xl, rl));
+    if (bf) PetscCall(assemble_body_force<2>(q, xl, rl));
   } else {
     PetscCall(assemble_bulk<3>(q, xl, rl));
     PetscCall(assemble_contact<3>(q, xl, rl));
+    if (bf) PetscCall(assemble_body_force<3>(q, xl, rl));
   }
   PetscCall(VecRestoreArrayRead(x_local_, &xl));
   if (q.r) {

@@ -29,6 +29,8 @@ void SphereSceneOptions::validate() const {
   need(mesh.h / quadrature <= 0.5, "-h / -quadrature (contact point spacing) must be <= 0.5 r0 to resolve the law");
   need(lambda > 0, "-lambda (Maugis parameter of the comparison) must be > 0");
   need(cutoff > 2.0, "-cutoff (law cut-off, in r0) must be > 2");
+  need(formulation == Formulation::SF || cutoff <= 100, "-formulation BF integrates every cell within the cut-off: -cutoff must be <= 100 r0");
+  need(body_quadrature >= 1 && body_quadrature <= max_body_gauss, "-body_quadrature must be in [1, 16]");
   need(u_start < -1.0, "-u_start (first approach, in r0) must be < -1: the bodies start apart");
   for (double a : record_a) need(a > 0 && a < 0.6, "-record_a values (Maugis contact radii) must be in (0, 0.6) R0");
   partitioner_from_name(partitioner);
@@ -67,7 +69,8 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
   PetscCall(PetscOptionsReal("-block_width", "half-space block width, R0, >= 1", "", o->mesh.block_width, &o->mesh.block_width, nullptr));
   PetscCall(PetscOptionsReal("-block_depth", "half-space block depth, R0, >= 1", "", o->mesh.block_depth, &o->mesh.block_depth, nullptr));
   PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per element", "", o->quadrature, &o->quadrature, nullptr));
-  PetscCall(PetscOptionsString("-formulation", "SF (surface force); BF is not available yet", "", form, form, sizeof form, nullptr));
+  PetscCall(PetscOptionsString("-formulation", "SF (surface force) or BF (body force, needs a cut-off: 20 r0 unless -cutoff)", "", form, form, sizeof form, nullptr));
+  PetscCall(PetscOptionsInt("-body_quadrature", "BF: Gauss points per direction in a cell, [1, 16]", "", o->body_quadrature, &o->body_quadrature, nullptr));
   PetscCall(PetscOptionsString("-kinematics", "finite or small", "", kin, kin, sizeof kin, nullptr));
   PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0, > 2 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
   PetscCall(PetscOptionsReal("-lambda", "Maugis parameter of the comparison, > 0", "", o->lambda, &o->lambda, nullptr));
@@ -82,8 +85,10 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
   PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
   PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
   PetscOptionsEnd();
-  PetscCheck(std::string(form) == "SF", comm, PETSC_ERR_USER_INPUT,
-             "-formulation %s: only SF (surface force) is available in this version", form);
+  PetscCheck(std::string(form) == "SF" || std::string(form) == "BF", comm, PETSC_ERR_USER_INPUT,
+             "-formulation must be SF or BF, got %s", form);
+  o->formulation = std::string(form) == "BF" ? Formulation::BF : Formulation::SF;
+  if (o->formulation == Formulation::BF && o->cutoff >= 1e299) o->cutoff = 20.0;
   PetscCheck(std::string(kin) == "finite" || std::string(kin) == "small", comm, PETSC_ERR_USER_INPUT,
              "-kinematics must be finite or small, got %s", kin);
   o->kinematics = std::string(kin) == "small" ? Kinematics::small : Kinematics::finite;
@@ -109,6 +114,8 @@ ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {
   spec.kinematics = o.kinematics;
   spec.law = scene_law(o.w0(), o.cutoff);
   spec.contact_gauss = o.quadrature;
+  spec.formulation = o.formulation;
+  spec.body_gauss = o.body_quadrature;
   if (o.rigid_flat) {
     // (r, 0, z) embedding: the flat z = 0 with normal +z.
     spec.contacts = {ContactSpec{sphere_body, 0, std::make_shared<HalfSpace>(Vec3::Zero(), Vec3(0, 0, 1))}};

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "cgc/bodyforce.hpp"
 #include "cgc/contact.hpp"
 #include "cgc/element.hpp"
 #include "cgc/fields.hpp"
@@ -26,11 +27,17 @@ struct ContactSpec {
   std::shared_ptr<const RigidObstacle> obstacle;
 };
 
+// Surface-force (E4 over the contact faces) or body-force (E3 over the cells near the surface)
+// formulation of the contact term (E5).
+enum class Formulation { SF, BF };
+
 struct ProblemSpec {
   std::vector<NeoHookean> materials;  // material of body id b at index b - 1
   Kinematics kinematics = Kinematics::finite;
   InteractionLaw law;
   int contact_gauss = default_contact_gauss;
+  Formulation formulation = Formulation::SF;
+  int body_gauss = default_body_gauss;  // BF: Gauss points per direction in a cell
   std::vector<ContactSpec> contacts;
   int load_body = 1;                // P is the contact force on this body ...
   Vec3 load_direction{0, 0, 1};     // ... along this direction (with any symmetry factor)
@@ -111,6 +118,8 @@ private:
   PetscErrorCode assemble_bulk(const Request& q, const PetscScalar* xl, PetscScalar* rl);
   template <int D>
   PetscErrorCode assemble_contact(const Request& q, const PetscScalar* xl, PetscScalar* rl);
+  template <int D>
+  PetscErrorCode assemble_body_force(const Request& q, const PetscScalar* xl, PetscScalar* rl);
 
   DM dm_;
   ProblemSpec spec_;

@@ -26,7 +26,9 @@ struct SphereSceneOptions {
   SphereMeshOptions mesh;    // R is set from gamma_L
   int quadrature = default_contact_gauss;
   Kinematics kinematics = Kinematics::finite;
-  double cutoff = 1e300;     // law cut-off, in r0 (1e300: none)
+  Formulation formulation = Formulation::SF;
+  int body_quadrature = default_body_gauss;  // BF: Gauss points per direction in a cell
+  double cutoff = 1e300;     // law cut-off, in r0 (1e300: none; BF: 20 unless given)
   double lambda = 1.3;       // Maugis parameter of the comparison
   std::vector<double> record_a = {0.050, 0.186, 0.329, 0.420};  // Maugis contact radii, in R0
   double u_start = -5.0;     // first approach (bodies apart, before the jump-in), in r0
