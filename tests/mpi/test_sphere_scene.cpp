@@ -160,3 +160,31 @@ TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
     CHECK(std::abs(t.path[i].P - serial[2 * i + 1]) < 1e-8 * Pmax);
   }
 }
+
+TEST_CASE("coarse sphere scene: body-force and surface-force formulations agree for a stiff sphere") {
+  // A stiff sphere (gamma_W = 1155, the DMT limit) hardly deforms: each point of its surface
+  // sees a nearly flat, parallel neighbour, where integrating (E3) through the depth gives (E4)
+  // exactly. Both runs use the same cut-off (20 r0): the remaining difference is the taper,
+  // applied to B and to T separately (a tail beyond 18 r0), and the sampling of the minimum of
+  // P by different paths. Measured: 0.13 %; tolerance 0.5 %.
+  auto run = [](cgc::Formulation f) {
+    cgc::SphereSceneOptions o = coarse_scene(cgc::Kinematics::finite);
+    o.gamma_W = 1155;
+    o.lambda = 0.1;
+    o.cutoff = 20;
+    o.formulation = f;
+    o.body_quadrature = 8;  // the first 1 r0 layer at the equilibrium gap to ~4e-5 pi w0
+    // The default grading: with the coarse test grading (growth 1.3) the large, tilted faces
+    // and cells far out are under-integrated by both formulations (3 % apart).
+    o.mesh.growth = 1.15;
+    o.mesh.fine_extent = 0.6;
+    const Traced t = trace(PETSC_COMM_WORLD, o);
+    REQUIRE(t.completed);
+    double Pmin = 0;
+    for (const auto& p : t.path) Pmin = std::min(Pmin, p.P);
+    return Pmin;
+  };
+  const double sf = run(cgc::Formulation::SF), bf = run(cgc::Formulation::BF);
+  CAPTURE(sf, bf);
+  CHECK(bf == Approx(sf).epsilon(5e-3));
+}
