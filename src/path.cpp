@@ -101,7 +101,7 @@ PetscErrorCode PathFollower::setup() {
   PetscScalar* w;
   PetscCall(VecGetArray(W_, &w));
   PetscCall(VecPlaceArray(xview_, w));
-  PetscCall(sys_.arclength_weights(xview_));
+  PetscCall(sys_.metric_weights(xview_));
   PetscCall(VecResetArray(xview_));
   if (rank_ == last_) w[n_local_] = 1.0;
   PetscCall(VecRestoreArray(W_, &w));
@@ -307,7 +307,7 @@ PetscErrorCode PathFollower::jacobian(Vec X, Mat J) {
 
 // The Jacobian's pattern from the contact pairs of the first state; pairs that appear later add
 // their entries as they come (the factorisation's symbolic phase reruns only then).
-PetscErrorCode PathFollower::rebuild_matrix(Vec X) {
+PetscErrorCode PathFollower::build_matrix(Vec X) {
   double u;
   Mat pre;
   PetscInt n;
@@ -342,7 +342,7 @@ PetscErrorCode PathFollower::solve(Vec X, int* its, bool* ok) {
   SNESConvergedReason reason;
   PetscInt n;
   PetscFunctionBeginUser;
-  if (!J_) PetscCall(rebuild_matrix(X));
+  if (!J_) PetscCall(build_matrix(X));
   PetscCall(SNESSolve(snes_, nullptr, X));
   PetscCall(SNESGetConvergedReason(snes_, &reason));
   PetscCall(SNESGetIterationNumber(snes_, &n));
@@ -373,7 +373,7 @@ PetscErrorCode PathFollower::weighted_norm(Vec d, double* norm) const {
 
 // One step of length ds from the last accepted state Xk along T, with the fastest-changing
 // entry of T held at its predicted value.
-PetscErrorCode PathFollower::arclength_step(double ds, int* its, bool* ok) {
+PetscErrorCode PathFollower::parametrised_step(double ds, int* its, bool* ok) {
   PetscFunctionBeginUser;
   mode_ = Mode::local;
   PetscCall(choose_control());
@@ -479,7 +479,7 @@ PetscErrorCode PathFollower::try_step(double ds, Candidate* c, bool* ok) {
   double t0, t1;
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&t0));
-  PetscCall(arclength_step(ds, &c->its, ok));
+  PetscCall(parametrised_step(ds, &c->its, ok));
   if (*ok) PetscCall(observe_state(X_, &c->u, &c->obs));
   PetscCall(PetscTime(&t1));
   c->seconds = t1 - t0;

@@ -808,8 +808,8 @@ PetscErrorCode Problem::initial_guess(double u, Vec x) {
   PetscFunctionReturn(0);
 }
 
-// The arclength metric counts the free dofs of the contact surfaces, each with weight 1/n.
-PetscErrorCode Problem::arclength_weights(Vec w) {
+// The path metric counts the free dofs of the contact surfaces, each with weight 1/n.
+PetscErrorCode Problem::metric_weights(Vec w) {
   PetscScalar* wl;
   PetscFunctionBeginUser;
   PetscCall(VecZeroEntries(r_local_));
@@ -832,7 +832,7 @@ PetscErrorCode Problem::arclength_weights(Vec w) {
   }
   PetscCall(VecRestoreArray(w, &wg));
   PetscCallMPI(MPI_Allreduce(&count, &total, 1, MPI_DOUBLE, MPI_SUM, comm()));
-  PetscCheck(total > 0, comm(), PETSC_ERR_ARG_WRONG, "no contact surface dofs for the arclength metric");
+  PetscCheck(total > 0, comm(), PETSC_ERR_ARG_WRONG, "no contact surface dofs for the path metric");
   PetscCall(VecScale(w, 1.0 / total));
   PetscFunctionReturn(0);
 }

@@ -120,10 +120,10 @@ private:
   PetscErrorCode get_u(Vec X, double* u) const;
   PetscErrorCode set_u(Vec X, double u) const;
   PetscErrorCode observe_state(Vec X, double* u, Observation* obs);
-  PetscErrorCode rebuild_matrix(Vec X);
+  PetscErrorCode build_matrix(Vec X);
   PetscErrorCode solve(Vec X, int* its, bool* ok);
   PetscErrorCode solve_at_u(double u, Vec guess, int* its, bool* ok);
-  PetscErrorCode arclength_step(double ds, int* its, bool* ok);
+  PetscErrorCode parametrised_step(double ds, int* its, bool* ok);
   PetscErrorCode weighted_norm(Vec d, double* norm) const;
   PetscErrorCode component(Vec X, PetscInt i, double* value) const;
   PetscErrorCode choose_control();

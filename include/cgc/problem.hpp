@@ -64,7 +64,7 @@ public:
   PetscErrorCode residual(Vec x, double u, Vec r, bool* domain_error) override;
   PetscErrorCode jacobian(Vec x, double u, Mat J, PetscInt col_u, bool* domain_error) override;
   PetscErrorCode pattern(Vec x, double u, Mat prealloc, PetscInt col_u) override;
-  PetscErrorCode arclength_weights(Vec w) override;
+  PetscErrorCode metric_weights(Vec w) override;
   PetscErrorCode observe(Vec x, double u, Observation* obs) override;
 
   // The contact tractions on `body`'s faces at (x, u), sorted by radius, on every rank.

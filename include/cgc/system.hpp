@@ -29,8 +29,8 @@ public:
   virtual PetscErrorCode jacobian(Vec x, double u, Mat J, PetscInt col_u, bool* domain_error) = 0;
   // Inserts (zeros) the nonzero pattern of the Jacobian at (x, u) into a MATPREALLOCATOR.
   virtual PetscErrorCode pattern(Vec x, double u, Mat prealloc, PetscInt col_u) = 0;
-  // Diagonal weights of the arclength metric on x (zero where a dof does not count).
-  virtual PetscErrorCode arclength_weights(Vec w) = 0;
+  // Diagonal weights of the path metric on x (zero where a dof does not count).
+  virtual PetscErrorCode metric_weights(Vec w) = 0;
   virtual PetscErrorCode observe(Vec x, double u, Observation* obs) = 0;
 };
 

@@ -43,7 +43,7 @@ public:
     bool dom = false;
     return jacobian(x, u, pre, col_u, &dom);
   }
-  PetscErrorCode arclength_weights(Vec w) override { return VecSet(w, 1.0 / n_); }
+  PetscErrorCode metric_weights(Vec w) override { return VecSet(w, 1.0 / n_); }
   // P: the force on the wall (mean over masses); a: the mean height, to check equilibrium.
   PetscErrorCode observe(Vec x, double, cgc::Observation* obs) override {
     PetscScalar sum;
