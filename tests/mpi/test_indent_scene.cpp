@@ -10,8 +10,10 @@ namespace {
 
 // A very coarse quarter film (4 elements through the thickness), weak adhesion, 25 states of
 // loading: enough to be in contact (the tip reaches the film at u = gap = 1.5 r0).
-std::vector<cgc::PathPoint> indent(MPI_Comm comm) {
+std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double azimuth = 0) {
   cgc::IndentSceneOptions o;
+  o.gamma_W = gamma_W;
+  o.azimuth = azimuth;
   o.mesh.elements_per_R0 = 4;
   o.quadrature = 13;
   o.path.max_steps = 25;
@@ -61,4 +63,44 @@ TEST_CASE("coarse indent: the 3D film solves into contact, 2 ranks equal 1 rank"
     CHECK(std::abs(pts[i].u - serial[2 * i]) < 1e-8);
     CHECK(std::abs(pts[i].P - serial[2 * i + 1]) < 1e-8 * Pmax);
   }
+}
+
+TEST_CASE("coarse indent: the quarter model sees the pyramid's fourfold symmetry") {
+  // Turned by 90 degrees about its axis the pyramid is the same body: the same path to roundoff
+  // (the face normals are rotated by a 90-degree rotation matrix built from cos/sin: 1e-16).
+  const auto a = indent(PETSC_COMM_WORLD), b = indent(PETSC_COMM_WORLD, 1000, 90);
+  REQUIRE(a.size() == b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    CAPTURE(i);
+    CHECK(b[i].u == Approx(a[i].u).margin(1e-9));
+    CHECK(b[i].P == Approx(a[i].P).margin(1e-9 * std::abs(a.back().P)));
+  }
+}
+
+TEST_CASE("coarse indent: strong adhesion attracts before contact and lowers the load") {
+  const auto weak = indent(PETSC_COMM_WORLD, 1000), strong = indent(PETSC_COMM_WORLD, 10);
+  const double gap = 0.06 * 25.0;  // tip meets the undeformed film at u = g0 = 1.5 r0
+  double weak_min = 0, strong_min = 0;
+  for (const auto& p : weak)
+    if (p.u < gap) weak_min = std::min(weak_min, p.P);
+  for (const auto& p : strong)
+    if (p.u < gap) strong_min = std::min(strong_min, p.P);
+  CAPTURE(weak_min, strong_min);
+  // 100 times the adhesion (gamma_W 1000 -> 10): the attraction before contact grows by about
+  // that much (it is w0 over the interacting area); at least 30 times is asserted, allowing for
+  // the film's deformation toward the tip under the strong pull.
+  CHECK(strong_min < 0);
+  CHECK(strong_min < 30 * weak_min);
+  // At the same travel in contact (the last one both paths reached), the strongly adhering
+  // film pushes back less.
+  auto load_at = [](const std::vector<cgc::PathPoint>& path, double u) {
+    for (size_t i = 1; i < path.size(); ++i)
+      if ((path[i - 1].u - u) * (path[i].u - u) <= 0 && path[i].u != path[i - 1].u)
+        return path[i - 1].P + (u - path[i - 1].u) / (path[i].u - path[i - 1].u) * (path[i].P - path[i - 1].P);
+    return static_cast<double>(NAN);
+  };
+  const double u = std::min(weak.back().u, strong.back().u);
+  CAPTURE(u);
+  REQUIRE(u > gap);
+  CHECK(load_at(strong, u) < load_at(weak, u));
 }
