@@ -13,7 +13,8 @@ growth: 1.15         # element size ratio outside it
 block_width: 3.0     # R0
 block_depth: 3.0     # R0
 quadrature: 6        # contact Gauss points per element
-formulation: SF
+formulation: SF        # or BF (body force; needs a cut-off, 20 r0 unless cutoff is set)
+body_quadrature: 6   # BF: Gauss points per direction in a cell
 kinematics: finite   # or small
 lambda: 1.3          # Maugis parameter of the comparison
 record_a: 0.050,0.186,0.329,0.420   # Maugis contact radii of the recorded states, R0

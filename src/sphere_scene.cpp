@@ -68,7 +68,7 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
   PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", o->mesh.growth, &o->mesh.growth, nullptr));
   PetscCall(PetscOptionsReal("-block_width", "half-space block width, R0, >= 1", "", o->mesh.block_width, &o->mesh.block_width, nullptr));
   PetscCall(PetscOptionsReal("-block_depth", "half-space block depth, R0, >= 1", "", o->mesh.block_depth, &o->mesh.block_depth, nullptr));
-  PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per element", "", o->quadrature, &o->quadrature, nullptr));
+  PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per element, [1, 32], h/quadrature <= 0.5 r0", "", o->quadrature, &o->quadrature, nullptr));
   PetscCall(PetscOptionsString("-formulation", "SF (surface force) or BF (body force, needs a cut-off: 20 r0 unless -cutoff)", "", form, form, sizeof form, nullptr));
   PetscCall(PetscOptionsInt("-body_quadrature", "BF: Gauss points per direction in a cell, [1, 16]", "", o->body_quadrature, &o->body_quadrature, nullptr));
   PetscCall(PetscOptionsString("-kinematics", "finite or small", "", kin, kin, sizeof kin, nullptr));
@@ -79,9 +79,9 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
   PetscCall(PetscOptionsRealArray("-record_a", "Maugis contact radii of the recorded states, R0", "", rec, &nrec, &set));
   if (set) o->record_a.assign(rec, rec + nrec);
   PetscCall(PetscOptionsReal("-u_start", "first approach (apart), r0, < -1", "", o->u_start, &o->u_start, nullptr));
-  PetscCall(PetscOptionsReal("-ds_max", "largest path step", "", o->path.ds_max, &o->path.ds_max, nullptr));
+  PetscCall(PetscOptionsReal("-ds_max", "largest path step (deformation metric, r0), > ds_min", "", o->path.ds_max, &o->path.ds_max, nullptr));
   PetscCall(PetscOptionsReal("-ds_min", "smallest path step before the run stops", "", o->path.ds_min, &o->path.ds_min, nullptr));
-  PetscCall(PetscOptionsInt("-max_steps", "most path steps", "", o->path.max_steps, &o->path.max_steps, nullptr));
+  PetscCall(PetscOptionsInt("-max_steps", "most path steps, >= 2", "", o->path.max_steps, &o->path.max_steps, nullptr));
   PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
   PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
   PetscOptionsEnd();
