@@ -466,9 +466,23 @@ PetscErrorCode PathFollower::exact_tangent() {
   double norm = 0;
   if (reason > 0) PetscCall(weighted_norm(t, &norm));
   if (reason > 0 && std::isfinite(norm) && norm > 0) {
-    double along;
+    // Orientation: like the secant where the two clearly agree or disagree; where the tangent
+    // is nearly perpendicular to it (a sharp limit point between the two states), the entry the
+    // last step controlled keeps moving the way it was driven.
+    double along, secant_norm, sign;
     PetscCall(metric_dot(t, T_, &along));
-    PetscCall(VecAXPBY(T_, (along < 0 ? -1.0 : 1.0) / norm, 0.0, t));
+    PetscCall(weighted_norm(T_, &secant_norm));
+    if (std::abs(along) > 0.2 * norm * secant_norm) {
+      sign = along < 0 ? -1.0 : 1.0;
+    } else {
+      double t_j, secant_j;
+      PetscCall(deformation(t, D2_));
+      PetscCall(component(D2_, control_, &t_j));
+      PetscCall(deformation(T_, D2_));
+      PetscCall(component(D2_, control_, &secant_j));
+      sign = t_j * secant_j < 0 ? -1.0 : 1.0;
+    }
+    PetscCall(VecAXPBY(T_, sign / norm, 0.0, t));
   }
   PetscCall(VecDestroy(&b));
   PetscCall(VecDestroy(&t));
