@@ -3,15 +3,17 @@
 // displacement u becomes an unknown of a bordered system that SNES solves, [R(x,u); c(x,u)] = 0.
 // c is either u - u_target (plain displacement control) or, to pass limit points of u, a local
 // parametrisation (Rheinboldt): the entry j of X = [x; u] that changes fastest along the path's
-// tangent t (from the factored bordered Jacobian) holds its predicted value, c = X_j - (X_k + ds t)_j. Near a limit point of u some
-// surface displacement takes over from u, so S-shaped P(u) curves are traced with their unstable
-// parts; the bordered row has a single entry, so the matrix stays as sparse as the stiffness.
+// tangent t (from the factored bordered Jacobian) holds its predicted value,
+// c = X_j - (X_k + ds t)_j. Near a limit point of u some surface displacement takes over from u,
+// so S-shaped P(u) curves are traced with their unstable parts; the bordered row has a single
+// entry, so the matrix stays as sparse as the stiffness.
 // Candidates for j and the step length ds use a diagonal metric W (the system's weights on x,
 // 1 on u) on the deformation: a change of state less the rigid motion of the driven body that
 // the change of u implies (the system's initial guess per unit u), so that a body translating
-// far from contact counts through u alone and the local deformation at contact is not diluted. Stability along the traced path
-// (under displacement control) changes at each limit point of u; the physical quasi-static path
-// then jumps at those points to the stable branch at the same u.
+// far from contact counts through u alone and the local deformation at contact is not diluted.
+// Stability along the traced path (under displacement control) changes at each limit point of
+// u; the physical quasi-static path then jumps at those points to the stable branch at the
+// same u. docs/theory.md gives the reasons.
 #include <petscsnes.h>
 
 #include <functional>
