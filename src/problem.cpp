@@ -452,6 +452,15 @@ ElementStatus q1p0(const NeoHookean& m, Kinematics k, const HexCoords& X, const 
   return hex_q1p0(m, k, X, x, e, f, K);
 }
 
+
+// The first N entries of a node array (cells keep 8 slots, faces 4, whatever their kind).
+template <int N, size_t M>
+std::array<PetscInt, N> first(const std::array<PetscInt, M>& a) {
+  std::array<PetscInt, N> out;
+  std::copy(a.begin(), a.begin() + N, out.begin());
+  return out;
+}
+
 // K into J at (rows, cols), and K * drive (the derivative through prescribed values) into col_u.
 template <int N, int M>
 PetscErrorCode add_block(Mat J, const std::array<PetscInt, N>& rows, const std::array<PetscInt, M>& cols,
@@ -467,32 +476,36 @@ PetscErrorCode add_block(Mat J, const std::array<PetscInt, N>& rows, const std::
   PetscFunctionReturn(0);
 }
 
-// Receives the neighbour couplings of one face and adds them to J.
-template <class FaceT>
-class CouplingToMatrix : public CouplingSink<FaceT> {
+// Receives the neighbour couplings of one face (SF) or cell (BF) and adds them to J: rows the
+// element's dofs, columns the dofs of the neighbour surface element's nodes.
+template <class Sink, class Block, int NR, class Face>
+class CouplingToMatrix : public Sink {
 public:
-  CouplingToMatrix(Mat J, const std::array<PetscInt, FaceT::ndof>& rows, const std::vector<PetscInt>& dof_global,
+  CouplingToMatrix(Mat J, const std::array<PetscInt, NR>& rows, const std::vector<PetscInt>& dof_global,
                    const std::vector<double>& dof_drive, PetscInt col_u)
       : J_(J), rows_(rows), dof_global_(dof_global), dof_drive_(dof_drive), col_u_(col_u) {}
-  void add(const CouplingBlock<FaceT>& b) override {
-    std::array<PetscInt, FaceT::ndof> cols;
-    Eigen::Matrix<double, FaceT::ndof, 1> drive;
-    for (int a = 0; a < FaceT::nodes; ++a)
-      for (int c = 0; c < FaceT::dim; ++c) {
-        cols[a * FaceT::dim + c] = dof_global_[b.node_ids[a] * FaceT::dim + c];
-        drive(a * FaceT::dim + c) = dof_drive_[b.node_ids[a] * FaceT::dim + c];
+  void add(const Block& b) override {
+    std::array<PetscInt, Face::ndof> cols;
+    Eigen::Matrix<double, Face::ndof, 1> drive;
+    for (int a = 0; a < Face::nodes; ++a)
+      for (int c = 0; c < Face::dim; ++c) {
+        cols[a * Face::dim + c] = dof_global_[b.node_ids[a] * Face::dim + c];
+        drive(a * Face::dim + c) = dof_drive_[b.node_ids[a] * Face::dim + c];
       }
-    if (!error) error = add_block<FaceT::ndof, FaceT::ndof>(J_, rows_, cols, b.block, drive, col_u_);
+    if (!error) error = add_block<NR, Face::ndof>(J_, rows_, cols, b.block, drive, col_u_);
   }
   PetscErrorCode error = 0;
 
 private:
   Mat J_;
-  const std::array<PetscInt, FaceT::ndof>& rows_;
+  const std::array<PetscInt, NR>& rows_;
   const std::vector<PetscInt>& dof_global_;
   const std::vector<double>& dof_drive_;
   PetscInt col_u_;
 };
+
+template <class FaceT>
+using FaceCoupling = CouplingToMatrix<CouplingSink<FaceT>, CouplingBlock<FaceT>, FaceT::ndof, FaceT>;
 
 }  // namespace
 
@@ -514,34 +527,46 @@ void Problem::add_nodal_contact(const typename FaceT::Nodes& x, const std::array
   for (int a = 0; a < FaceT::nodes; ++a) (*out)[ndofs + nodes[a]] += area / FaceT::nodes;
 }
 
+// One element's view of the local vectors: local dofs, global indices, drives, reference and
+// current positions of its N nodes (node-major dofs).
+template <int D, int N>
+struct ElementDofs {
+  std::array<PetscInt, D * N> dof, gidx;
+  Eigen::Matrix<double, D * N, 1> drive;
+  Eigen::Matrix<double, D, N> X, x;
+};
+
+template <int D, int N>
+void Problem::gather(const std::array<PetscInt, N>& nodes, const PetscScalar* xl, ElementDofs<D, N>* e) const {
+  for (int j = 0; j < N; ++j)
+    for (int c = 0; c < D; ++c) {
+      const PetscInt d = node_offset_[nodes[j]] + c;
+      e->dof[j * D + c] = d;
+      e->gidx[j * D + c] = dof_global_[d];
+      e->drive(j * D + c) = dof_drive_[d];
+      e->X(c, j) = reference_[d];
+      e->x(c, j) = e->X(c, j) + PetscRealPart(xl[d]);
+    }
+}
+
 template <int D>
 PetscErrorCode Problem::assemble_bulk(const Request& q, const PetscScalar* xl, PetscScalar* rl) {
   constexpr int npc = D == 2 ? 4 : 8, nd = D * npc;
-  using Coords = Eigen::Matrix<double, D, npc>;
   PetscFunctionBeginUser;
   for (const Cell& cell : cells_) {
-    Coords X, x;
-    std::array<PetscInt, nd> dof, gidx;
-    Eigen::Matrix<double, nd, 1> drive, force;
+    ElementDofs<D, npc> e;
+    gather<D, npc>(first<npc>(cell.nodes), xl, &e);
+    Eigen::Matrix<double, nd, 1> force;
     Eigen::Matrix<double, nd, nd> K;
-    for (int j = 0; j < npc; ++j)
-      for (int c = 0; c < D; ++c) {
-        const PetscInt d = node_offset_[cell.nodes[j]] + c;
-        dof[j * D + c] = d;
-        gidx[j * D + c] = dof_global_[d];
-        drive(j * D + c) = dof_drive_[d];
-        X(c, j) = reference_[d];
-        x(c, j) = X(c, j) + PetscRealPart(xl[d]);
-      }
     double energy;
-    const ElementStatus status = q1p0(spec_.materials[cell.body - 1], spec_.kinematics, X, x, energy, force, q.J ? &K : nullptr);
+    const ElementStatus status = q1p0(spec_.materials[cell.body - 1], spec_.kinematics, e.X, e.x, energy, force, q.J ? &K : nullptr);
     if (status != ElementStatus::ok) {
       *q.domain_error = true;
       continue;
     }
     if (rl)
-      for (int i = 0; i < nd; ++i) rl[dof[i]] += force(i);
-    if (q.J) PetscCall((add_block<nd, nd>(q.J, gidx, gidx, K, drive, q.col_u)));
+      for (int i = 0; i < nd; ++i) rl[e.dof[i]] += force(i);
+    if (q.J) PetscCall((add_block<nd, nd>(q.J, e.gidx, e.gidx, K, e.drive, q.col_u)));
   }
   PetscFunctionReturn(0);
 }
@@ -556,17 +581,9 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
   if (bf && !q.samples) PetscFunctionReturn(0);
   const Linearise lin = q.J && !bf ? Linearise::yes : Linearise::no;
   for (const Face& face : faces_) {
-    typename FaceT::Nodes x;
-    std::array<PetscInt, nf> dof, gidx;
-    Eigen::Matrix<double, nf, 1> drive;
-    for (int a = 0; a < FaceT::nodes; ++a)
-      for (int c = 0; c < D; ++c) {
-        const PetscInt d = node_offset_[face.nodes[a]] + c;
-        dof[a * D + c] = d;
-        gidx[a * D + c] = dof_global_[d];
-        drive(a * D + c) = dof_drive_[d];
-        x(c, a) = reference_[d] + PetscRealPart(xl[d]);
-      }
+    ElementDofs<D, FaceT::nodes> e;
+    gather<D, FaceT::nodes>(first<FaceT::nodes>(face.nodes), xl, &e);
+    const typename FaceT::Nodes& x = e.x;
     SampleSink sink(D, q.samples);
     PointSink* points = q.samples && face.body == q.sample_body ? &sink : nullptr;
     FaceContact<FaceT> res;
@@ -574,7 +591,7 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
       res = face_contact<FaceT>(x, spec_.law, *face.contact->obstacle, spec_.contact_gauss, lin, points);
     } else {
       const Surface& s = *surfaces_[face.contact->neighbour - 1];
-      CouplingToMatrix<FaceT> coupling(q.J, gidx, s.dof_global, s.dof_drive, q.col_u);
+      FaceCoupling<FaceT> coupling(q.J, e.gidx, s.dof_global, s.dof_drive, q.col_u);
       res = face_contact<FaceT>(x, spec_.law, *s.mesh, spec_.contact_gauss, lin, q.J && !bf ? &coupling : nullptr, points);
       PetscCall(coupling.error);
     }
@@ -584,10 +601,10 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
       continue;
     }
     if (rl)
-      for (int i = 0; i < nf; ++i) rl[dof[i]] += res.force(i);
-    if (q.J) PetscCall((add_block<nf, nf>(q.J, gidx, gidx, res.tangent, drive, q.col_u)));
+      for (int i = 0; i < nf; ++i) rl[e.dof[i]] += res.force(i);
+    if (q.J) PetscCall((add_block<nf, nf>(q.J, e.gidx, e.gidx, res.tangent, e.drive, q.col_u)));
     if (q.load_force && face.body == spec_.load_body) *q.load_force += res.total_force;
-    if (q.nodal_contact) add_nodal_contact<FaceT>(x, dof, res.force, face.nodes, q.nodal_contact);
+    if (q.nodal_contact) add_nodal_contact<FaceT>(x, e.dof, res.force, face.nodes, q.nodal_contact);
   }
   PetscFunctionReturn(0);
 }
@@ -604,33 +621,8 @@ struct CellOf<3> {
   using type = HexCell;
 };
 
-// Receives the neighbour couplings of one cell's body force and adds them to J.
 template <class CellT>
-class BodyCouplingToMatrix : public BodyCouplingSink<CellT> {
-public:
-  using Face = typename CellT::Face;
-  BodyCouplingToMatrix(Mat J, const std::array<PetscInt, CellT::ndof>& rows, const std::vector<PetscInt>& dof_global,
-                       const std::vector<double>& dof_drive, PetscInt col_u)
-      : J_(J), rows_(rows), dof_global_(dof_global), dof_drive_(dof_drive), col_u_(col_u) {}
-  void add(const BodyCouplingBlock<CellT>& b) override {
-    std::array<PetscInt, Face::ndof> cols;
-    Eigen::Matrix<double, Face::ndof, 1> drive;
-    for (int a = 0; a < Face::nodes; ++a)
-      for (int c = 0; c < Face::dim; ++c) {
-        cols[a * Face::dim + c] = dof_global_[b.node_ids[a] * Face::dim + c];
-        drive(a * Face::dim + c) = dof_drive_[b.node_ids[a] * Face::dim + c];
-      }
-    if (!error) error = add_block<CellT::ndof, Face::ndof>(J_, rows_, cols, b.block, drive, col_u_);
-  }
-  PetscErrorCode error = 0;
-
-private:
-  Mat J_;
-  const std::array<PetscInt, CellT::ndof>& rows_;
-  const std::vector<PetscInt>& dof_global_;
-  const std::vector<double>& dof_drive_;
-  PetscInt col_u_;
-};
+using CellCoupling = CouplingToMatrix<BodyCouplingSink<CellT>, BodyCouplingBlock<CellT>, CellT::ndof, typename CellT::Face>;
 }  // namespace
 
 // The BF contact term (E3, E5): every cell of a contact body within the law's cut-off of its
@@ -644,17 +636,9 @@ PetscErrorCode Problem::assemble_body_force(const Request& q, const PetscScalar*
   for (const ContactSpec& cs : spec_.contacts)
     for (const Cell& cell : cells_) {
       if (cell.body != cs.body) continue;
-      typename CellT::Nodes x;
-      std::array<PetscInt, nd> dof, gidx;
-      Eigen::Matrix<double, nd, 1> drive;
-      for (int j = 0; j < npc; ++j)
-        for (int c = 0; c < D; ++c) {
-          const PetscInt d = node_offset_[cell.nodes[j]] + c;
-          dof[j * D + c] = d;
-          gidx[j * D + c] = dof_global_[d];
-          drive(j * D + c) = dof_drive_[d];
-          x(c, j) = reference_[d] + PetscRealPart(xl[d]);
-        }
+      ElementDofs<D, npc> e;
+      gather<D, npc>(first<npc>(cell.nodes), xl, &e);
+      const typename CellT::Nodes& x = e.x;
       BodyContact<CellT> res;
       if (cs.obstacle) {
         if (!cell_within<CellT>(x, *cs.obstacle, spec_.law.cutoff)) continue;
@@ -662,7 +646,7 @@ PetscErrorCode Problem::assemble_body_force(const Request& q, const PetscScalar*
       } else {
         const Surface& s = *surfaces_[cs.neighbour - 1];
         if (!cell_within<CellT>(x, *s.mesh, spec_.law.cutoff)) continue;
-        BodyCouplingToMatrix<CellT> coupling(q.J, gidx, s.dof_global, s.dof_drive, q.col_u);
+        CellCoupling<CellT> coupling(q.J, e.gidx, s.dof_global, s.dof_drive, q.col_u);
         res = body_contact<CellT>(x, spec_.law, *s.mesh, spec_.body_gauss, lin, q.J ? &coupling : nullptr);
         PetscCall(coupling.error);
       }
@@ -671,8 +655,8 @@ PetscErrorCode Problem::assemble_body_force(const Request& q, const PetscScalar*
         continue;
       }
       if (rl)
-        for (int i = 0; i < nd; ++i) rl[dof[i]] += res.force(i);
-      if (q.J) PetscCall((add_block<nd, nd>(q.J, gidx, gidx, res.tangent, drive, q.col_u)));
+        for (int i = 0; i < nd; ++i) rl[e.dof[i]] += res.force(i);
+      if (q.J) PetscCall((add_block<nd, nd>(q.J, e.gidx, e.gidx, res.tangent, e.drive, q.col_u)));
       if (q.load_force && cs.body == spec_.load_body) *q.load_force += res.total_force;
     }
   PetscFunctionReturn(0);
@@ -879,15 +863,10 @@ PetscErrorCode Problem::cell_stresses(const PetscScalar* xl, std::vector<Mat3>* 
   PetscFunctionBeginUser;
   sigma->clear();
   for (const Cell& cell : cells_) {
-    Eigen::Matrix<double, D, npc> X, x;
-    for (int j = 0; j < npc; ++j)
-      for (int c = 0; c < D; ++c) {
-        const PetscInt d = node_offset_[cell.nodes[j]] + c;
-        X(c, j) = reference_[d];
-        x(c, j) = X(c, j) + PetscRealPart(xl[d]);
-      }
+    ElementDofs<D, npc> e;
+    gather<D, npc>(first<npc>(cell.nodes), xl, &e);
     Mat3 s;
-    if (q1p0_centre_stress(spec_.materials[cell.body - 1], spec_.kinematics, X, x, &s) != ElementStatus::ok)
+    if (q1p0_centre_stress(spec_.materials[cell.body - 1], spec_.kinematics, e.X, e.x, &s) != ElementStatus::ok)
       s.setConstant(NAN);
     sigma->push_back(s);
   }

@@ -21,6 +21,9 @@
 
 namespace cgc {
 
+template <int D, int N>
+struct ElementDofs;  // one element's dofs and positions (src/problem.cpp)
+
 struct ContactSpec {
   int body = 0;       // the faces of this body carry the traction
   int neighbour = 0;  // body id of the deformable neighbour, or 0 with `obstacle`
@@ -104,6 +107,8 @@ private:
   PetscErrorCode fill_local(Vec x, double u);
   PetscErrorCode update_surfaces();
   PetscErrorCode gather_positions(Surface& s, const PetscScalar* displacement);
+  template <int D, int N>
+  void gather(const std::array<PetscInt, N>& nodes, const PetscScalar* xl, ElementDofs<D, N>* e) const;
   template <class FaceT>
   void add_nodal_contact(const typename FaceT::Nodes& x, const std::array<PetscInt, FaceT::ndof>& dof,
                          const Eigen::Matrix<double, FaceT::ndof, 1>& force, const std::array<PetscInt, 4>& nodes,
