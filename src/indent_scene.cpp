@@ -57,6 +57,7 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
   PetscCall(PetscOptionsReal("-azimuth", "pyramid rotation about its axis, degrees", "", o->azimuth, &o->azimuth, nullptr));
   PetscCall(PetscOptionsReal("-ds_max", "largest path step", "", o->path.ds_max, &o->path.ds_max, nullptr));
   PetscCall(PetscOptionsInt("-max_steps", "most path steps", "", o->path.max_steps, &o->path.max_steps, nullptr));
+  PetscCall(PetscOptionsInt("-reuse_its", "keep the factorisation while GMRES needs at most this many iterations more than after it (0: factor at every Newton iteration)", "", o->path.reuse_its, &o->path.reuse_its, nullptr));
   PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
   PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
   PetscOptionsEnd();

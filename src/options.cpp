@@ -11,7 +11,8 @@ bool petsc_family(const char* name) {
   static const char* prefixes[] = {"snes_", "ksp_", "pc_", "mat_", "vec_", "dm_", "petscpartitioner_", "log",
                                    "options_", "info", "malloc", "help", "viewer_", "draw", "on_error",
                                    "fp_trap", "objects", "check_pointer", "mpi", "sf_", "is_", "ts_",
-                                   "petsc", "history", "memory", "no_signal", "start_in", "stop_for"};
+                                   "petsc", "history", "memory", "no_signal", "start_in", "stop_for", "fieldsplit_",
+                                   "mg_"};
   for (const char* p : prefixes)
     if (std::strncmp(name, p, std::strlen(p)) == 0) return true;
   return false;

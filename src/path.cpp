@@ -1,5 +1,7 @@
 #include "cgc/path.hpp"
 
+#include <petscmat.h>
+#include <petscpc.h>
 #include <petsctime.h>
 
 #include <algorithm>
@@ -24,6 +26,7 @@ void PathOptions::validate() const {
   need(u_stop < u_turn, "path: u_stop must lie below u_turn");
   need(record_tol > 0, "path: record_tol must be > 0");
   need(start_backoff >= 0 && max_backoff >= 0, "path: start_backoff and max_backoff must be >= 0");
+  need(reuse_its >= 0, "-reuse_its must be >= 0 (0: factor at every Newton iteration)");
 }
 
 std::string PathPoint::branch() const {
@@ -80,7 +83,7 @@ PathFollower::PathFollower(EquilibriumSystem& system, const PathOptions& options
 PathFollower::~PathFollower() {
   SNESDestroy(&snes_);
   MatDestroy(&J_);
-  for (Vec* v : {&X_, &F_, &Xk_, &T_, &Xpred_, &W_, &D_, &D2_, &G_, &xview_, &rview_}) VecDestroy(v);
+  for (Vec* v : {&X_, &F_, &Xk_, &T_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_, &xview_, &rview_}) VecDestroy(v);
 }
 
 PetscErrorCode PathFollower::setup() {
@@ -93,7 +96,7 @@ PetscErrorCode PathFollower::setup() {
   PetscCall(VecGetLocalSize(tmpl, &n_local_));
   PetscCall(VecGetSize(tmpl, &N_));
   PetscCall(VecCreateMPI(comm_, n_local_ + (rank_ == last_ ? 1 : 0), N_ + 1, &X_));
-  for (Vec* v : {&F_, &Xk_, &T_, &Xpred_, &W_, &D_, &D2_, &G_}) PetscCall(VecDuplicate(X_, v));
+  for (Vec* v : {&F_, &Xk_, &T_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_}) PetscCall(VecDuplicate(X_, v));
   PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &xview_));
   PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &rview_));
 
@@ -129,7 +132,15 @@ PetscErrorCode PathFollower::setup() {
   KSP ksp;
   PC pc;
   PetscCall(SNESGetKSP(snes_, &ksp));
-  PetscCall(KSPSetType(ksp, KSPPREONLY));
+  if (opt_.reuse_its > 0) {
+    // An old factorisation is a near-exact preconditioner: GMRES converges in a few iterations
+    // each of which gains orders of magnitude, so a tight tolerance keeps Newton quadratic.
+    PetscCall(KSPSetType(ksp, KSPGMRES));
+    PetscCall(KSPGMRESSetRestart(ksp, 3 * opt_.reuse_its));
+    PetscCall(KSPSetTolerances(ksp, 1e-10, 1e-50, PETSC_DEFAULT, 3 * opt_.reuse_its));
+  } else {
+    PetscCall(KSPSetType(ksp, KSPPREONLY));
+  }
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(PCSetType(pc, PCLU));
   PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
@@ -137,6 +148,31 @@ PetscErrorCode PathFollower::setup() {
   // scene meshes, so the absolute tolerance sits above it (all overridable with -snes_*).
   PetscCall(SNESSetTolerances(snes_, 1e-8, 1e-10, 1e-12, 30, 100000));
   PetscCall(SNESSetFromOptions(snes_));
+  PetscBool split;
+  PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split));
+  if (split) PetscCall(split_border(pc));
+  PetscFunctionReturn(0);
+}
+
+// For -pc_type fieldsplit: the path parameter u as split "u" (first: its row is the path
+// constraint, which in displacement control fixes u outright) and the displacements as split
+// "x", carrying the system's near-nullspace for an algebraic multigrid on the stiffness.
+PetscErrorCode PathFollower::split_border(PC pc) {
+  PetscInt start;
+  IS is_u, is_x;
+  MatNullSpace modes;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetOwnershipRange(X_, &start, nullptr));
+  PetscCall(ISCreateStride(comm_, rank_ == last_ ? 1 : 0, N_, 1, &is_u));
+  PetscCall(ISCreateStride(comm_, n_local_, start, 1, &is_x));
+  PetscCall(sys_.near_nullspace(&modes));
+  if (modes) PetscCall(PetscObjectCompose(reinterpret_cast<PetscObject>(is_x), "nearnullspace",
+                                          reinterpret_cast<PetscObject>(modes)));
+  PetscCall(PCFieldSplitSetIS(pc, "u", is_u));
+  PetscCall(PCFieldSplitSetIS(pc, "x", is_x));
+  PetscCall(MatNullSpaceDestroy(&modes));
+  PetscCall(ISDestroy(&is_u));
+  PetscCall(ISDestroy(&is_x));
   PetscFunctionReturn(0);
 }
 
@@ -170,7 +206,28 @@ PetscErrorCode PathFollower::form_function(SNES, Vec X, Vec F, void* ctx) {
 }
 
 PetscErrorCode PathFollower::form_jacobian(SNES, Vec X, Mat J, Mat, void* ctx) {
-  return static_cast<PathFollower*>(ctx)->jacobian(X, J);
+  auto* self = static_cast<PathFollower*>(ctx);
+  PetscFunctionBeginUser;
+  PetscCall(self->jacobian(X, J));
+  if (self->opt_.reuse_its > 0) PetscCall(self->choose_rebuild());
+  PetscFunctionReturn(0);
+}
+
+// SNES consults the lag right after the Jacobian callback: -2 rebuilds the preconditioner once,
+// -1 keeps it. It is kept while GMRES needs at most reuse_its iterations more than it did right
+// after the last rebuild (an approximate factorisation, e.g. block low-rank, needs a few anyway).
+PetscErrorCode PathFollower::choose_rebuild() {
+  KSP ksp;
+  PetscInt its;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(KSPGetIterationNumber(ksp, &its));
+  if (fresh_its_ < 0) fresh_its_ = its;
+  if (its > fresh_its_ + opt_.reuse_its) rebuild_ = true;
+  PetscCall(SNESSetLagPreconditioner(snes_, rebuild_ ? -2 : -1));
+  if (rebuild_) fresh_its_ = -1;
+  rebuild_ = false;
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode PathFollower::function(Vec X, Vec F) {
@@ -343,8 +400,16 @@ PetscErrorCode PathFollower::solve(Vec X, int* its, bool* ok) {
   PetscInt n;
   PetscFunctionBeginUser;
   if (!J_) PetscCall(build_matrix(X));
+  if (opt_.reuse_its > 0) PetscCall(VecCopy(X, Xretry_));
   PetscCall(SNESSolve(snes_, nullptr, X));
   PetscCall(SNESGetConvergedReason(snes_, &reason));
+  if (reason == SNES_DIVERGED_LINEAR_SOLVE && opt_.reuse_its > 0) {
+    // The kept preconditioner no longer serves this Jacobian: once more with a fresh one.
+    rebuild_ = true;
+    PetscCall(VecCopy(Xretry_, X));
+    PetscCall(SNESSolve(snes_, nullptr, X));
+    PetscCall(SNESGetConvergedReason(snes_, &reason));
+  }
   PetscCall(SNESGetIterationNumber(snes_, &n));
   *its = static_cast<int>(n);
   *ok = reason > 0;
@@ -445,35 +510,51 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
   PetscFunctionReturn(0);
 }
 
-// The tangent of the path at the state just converged: the bordered Jacobian's factorisation
-// (from the last Newton iterate) applied to e_N, since dR = 0 along the path and the
-// constraint row fixes the scale; oriented like the secant in T_, which stays if the solve
-// fails. Near a sharply turning limit point the secant can be tens of degrees off the tangent.
+// The tangent of the path at the state just converged: the bordered Jacobian A (from the last
+// Newton iterate; with reuse_its > 0 refactored at the state itself, which the next Newton
+// iterations then reuse) applied to e_N: dR = 0 along the path and the constraint row c fixes
+// the scale, c.t = 1.
+// Orientation: like the secant where the two clearly agree or disagree. Where the tangent is
+// nearly perpendicular to it (a sharp limit point between the two states), by the determinant:
+// det[J; t^T] = det(A) |t|^2 (matrix determinant lemma), and sign(det[J; t^T]) is constant along
+// the path between bifurcation points (where it changes although the tangent does not, which is
+// why the secant decides first), so the sign of t follows sign(det A) -- exact at a limit point
+// however sharp, when the factorisation reports its determinant (MUMPS). Without it, the way
+// the last controlled entry was driven. The secant in T_ stays if the solve fails.
 PetscErrorCode PathFollower::exact_tangent() {
   KSP ksp;
   KSPConvergedReason reason;
   Vec b, t;
   PetscFunctionBeginUser;
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  if (opt_.reuse_its > 0) {
+    PetscCall(jacobian(X_, J_));
+    PetscCall(KSPSetReusePreconditioner(ksp, PETSC_FALSE));
+    PetscCall(KSPSetUp(ksp));
+    PetscCall(SNESSetLagPreconditioner(snes_, -1));
+    fresh_its_ = -1;
+  }
   PetscCall(VecDuplicate(X_, &b));
   PetscCall(VecDuplicate(X_, &t));
   PetscCall(VecZeroEntries(b));
   if (rank_ == last_) PetscCall(VecSetValue(b, N_, 1.0, INSERT_VALUES));
   PetscCall(VecAssemblyBegin(b));
   PetscCall(VecAssemblyEnd(b));
-  PetscCall(SNESGetKSP(snes_, &ksp));
   PetscCall(KSPSolve(ksp, b, t));
   PetscCall(KSPGetConvergedReason(ksp, &reason));
   double norm = 0;
   if (reason > 0) PetscCall(weighted_norm(t, &norm));
   if (reason > 0 && std::isfinite(norm) && norm > 0) {
-    // Orientation: like the secant where the two clearly agree or disagree; where the tangent
-    // is nearly perpendicular to it (a sharp limit point between the two states), the entry the
-    // last step controlled keeps moving the way it was driven.
-    double along, secant_norm, sign;
+    double det_sign, along, secant_norm, sign;
+    PetscCall(determinant_sign(ksp, &det_sign));
     PetscCall(metric_dot(t, T_, &along));
     PetscCall(weighted_norm(T_, &secant_norm));
-    if (std::abs(along) > 0.2 * norm * secant_norm) {
-      sign = along < 0 ? -1.0 : 1.0;
+    const double cos_secant = along / (norm * secant_norm);
+    if (det_sign != 0 && orientation_ != 0) {
+      sign = orientation_ * det_sign;
+      if (sign * cos_secant < -0.9) sign = -sign;  // a bifurcation point passed: det flips, t does not
+    } else if (std::abs(cos_secant) > 0.2) {
+      sign = cos_secant < 0 ? -1.0 : 1.0;
     } else {
       double t_j, secant_j;
       PetscCall(deformation(t, D2_));
@@ -482,10 +563,38 @@ PetscErrorCode PathFollower::exact_tangent() {
       PetscCall(component(D2_, control_, &secant_j));
       sign = t_j * secant_j < 0 ? -1.0 : 1.0;
     }
+    orientation_ = det_sign * sign;
     PetscCall(VecAXPBY(T_, sign / norm, 0.0, t));
   }
   PetscCall(VecDestroy(&b));
   PetscCall(VecDestroy(&t));
+  PetscFunctionReturn(0);
+}
+
+// The sign of the determinant of the factored bordered Jacobian, 0 where the solver does not
+// give it. MUMPS computes it (ICNTL(33)) from the factorisations after the first.
+PetscErrorCode PathFollower::determinant_sign(KSP ksp, double* sign) {
+  PC pc;
+  PetscBool lu;
+  MatSolverType type;
+  Mat F;
+  PetscFunctionBeginUser;
+  *sign = 0;
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCLU, &lu));
+  if (!lu) PetscFunctionReturn(0);
+  PetscCall(PCFactorGetMatSolverType(pc, &type));
+  if (!type || std::string(type) != MATSOLVERMUMPS) PetscFunctionReturn(0);
+  PetscCall(PCFactorGetMatrix(pc, &F));
+  PetscInt wanted;
+  PetscCall(MatMumpsGetIcntl(F, 33, &wanted));
+  if (wanted) {
+    PetscReal mantissa;
+    PetscCall(MatMumpsGetRinfog(F, 12, &mantissa));
+    *sign = mantissa > 0 ? 1.0 : mantissa < 0 ? -1.0 : 0.0;
+  } else {
+    PetscCall(MatMumpsSetIcntl(F, 33, 1));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -665,6 +774,7 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
     if (turn_reached(path_.back())) {
       retracting_ = true;
       PetscCall(VecScale(T_, -1.0));
+      orientation_ = -orientation_;
     } else if (retracting_ && path_.back().stable && path_.back().u <= opt_.u_stop) {
       completed_ = true;
       break;

@@ -821,6 +821,48 @@ PetscErrorCode Problem::metric_weights(Vec w) {
   PetscFunctionReturn(0);
 }
 
+// Rigid translations and rotations of the reference positions, restricted to the free dofs
+// (the constraints make none of them an exact null vector, but multigrid needs them to build
+// coarse spaces that can represent the smooth, nearly rigid part of an elastic solution).
+PetscErrorCode Problem::near_nullspace(MatNullSpace* space) {
+  const int nmodes = dim_ == 2 ? 3 : 6;
+  std::vector<Vec> modes(nmodes);
+  PetscFunctionBeginUser;
+  for (int m = 0; m < nmodes; ++m) {
+    PetscScalar* vl;
+    PetscCall(VecDuplicate(x_template_, &modes[m]));
+    PetscCall(VecZeroEntries(r_local_));
+    PetscCall(VecGetArray(r_local_, &vl));
+    for (PetscInt off : node_offset_) {
+      if (off < 0) continue;
+      const double* X = &reference_[off];
+      if (m < dim_) {
+        vl[off + m] = 1.0;
+      } else if (dim_ == 2) {
+        vl[off] = -X[1], vl[off + 1] = X[0];
+      } else {  // rotation about axis m - 3: e_a x X
+        const int a = m - 3, b = (a + 1) % 3, c = (a + 2) % 3;
+        vl[off + b] = -X[c], vl[off + c] = X[b];
+      }
+    }
+    PetscCall(VecRestoreArray(r_local_, &vl));
+    PetscCall(DMLocalToGlobal(dm_, r_local_, INSERT_VALUES, modes[m]));
+    // Gram-Schmidt, twice for the rotations that are nearly translations far from the origin.
+    for (int pass = 0; pass < 2; ++pass)
+      for (int k = 0; k < m; ++k) {
+        PetscScalar d;
+        PetscCall(VecDot(modes[m], modes[k], &d));
+        PetscCall(VecAXPY(modes[m], -d, modes[k]));
+      }
+    PetscReal norm;
+    PetscCall(VecNormalize(modes[m], &norm));
+    PetscCheck(norm > 0, comm(), PETSC_ERR_PLIB, "near-nullspace mode %d vanishes on the free dofs", m);
+  }
+  PetscCall(MatNullSpaceCreate(comm(), PETSC_FALSE, nmodes, modes.data(), space));
+  for (Vec& v : modes) PetscCall(VecDestroy(&v));
+  PetscFunctionReturn(0);
+}
+
 }  // namespace cgc
 
 namespace cgc {

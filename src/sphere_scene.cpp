@@ -82,6 +82,7 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
   PetscCall(PetscOptionsReal("-ds_max", "largest path step (deformation metric, r0), > ds_min", "", o->path.ds_max, &o->path.ds_max, nullptr));
   PetscCall(PetscOptionsReal("-ds_min", "smallest path step before the run stops", "", o->path.ds_min, &o->path.ds_min, nullptr));
   PetscCall(PetscOptionsInt("-max_steps", "most path steps, >= 2", "", o->path.max_steps, &o->path.max_steps, nullptr));
+  PetscCall(PetscOptionsInt("-reuse_its", "keep the factorisation while GMRES needs at most this many iterations more than after it (0: factor at every Newton iteration)", "", o->path.reuse_its, &o->path.reuse_its, nullptr));
   PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
   PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
   PetscOptionsEnd();

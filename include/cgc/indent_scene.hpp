@@ -29,7 +29,13 @@ struct IndentSceneOptions {
   double azimuth = 0.0;      // pyramid rotation about its axis, degrees
   std::string partitioner = "metis";
   std::string output_dir = "results/indent";
-  PathOptions path;
+  // 3D: a factorisation costs about 50 triangular solves (docs/performance.md), so it is kept
+  // while GMRES needs at most 10 iterations more than right after it.
+  PathOptions path = [] {
+    PathOptions p;
+    p.reuse_its = 10;
+    return p;
+  }();
 
   void validate() const;
   double R0() const { return gamma_L; }

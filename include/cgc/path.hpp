@@ -61,6 +61,11 @@ struct PathOptions {
   std::vector<RecordTarget> record;  // states to record on approach
   double record_tol = 1e-4;   // tolerance of their values (absolute: r0, or E r0^2 for P)
   bool progress = true;       // print a line per accepted state
+  // Linear solves: 0 factors the Jacobian at every Newton iteration (LU, KSPPREONLY). K > 0
+  // keeps the preconditioner (the LU of an earlier Jacobian, or whatever -pc_type builds) as
+  // long as GMRES on the current Jacobian needs at most K iterations, and rebuilds it at the
+  // next Jacobian otherwise, or at once when a linear solve fails.
+  int reuse_its = 0;
 
   void validate() const;      // throws std::invalid_argument naming the option
 };
@@ -117,6 +122,8 @@ private:
   };
   static PetscErrorCode form_function(SNES, Vec X, Vec F, void* ctx);
   static PetscErrorCode form_jacobian(SNES, Vec X, Mat J, Mat P, void* ctx);
+  PetscErrorCode choose_rebuild();
+  PetscErrorCode determinant_sign(KSP ksp, double* sign);
   PetscErrorCode function(Vec X, Vec F);
   PetscErrorCode jacobian(Vec X, Mat J);
   PetscErrorCode get_u(Vec X, double* u) const;
@@ -138,6 +145,7 @@ private:
   PetscErrorCode accept(const Candidate& c, const PointCallback& on_point);
   PetscErrorCode start(const PointCallback& on_point, bool* ok);
   PetscErrorCode solve_from_guess(double u, Vec guess, const PointCallback& on_point, bool* ok);
+  PetscErrorCode split_border(PC pc);
   bool turn_reached(const PathPoint& p) const;
   bool crosses_limit(const Candidate& c) const;
 
@@ -148,9 +156,13 @@ private:
   PetscInt n_local_ = 0, N_ = 0;  // x dofs on this rank; global index of u
   SNES snes_ = nullptr;
   Mat J_ = nullptr;
+  bool rebuild_ = true;  // rebuild the preconditioner at the next Jacobian (reuse_its > 0)
+  PetscInt fresh_its_ = -1;  // linear iterations right after the last rebuild (-1: not yet)
+  double orientation_ = 0;  // sign of det[J; t^T] along the path (0: not known yet)
   Vec X_ = nullptr, F_ = nullptr, Xk_ = nullptr, T_ = nullptr, Xpred_ = nullptr, W_ = nullptr;
   Vec D_ = nullptr, D2_ = nullptr;  // work vectors
   Vec G_ = nullptr;  // rigid motion of the driven body per unit u (0 at u)
+  Vec Xretry_ = nullptr;  // start of a Newton solve, for its retry with a fresh preconditioner
   Vec xview_ = nullptr, rview_ = nullptr;
   Mode mode_ = Mode::displacement;
   bool retracting_ = false;

@@ -69,6 +69,7 @@ public:
   PetscErrorCode pattern(Vec x, double u, Mat prealloc, PetscInt col_u) override;
   PetscErrorCode metric_weights(Vec w) override;
   PetscErrorCode observe(Vec x, double u, Observation* obs) override;
+  PetscErrorCode near_nullspace(MatNullSpace* space) override;
 
   // The contact tractions on `body`'s faces at (x, u), sorted by radius, on every rank.
   PetscErrorCode pressure_profile(Vec x, double u, int body, std::vector<PressureSample>* out);

@@ -32,6 +32,12 @@ public:
   // Diagonal weights of the path metric on x (zero where a dof does not count).
   virtual PetscErrorCode metric_weights(Vec w) = 0;
   virtual PetscErrorCode observe(Vec x, double u, Observation* obs) = 0;
+  // The modes an algebraic multigrid should keep on its coarse levels (for elasticity the rigid
+  // motions of the free dofs), orthonormal, in the x layout; none (nullptr) by default.
+  virtual PetscErrorCode near_nullspace(MatNullSpace* space) {
+    *space = nullptr;
+    return 0;
+  }
 };
 
 }  // namespace cgc
