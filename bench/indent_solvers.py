@@ -28,11 +28,12 @@ CONFIGS = [
     ("lu-reuse", "MUMPS LU kept while GMRES needs <= 10 more iterations", "-reuse_its 10"),
     ("blr-reuse", "MUMPS block low-rank LU (eps 1e-5), kept likewise",
      "-reuse_its 10 -mat_mumps_icntl_35 1 -mat_mumps_cntl_7 1e-5"),
-    ("gamg", "GMRES, field split u | x, GAMG on x with the rigid-body near-nullspace",
+    ("gamg", "GMRES, field split u | x, GAMG on x with the rigid-body near-nullspace, 4 smoothing steps",
      FIELDSPLIT + "-fieldsplit_x_pc_type gamg -fieldsplit_x_mg_levels_ksp_max_it 4"),
     ("hypre", "GMRES, field split u | x, BoomerAMG on x",
      FIELDSPLIT + "-fieldsplit_x_pc_type hypre -fieldsplit_x_pc_hypre_boomeramg_strong_threshold 0.5"),
 ]
+SLOW = {"gamg", "hypre"}  # run once: minutes each, and far from the direct solvers
 EVENTS = ["MatLUFactorNum", "MatSolve", "KSPSolve", "SNESJacobianEval", "SNESFunctionEval", "PCSetUp"]
 
 
@@ -78,8 +79,9 @@ def main():
     for name, what, opts in CONFIGS:
         if args.only and name not in args.only:
             continue
-        runs = [run(args, opts) for _ in range(args.repeat)]
+        runs = [run(args, opts) for _ in range(1 if name in SLOW else args.repeat)]
         med = {k: statistics.median(r.get(k, 0) for r in runs) for k in runs[0]}
+        med["runs"] = len(runs)
         rows.append((name, what, opts, med, runs[0]))
         print(f"{name}: {med['wall']:.1f} s, {med['newton']:.0f} Newton, {med['linear']:.0f} linear its", flush=True)
     base = rows[0][3]["wall"] if rows else 1
@@ -87,14 +89,14 @@ def main():
         f.write(f"# Indent scene: linear solvers ({args.mesh} mesh, first {args.states} states, "
                 f"gamma_W = 1000, {args.ranks} ranks)\n\n")
         f.write(f"Command: `bench/indent_solvers.py --mesh {args.mesh} --states {args.states} "
-                f"--repeat {args.repeat} --ranks {args.ranks}`; medians of {args.repeat} runs; load at start: {load}.\n\n")
-        f.write("| solver | wall s | vs first | Newton its | linear its | factorisations | s each | "
-                "triangular solves | s each | Jacobians | s each | last P (E r0^2) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+                f"--repeat {args.repeat} --ranks {args.ranks}`; medians over the runs; load at start: {load}.\n\n")
+        f.write("| solver | runs | wall s | vs first | Newton its | linear its | factorisations | s each | "
+                "triangular solves | s each | Jacobians | s each | last P (E r0^2) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for name, what, opts, m, r in rows:
             def each(ev):
                 n = m.get(ev + "_n", 0)
                 return f"{m.get(ev + '_t', 0) / n:.3g}" if n else "-"
-            f.write(f"| {name} | {m['wall']:.1f} | {m['wall'] / base:.2f} | {m['newton']:.0f} | {m['linear']:.0f} | "
+            f.write(f"| {name} | {m['runs']} | {m['wall']:.1f} | {m['wall'] / base:.2f} | {m['newton']:.0f} | {m['linear']:.0f} | "
                     f"{m.get('MatLUFactorNum_n', 0):.0f} | {each('MatLUFactorNum')} | {m.get('MatSolve_n', 0):.0f} | "
                     f"{each('MatSolve')} | {m.get('SNESJacobianEval_n', 0):.0f} | {each('SNESJacobianEval')} | "
                     f"{r.get('P_last', float('nan')):.9g} |\n")

@@ -54,6 +54,7 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
   PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per direction", "", o->quadrature, &o->quadrature, nullptr));
   PetscCall(PetscOptionsString("-kinematics", "finite or small", "", kin, kin, sizeof kin, nullptr));
   PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
+  PetscCall(PetscOptionsBool("-attraction", "false: repulsive wall only (adhesion switched off)", "", o->attraction, &o->attraction, nullptr));
   PetscCall(PetscOptionsReal("-azimuth", "pyramid rotation about its axis, degrees", "", o->azimuth, &o->azimuth, nullptr));
   PetscCall(PetscOptionsReal("-ds_max", "largest path step", "", o->path.ds_max, &o->path.ds_max, nullptr));
   PetscCall(PetscOptionsInt("-max_steps", "most path steps", "", o->path.max_steps, &o->path.max_steps, nullptr));
@@ -92,6 +93,7 @@ ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
   spec.materials = {NeoHookean{o.E, o.nu}};
   spec.kinematics = o.kinematics;
   spec.law = scene_law(o.w0(), o.cutoff);
+  spec.law.attraction = o.attraction;
   spec.contact_gauss = o.quadrature;
   auto pyramid = std::make_shared<VickersPyramid>(Vec3(0, 0, o.gap * o.R0()), VickersPyramid::vickers_half_angle, o.azimuth);
   spec.contacts = {ContactSpec{film_body, 0, pyramid}};

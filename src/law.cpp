@@ -57,18 +57,20 @@ LawValue pair_potential(double eps, double r0, double r) {
 LawValue body_force(const InteractionLaw& law, double r) {
   const double s = law.r0 / r, s4 = std::pow(s, 4), s10 = std::pow(s, 10);
   const double c = pi * law.w0 / law.r0;
-  return tapered(law, r, {c * (s10 / 5.0 - s4), c * (-2.0 * s10 + 4.0 * s4) / r});
+  const double a = law.attraction ? 1.0 : 0.0;
+  return tapered(law, r, {c * (s10 / 5.0 - a * s4), c * (-2.0 * s10 + 4.0 * a * s4) / r});
 }
 
 LawValue surface_traction(const InteractionLaw& law, double r) {
   const double s = law.r0 / r, s3 = s * s * s, s9 = s3 * s3 * s3;
   const double c = pi * law.w0;
-  return tapered(law, r, {c * (s9 / 45.0 - s3 / 3.0), c * (-s9 / 5.0 + s3) / r});
+  const double a = law.attraction ? 1.0 : 0.0;
+  return tapered(law, r, {c * (s9 / 45.0 - a * s3 / 3.0), c * (-s9 / 5.0 + a * s3) / r});
 }
 
 double surface_energy(const InteractionLaw& law, double r) {
   const double s2 = std::pow(law.r0 / r, 2), s8 = s2 * s2 * s2 * s2;
-  return pi * law.w0 * law.r0 * (s8 / 360.0 - s2 / 6.0);
+  return pi * law.w0 * law.r0 * (s8 / 360.0 - (law.attraction ? s2 / 6.0 : 0.0));
 }
 
 double equilibrium_gap(const InteractionLaw& law) { return std::pow(15.0, -1.0 / 6.0) * law.r0; }

@@ -27,6 +27,7 @@ struct IndentSceneOptions {
   Kinematics kinematics = Kinematics::finite;
   double cutoff = 1e300;
   double azimuth = 0.0;      // pyramid rotation about its axis, degrees
+  PetscBool attraction = PETSC_TRUE;  // PETSC_FALSE: adhesion switched off (repulsive wall only)
   std::string partitioner = "metis";
   std::string output_dir = "results/indent";
   // 3D: a factorisation costs about 50 triangular solves (docs/performance.md), so it is kept

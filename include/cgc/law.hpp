@@ -14,6 +14,10 @@ struct InteractionLaw {
   // traction C1, so Newton sees no jump; inside cutoff - taper the law is exact. Infinity: no cut.
   double cutoff = std::numeric_limits<double>::infinity();
   double taper = 0.0;
+  // false: the attractive terms are dropped and only the repulsive wall remains ("adhesion
+  // switched off", the reference that shows what adhesion adds). The closed forms below
+  // (gaps, tension, work of adhesion) describe the full law.
+  bool attraction = true;
 
   void validate() const;  // throws std::invalid_argument naming the bad parameter
 };

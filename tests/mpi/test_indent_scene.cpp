@@ -10,10 +10,12 @@ namespace {
 
 // A very coarse quarter film (4 elements through the thickness), weak adhesion, 25 states of
 // loading: enough to be in contact (the tip reaches the film at u = gap = 1.5 r0).
-std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double azimuth = 0) {
+std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double azimuth = 0,
+                                   bool attraction = true) {
   cgc::IndentSceneOptions o;
   o.gamma_W = gamma_W;
   o.azimuth = azimuth;
+  o.attraction = attraction ? PETSC_TRUE : PETSC_FALSE;
   o.mesh.elements_per_R0 = 4;
   o.quadrature = 13;
   o.path.max_steps = 25;
@@ -103,4 +105,31 @@ TEST_CASE("coarse indent: strong adhesion attracts before contact and lowers the
   CAPTURE(u);
   REQUIRE(u > gap);
   CHECK(load_at(strong, u) < load_at(weak, u));
+}
+
+TEST_CASE("coarse indent: weak adhesion is close to adhesion switched off") {
+  // gamma_W = 1000 against the same run with the attractive terms dropped (repulsive wall
+  // only): the paths differ by the adhesive pull alone, which at this strength is a small part
+  // of the load once the indenter is well in contact.
+  const auto weak = indent(PETSC_COMM_WORLD, 1000), off = indent(PETSC_COMM_WORLD, 1000, 0, false);
+  for (const auto& p : off) CHECK(p.P >= 0);  // nothing attracts
+  auto load_at = [](const std::vector<cgc::PathPoint>& path, double u) {
+    for (size_t i = 1; i < path.size(); ++i)
+      if ((path[i - 1].u - u) * (path[i].u - u) <= 0 && path[i].u != path[i - 1].u)
+        return path[i - 1].P + (u - path[i - 1].u) / (path[i].u - path[i - 1].u) * (path[i].P - path[i - 1].P);
+    return static_cast<double>(NAN);
+  };
+  const double u_end = std::min(weak.back().u, off.back().u), deep = 0.15 * 25.0;
+  REQUIRE(u_end > deep);
+  for (const auto& p : weak) {
+    if (p.u > u_end || p.u < off.front().u) continue;
+    const double Poff = load_at(off, p.u);
+    CAPTURE(p.u, p.P, Poff);
+    REQUIRE(std::isfinite(Poff));
+    CHECK(p.P < Poff);  // adhesion only pulls
+    // Measured on this 4-element film: the adhesive share falls from 3.4 % of the load just after
+    // contact (u = 0.08 R0) to 0.26-0.5 % beyond 0.15 R0 of travel (it acts on the ring around
+    // the contact while the load grows with the contact area); 1 % leaves a factor 2.
+    if (p.u >= deep) CHECK(Poff - p.P < 0.01 * Poff);
+  }
 }

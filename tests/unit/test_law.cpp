@@ -199,6 +199,30 @@ TEST_CASE("law: derivatives against central differences", "[law]") {
               std::abs(p.derivative) + std::abs(p.value) / r);
 }
 
+TEST_CASE("law: adhesion switched off keeps only the repulsive wall", "[law]") {
+  // attraction = false drops the r^-3 (E4) and r^-4 (E3) terms: what remains is the repulsive
+  // term alone, written out here, with its derivative and energy consistent (FD as above).
+  InteractionLaw law = make_law(1.0, 1.3);
+  law.attraction = false;
+  const double r = GENERATE(0.5, 0.8, 1.0, 1.5, 3.0);
+  const double s = 1.0 / r, c = pi * 1.3;
+  CAPTURE(r);
+  check_close(cgc::surface_traction(law, r).value, c * std::pow(s, 9) / 45.0, 1e-15, c * std::pow(s, 9));
+  check_close(cgc::body_force(law, r).value, c * std::pow(s, 10) / 5.0, 1e-15, c * std::pow(s, 10));
+  check_close(cgc::surface_energy(law, r), c * std::pow(s, 8) / 360.0, 1e-15, c * std::pow(s, 8));
+  CHECK(cgc::surface_traction(law, r).value > 0);  // repulsive at every gap
+  const double h = 1e-6 * r;
+  using Law = LawValue (*)(const InteractionLaw&, double);
+  for (Law f : {static_cast<Law>(&cgc::body_force), static_cast<Law>(&cgc::surface_traction)}) {
+    const Scalar value = [&](double z) { return f(law, z).value; };
+    const LawValue v = f(law, r);
+    check_close(central_difference(value, r, h), v.derivative, 1e-8, std::abs(v.derivative) + std::abs(v.value) / r);
+  }
+  const Scalar energy = [&](double z) { return cgc::surface_energy(law, z); };
+  check_close(-central_difference(energy, r, h), cgc::surface_traction(law, r).value, 1e-8,
+              std::abs(cgc::surface_traction(law, r).value) + std::abs(cgc::surface_energy(law, r)) / r);
+}
+
 TEST_CASE("law: the cut-off is exactly zero beyond and C1 at both ends of the taper", "[law]") {
   const double r0 = 0.4;
   const double cutoff = r0 * GENERATE(3.0, 10.0, 25.0);
