@@ -83,7 +83,7 @@ PathFollower::PathFollower(EquilibriumSystem& system, const PathOptions& options
 PathFollower::~PathFollower() {
   SNESDestroy(&snes_);
   MatDestroy(&J_);
-  for (Vec* v : {&X_, &F_, &Xk_, &T_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_, &xview_, &rview_}) VecDestroy(v);
+  for (Vec* v : {&X_, &F_, &Xk_, &T_, &Tc_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_, &xview_, &rview_}) VecDestroy(v);
 }
 
 PetscErrorCode PathFollower::setup() {
@@ -96,7 +96,7 @@ PetscErrorCode PathFollower::setup() {
   PetscCall(VecGetLocalSize(tmpl, &n_local_));
   PetscCall(VecGetSize(tmpl, &N_));
   PetscCall(VecCreateMPI(comm_, n_local_ + (rank_ == last_ ? 1 : 0), N_ + 1, &X_));
-  for (Vec* v : {&F_, &Xk_, &T_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_}) PetscCall(VecDuplicate(X_, v));
+  for (Vec* v : {&F_, &Xk_, &T_, &Tc_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_}) PetscCall(VecDuplicate(X_, v));
   PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &xview_));
   PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &rview_));
 
@@ -499,7 +499,9 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
     PetscCall(weighted_norm(T_, &norm));
     PetscCall(VecScale(T_, 1.0 / norm));
     last_ds_ = norm;
-    if (c.its > 0) PetscCall(exact_tangent());
+    Candidate t = c;
+    if (c.its > 0 && !c.tangent) PetscCall(raw_tangent(&t));  // states not reached by try_step
+    if (t.tangent) PetscCall(orient_tangent(t));
   }
   PetscCall(VecCopy(X_, Xk_));
   path_.push_back(pt);
@@ -510,22 +512,17 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
   PetscFunctionReturn(0);
 }
 
-// The tangent of the path at the state just converged: the bordered Jacobian A (from the last
-// Newton iterate; with reuse_its > 0 refactored at the state itself, which the next Newton
-// iterations then reuse) applied to e_N: dR = 0 along the path and the constraint row c fixes
-// the scale, c.t = 1.
-// Orientation: like the secant where the two clearly agree or disagree. Where the tangent is
-// nearly perpendicular to it (a sharp limit point between the two states), by the determinant:
-// det[J; t^T] = det(A) |t|^2 (matrix determinant lemma), and sign(det[J; t^T]) is constant along
-// the path between bifurcation points (where it changes although the tangent does not, which is
-// why the secant decides first), so the sign of t follows sign(det A) -- exact at a limit point
-// however sharp, when the factorisation reports its determinant (MUMPS). Without it, the way
-// the last controlled entry was driven. The secant in T_ stays if the solve fails.
-PetscErrorCode PathFollower::exact_tangent() {
+// The tangent of the path at the converged state in X_, unoriented, into Tc_: the bordered
+// Jacobian A (from the last Newton iterate; with reuse_its > 0 refactored at the state itself,
+// which the next Newton iterations then reuse) applied to e_N: dR = 0 along the path and the
+// constraint row c fixes the scale, c.t = 1. Also the sign of det A and the cosine of t with
+// the secant from the last accepted state. False in c->tangent if the solve fails.
+PetscErrorCode PathFollower::raw_tangent(Candidate* c) {
   KSP ksp;
   KSPConvergedReason reason;
-  Vec b, t;
+  Vec b;
   PetscFunctionBeginUser;
+  c->tangent = false;
   PetscCall(SNESGetKSP(snes_, &ksp));
   if (opt_.reuse_its > 0) {
     PetscCall(jacobian(X_, J_));
@@ -535,39 +532,52 @@ PetscErrorCode PathFollower::exact_tangent() {
     fresh_its_ = -1;
   }
   PetscCall(VecDuplicate(X_, &b));
-  PetscCall(VecDuplicate(X_, &t));
   PetscCall(VecZeroEntries(b));
   if (rank_ == last_) PetscCall(VecSetValue(b, N_, 1.0, INSERT_VALUES));
   PetscCall(VecAssemblyBegin(b));
   PetscCall(VecAssemblyEnd(b));
-  PetscCall(KSPSolve(ksp, b, t));
-  PetscCall(KSPGetConvergedReason(ksp, &reason));
-  double norm = 0;
-  if (reason > 0) PetscCall(weighted_norm(t, &norm));
-  if (reason > 0 && std::isfinite(norm) && norm > 0) {
-    double det_sign, along, secant_norm, sign;
-    PetscCall(determinant_sign(ksp, &det_sign));
-    PetscCall(metric_dot(t, T_, &along));
-    PetscCall(weighted_norm(T_, &secant_norm));
-    const double cos_secant = along / (norm * secant_norm);
-    if (det_sign != 0 && orientation_ != 0) {
-      sign = orientation_ * det_sign;
-      if (sign * cos_secant < -0.9) sign = -sign;  // a bifurcation point passed: det flips, t does not
-    } else if (std::abs(cos_secant) > 0.2) {
-      sign = cos_secant < 0 ? -1.0 : 1.0;
-    } else {
-      double t_j, secant_j;
-      PetscCall(deformation(t, D2_));
-      PetscCall(component(D2_, control_, &t_j));
-      PetscCall(deformation(T_, D2_));
-      PetscCall(component(D2_, control_, &secant_j));
-      sign = t_j * secant_j < 0 ? -1.0 : 1.0;
-    }
-    orientation_ = det_sign * sign;
-    PetscCall(VecAXPBY(T_, sign / norm, 0.0, t));
-  }
+  PetscCall(KSPSolve(ksp, b, Tc_));
   PetscCall(VecDestroy(&b));
-  PetscCall(VecDestroy(&t));
+  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  double norm = 0, along, secant_norm;
+  if (reason > 0) PetscCall(weighted_norm(Tc_, &norm));
+  if (!(reason > 0 && std::isfinite(norm) && norm > 0)) PetscFunctionReturn(0);
+  PetscCall(VecScale(Tc_, 1.0 / norm));
+  PetscCall(determinant_sign(ksp, &c->det_sign));
+  Vec secant;  // (metric_dot works in D_ and D2_)
+  PetscCall(VecDuplicate(X_, &secant));
+  PetscCall(VecWAXPY(secant, -1.0, Xk_, X_));
+  PetscCall(weighted_norm(secant, &secant_norm));
+  PetscCall(metric_dot(Tc_, secant, &along));
+  PetscCall(VecDestroy(&secant));
+  c->cos_secant = secant_norm > 0 ? along / secant_norm : 0.0;
+  c->tangent = secant_norm > 0;
+  PetscFunctionReturn(0);
+}
+
+// Orients the candidate's tangent Tc_ into T_ (which holds the unit secant): like the secant,
+// which steps ending at a tangent that turns from it (rejected in try_step) make reliable,
+// except in a step already at limit_ds with the tangent nearly perpendicular to the secant. Then
+// by the determinant: det[J; t^T] = det(A) |t|^2 (matrix determinant lemma), and the sign of
+// det[J; t^T] is constant along the path between bifurcation points, so the sign of t follows
+// sign(det A) (MUMPS reports it). Without it, the way the last controlled entry was driven.
+PetscErrorCode PathFollower::orient_tangent(const Candidate& c) {
+  double sign;
+  PetscFunctionBeginUser;
+  if (std::abs(c.cos_secant) > 0.2) {
+    sign = c.cos_secant < 0 ? -1.0 : 1.0;
+  } else if (c.det_sign != 0 && orientation_ != 0) {
+    sign = orientation_ * c.det_sign;
+  } else {
+    double t_j, secant_j;
+    PetscCall(deformation(Tc_, D2_));
+    PetscCall(component(D2_, control_, &t_j));
+    PetscCall(deformation(T_, D2_));
+    PetscCall(component(D2_, control_, &secant_j));
+    sign = t_j * secant_j < 0 ? -1.0 : 1.0;
+  }
+  orientation_ = c.det_sign * sign;
+  PetscCall(VecAXPBY(T_, sign, 0.0, Tc_));
   PetscFunctionReturn(0);
 }
 
@@ -604,6 +614,16 @@ PetscErrorCode PathFollower::try_step(double ds, Candidate* c, bool* ok) {
   PetscCall(PetscTime(&t0));
   PetscCall(parametrised_step(ds, &c->its, ok));
   if (*ok) PetscCall(observe_state(X_, &c->u, &c->obs));
+  // The tangent at the end of the step must agree with the secant as the one at its start does
+  // (parametrised_step): otherwise the path turned sharply near the end, and the secant would
+  // not orient the new tangent. Steps already at limit_ds go through (orient_tangent copes).
+  if (*ok && c->its > 0) {
+    PetscCall(raw_tangent(c));
+    if (c->tangent && std::abs(c->cos_secant) < opt_.turn_cos && ds > opt_.limit_ds) {
+      PetscCall(PetscInfo(snes_, "step ds %g rejected: the tangent at its end turns %g from it\n", ds, c->cos_secant));
+      *ok = false;
+    }
+  }
   PetscCall(PetscTime(&t1));
   c->seconds = t1 - t0;
   PetscFunctionReturn(0);

@@ -119,6 +119,9 @@ private:
     Observation obs;
     int its = 0;
     double seconds = 0;
+    bool tangent = false;    // the tangent at the state is in Tc_, unoriented, with:
+    double cos_secant = 0;   // its cosine with the secant from the last accepted state
+    double det_sign = 0;     // the sign of the bordered determinant (0: unknown)
   };
   static PetscErrorCode form_function(SNES, Vec X, Vec F, void* ctx);
   static PetscErrorCode form_jacobian(SNES, Vec X, Mat J, Mat P, void* ctx);
@@ -138,7 +141,8 @@ private:
   PetscErrorCode choose_control();
   PetscErrorCode deformation(Vec d, Vec out) const;
   PetscErrorCode metric_dot(Vec a, Vec b, double* out) const;
-  PetscErrorCode exact_tangent();
+  PetscErrorCode raw_tangent(Candidate* c);
+  PetscErrorCode orient_tangent(const Candidate& c);
   PetscErrorCode try_step(double ds, Candidate* c, bool* ok);
   PetscErrorCode land_on(const RecordTarget& target, double ds, Candidate* c, bool* ok);
   const RecordTarget* crossed_target(const Candidate& c) const;
@@ -161,6 +165,7 @@ private:
   double orientation_ = 0;  // sign of det[J; t^T] along the path (0: not known yet)
   Vec X_ = nullptr, F_ = nullptr, Xk_ = nullptr, T_ = nullptr, Xpred_ = nullptr, W_ = nullptr;
   Vec D_ = nullptr, D2_ = nullptr;  // work vectors
+  Vec Tc_ = nullptr;  // tangent at the candidate state (raw_tangent)
   Vec G_ = nullptr;  // rigid motion of the driven body per unit u (0 at u)
   Vec Xretry_ = nullptr;  // start of a Newton solve, for its retry with a fresh preconditioner
   Vec xview_ = nullptr, rview_ = nullptr;

@@ -154,3 +154,36 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
   CHECK(jumps[0].a_to < z_off);
   CHECK(jumps[1].a_to > z_in);
 }
+
+TEST_CASE("path follower turns at limit points that its steps jump over") {
+  // Steps 10 times longer than above (ds_max 0.2, limit_ds 0.05): a step can land past a limit
+  // point, where the tangent turns from the secant (such steps are repeated shorter) or the
+  // secant says little about the tangent's orientation. The identical masses make each limit
+  // point a bifurcation point too (all masses can snap independently), where the bordered
+  // determinant changes sign. The path must still trace the whole S: every state an
+  // equilibrium, approach and retraction completed, both jumps found.
+  SpringsOnWall sys(2);
+  cgc::PathOptions opt;
+  opt.u_start = 0.0;
+  opt.du_first = 0.1;
+  opt.ds_max = 0.2;
+  opt.limit_ds = 0.05;
+  opt.u_turn = 4.5;
+  opt.u_stop = 0.2;
+  opt.progress = false;
+  cgc::PathFollower path(sys, opt);
+  REQUIRE(path.setup() == 0);
+  REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
+                   [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return 0; }) == 0);
+  CAPTURE(path.diagnosis());
+  REQUIRE(path.completed());
+  const auto& pts = path.path();
+  for (size_t i = 1; i < pts.size(); ++i) {
+    CAPTURE(i, pts[i].u, pts[i].a);
+    CHECK(std::abs(u_of_height(pts[i].a) - pts[i].u) < 3e-8);  // as above
+  }
+  const auto jumps = cgc::find_jumps(pts);
+  REQUIRE(jumps.size() == 2);
+  CHECK(jumps[0].kind == "jump-in");
+  CHECK(jumps[1].kind == "pull-off");
+}

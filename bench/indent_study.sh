@@ -1,0 +1,44 @@
+#!/bin/bash
+# The indent scene's cases and meshes (issue: apps/indent): runs apps/indent on 2 ranks for each
+# gamma_W in GAMMAS and each mesh in MESHES into results/indent/gw<G>_<mesh>/, then draws the
+# figures into results/indent/. Each run's summary.json carries its cost (wall, iterations,
+# memory) and results; bench/indent_convergence.py tabulates them.
+#
+# Usage: bash bench/indent_study.sh [build dir]   (GAMMAS="1000 10 2.17" MESHES="coarse 15")
+set -u
+BUILD=${1:-build}
+GAMMAS=${GAMMAS:-"1000 10 2.17"}
+MESHES=${MESHES:-"coarse 15"}
+OUT=results/indent
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+mkdir -p "$OUT"
+for mesh in $MESHES; do
+  for g in $GAMMAS; do
+    dir="$OUT/gw${g}_${mesh}"
+    echo "== gamma_W $g, mesh $mesh -> $dir"
+    # A run that stops early (no convergence) keeps its curve and summary; go on with the rest.
+    /usr/bin/time -v mpirun -n 2 --oversubscribe "$BUILD/apps/indent" -gamma_w "$g" -mesh "$mesh" \
+      -output_dir "$dir" > "$dir.log" 2>&1 || echo "   (exit $?: see $dir.log)"
+    tail -n 1 "$dir.log" | head -c 300
+    grep -a "^indent:" "$dir.log" || true
+  done
+done
+PY=/usr/bin/python3
+runs=()
+for g in $GAMMAS; do [ -f "$OUT/gw${g}_coarse/curve.csv" ] && runs+=("$OUT/gw${g}_coarse:gamma_W = $g"); done
+$PY scripts/plot_indent.py curves "$OUT/curves.png" "${runs[@]}" --title "P(u), coarse mesh (10 elements along R0)"
+$PY scripts/plot_indent.py curves "$OUT/onset.png" "${runs[@]}" --xlim -0.03 0.12 --ylim -0.05 0.05 \
+  --title "around contact onset: attraction before contact"
+for g in $GAMMAS; do
+  cmp=()
+  for mesh in $MESHES; do
+    [ -f "$OUT/gw${g}_${mesh}/curve.csv" ] && cmp+=("$OUT/gw${g}_${mesh}:mesh $mesh")
+  done
+  [ ${#cmp[@]} -gt 1 ] && $PY scripts/plot_indent.py curves "$OUT/meshes_gw${g}.png" "${cmp[@]}" \
+    --title "gamma_W = $g: meshes"
+  for mesh in $MESHES; do
+    f="$OUT/gw${g}_${mesh}/fields.h5"
+    [ -f "$f" ] && $PY scripts/plot_indent.py film "$f" "$OUT/sigma_r_gw${g}_${mesh}.png" \
+      --title "gamma_W = $g, mesh $mesh: sigma_r about the tip at u = 0.5 R0"
+  done
+done
