@@ -225,7 +225,7 @@ PetscErrorCode PathFollower::choose_rebuild() {
   if (fresh_its_ < 0) fresh_its_ = its;
   if (its > fresh_its_ + opt_.reuse_its) rebuild_ = true;
   PetscCall(SNESSetLagPreconditioner(snes_, rebuild_ ? -2 : -1));
-  if (rebuild_) fresh_its_ = -1;
+  if (rebuild_) fresh_its_ = -1, factored_this_step_ = true;
   rebuild_ = false;
   PetscFunctionReturn(0);
 }
@@ -400,6 +400,7 @@ PetscErrorCode PathFollower::solve(Vec X, int* its, bool* ok) {
   PetscInt n;
   PetscFunctionBeginUser;
   if (!J_) PetscCall(build_matrix(X));
+  factored_this_step_ = opt_.reuse_its == 0;
   if (opt_.reuse_its > 0) PetscCall(VecCopy(X, Xretry_));
   PetscCall(SNESSolve(snes_, nullptr, X));
   PetscCall(SNESGetConvergedReason(snes_, &reason));
@@ -512,11 +513,11 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
   PetscFunctionReturn(0);
 }
 
-// The tangent of the path at the converged state in X_, unoriented, into Tc_: the bordered
-// Jacobian A (from the last Newton iterate; with reuse_its > 0 refactored at the state itself,
-// which the next Newton iterations then reuse) applied to e_N: dR = 0 along the path and the
-// constraint row c fixes the scale, c.t = 1. Also the sign of det A and the cosine of t with
-// the secant from the last accepted state. False in c->tangent if the solve fails.
+// The tangent of the path at the converged state in X_, unoriented, into Tc_: the inverse of
+// the bordered Jacobian A of the last Newton iterate (its factorisation, or GMRES on a kept one
+// with reuse_its > 0) applied to e_N: dR = 0 along the path and the constraint row c fixes the
+// scale, c.t = 1. Also the sign of det A when this step factored A, and the cosine of t with the
+// secant from the last accepted state. False in c->tangent if the solve fails.
 PetscErrorCode PathFollower::raw_tangent(Candidate* c) {
   KSP ksp;
   KSPConvergedReason reason;
@@ -524,13 +525,6 @@ PetscErrorCode PathFollower::raw_tangent(Candidate* c) {
   PetscFunctionBeginUser;
   c->tangent = false;
   PetscCall(SNESGetKSP(snes_, &ksp));
-  if (opt_.reuse_its > 0) {
-    PetscCall(jacobian(X_, J_));
-    PetscCall(KSPSetReusePreconditioner(ksp, PETSC_FALSE));
-    PetscCall(KSPSetUp(ksp));
-    PetscCall(SNESSetLagPreconditioner(snes_, -1));
-    fresh_its_ = -1;
-  }
   PetscCall(VecDuplicate(X_, &b));
   PetscCall(VecZeroEntries(b));
   if (rank_ == last_) PetscCall(VecSetValue(b, N_, 1.0, INSERT_VALUES));
@@ -590,6 +584,7 @@ PetscErrorCode PathFollower::determinant_sign(KSP ksp, double* sign) {
   Mat F;
   PetscFunctionBeginUser;
   *sign = 0;
+  if (!factored_this_step_) PetscFunctionReturn(0);  // a kept factorisation: another state's sign
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCLU, &lu));
   if (!lu) PetscFunctionReturn(0);

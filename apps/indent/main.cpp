@@ -55,6 +55,10 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
     if (!p.retracting && p.u < o.gap * R0) P_attract = std::min(P_attract, p.P);
     if (p.retracting) P_pulloff = std::min(P_pulloff, p.P);
   }
+  // Not reached (the path stopped before the turn): null rather than the nearest state's force;
+  // likewise no pull-off without the unloading.
+  if (best > o.path.record_tol) P_max_travel = NAN;
+  if (!path.completed()) P_pulloff = NAN;
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   PetscMPIInt size;

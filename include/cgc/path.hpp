@@ -161,6 +161,7 @@ private:
   SNES snes_ = nullptr;
   Mat J_ = nullptr;
   bool rebuild_ = true;  // rebuild the preconditioner at the next Jacobian (reuse_its > 0)
+  bool factored_this_step_ = true;  // the preconditioner was built during the last solve()
   PetscInt fresh_its_ = -1;  // linear iterations right after the last rebuild (-1: not yet)
   double orientation_ = 0;  // sign of det[J; t^T] along the path (0: not known yet)
   Vec X_ = nullptr, F_ = nullptr, Xk_ = nullptr, T_ = nullptr, Xpred_ = nullptr, W_ = nullptr;

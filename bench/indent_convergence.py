@@ -1,0 +1,67 @@
+#!/usr/bin/python3
+"""Mesh convergence table of the indent scene from the runs of bench/indent_study.sh.
+
+Reads results/indent/gw<G>_<mesh>/summary.json for every case present and writes
+bench/results/indent_convergence.md: per gamma_W and mesh the force at u = 0.5 R0, the most
+attractive force before contact, the pull-off force, whether the run completed, and its cost;
+differences are taken against the finest completed mesh of the same gamma_W (named in the
+table), so they estimate the discretisation error of the coarser ones.
+
+Usage: bench/indent_convergence.py [--results results/indent] [--out bench/results/indent_convergence.md]
+"""
+import argparse
+import glob
+import json
+import os
+import re
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def fmt(x, spec=".4g"):
+    return "-" if x is None else format(x, spec)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--results", default=os.path.join(ROOT, "results", "indent"))
+    ap.add_argument("--out", default=os.path.join(HERE, "results", "indent_convergence.md"))
+    args = ap.parse_args()
+    runs = {}
+    for path in glob.glob(os.path.join(args.results, "gw*_*", "summary.json")):
+        m = re.match(r"gw([0-9.]+)_(\w+)", os.path.basename(os.path.dirname(path)))
+        with open(path) as f:
+            s = json.load(f)
+        runs.setdefault(float(m.group(1)), []).append((m.group(2), s))
+    with open(args.out, "w") as f:
+        f.write("# Indent scene: mesh convergence per gamma_W\n\n")
+        f.write("Runs: `bash bench/indent_study.sh` (2 ranks); table: `bench/indent_convergence.py`. "
+                "Forces for the whole indenter in E R0^2; differences against the finest completed "
+                "mesh of the same gamma_W.\n\n")
+        f.write("| gamma_W | mesh (el./R0) | dofs | completed | P(0.5 R0) | diff | most attractive before contact | "
+                "pull-off | diff | states | Newton its | wall s | peak MB (rank 0) |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+        for g in sorted(runs, reverse=True):
+            cases = sorted(runs[g], key=lambda c: c[1]["elements_per_R0"])
+            done = [s for _, s in cases if s.get("completed") == "yes"]
+            ref = done[-1] if done else None
+            for name, s in cases:
+                P = s.get("P_at_u_max_over_ER02")
+                off = s.get("pulloff_over_ER02")
+                dP = doff = None
+                if ref is not None and s is not ref and s.get("completed") == "yes":
+                    dP = (P - ref["P_at_u_max_over_ER02"]) / abs(ref["P_at_u_max_over_ER02"])
+                    if off is not None and ref.get("pulloff_over_ER02"):
+                        doff = (off - ref["pulloff_over_ER02"]) / abs(ref["pulloff_over_ER02"])
+                f.write(f"| {g:g} | {name} ({s['elements_per_R0']}) | {s['dofs']} | {'yes' if s.get('completed') == 'yes' else 'no'} | "
+                        f"{fmt(P)} | {fmt(dP, '+.2%') if dP is not None else ('ref' if s is ref else '-')} | "
+                        f"{fmt(s.get('most_attractive_before_contact_over_ER02'))} | {fmt(off)} | "
+                        f"{fmt(doff, '+.2%') if doff is not None else ('ref' if s is ref else '-')} | "
+                        f"{s.get('steps')} | {s.get('newton_iterations')} | {fmt(s.get('wall_seconds'), '.0f')} | "
+                        f"{fmt(s.get('peak_memory_MB_rank0'), '.0f')} |\n")
+    print("wrote", args.out)
+
+
+if __name__ == "__main__":
+    main()
