@@ -27,7 +27,7 @@ PY=/usr/bin/python3
 runs=()
 for g in $GAMMAS; do [ -f "$OUT/gw${g}_coarse/curve.csv" ] && runs+=("$OUT/gw${g}_coarse:gamma_W = $g"); done
 $PY scripts/plot_indent.py curves "$OUT/curves.png" "${runs[@]}" --title "P(u), coarse mesh (10 elements along R0)"
-$PY scripts/plot_indent.py curves "$OUT/onset.png" "${runs[@]}" --xlim -0.03 0.12 --ylim -0.05 0.05 \
+$PY scripts/plot_indent.py curves "$OUT/onset.png" "${runs[@]}" --xlim -0.03 0.1 \
   --title "around contact onset: attraction before contact"
 for g in $GAMMAS; do
   cmp=()

@@ -43,9 +43,12 @@ def read_curve(path):
 
 def curves(args):
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    shown = []  # P within the enlargement's u range, for its P range
     for i, spec in enumerate(args.runs):
         d, _, label = spec.partition(":")
         u, P, unstable = read_curve(os.path.join(d, "curve.csv"))
+        if args.xlim:
+            shown.extend(P[(u >= args.xlim[0]) & (u <= args.xlim[1])])
         colour = f"C{i}"
         # Solid where the state is stable under displacement control, dashed where not.
         for k in range(1, len(u)):
@@ -57,6 +60,10 @@ def curves(args):
         ax.set_xlim(*args.xlim)
     if args.ylim:
         ax.set_ylim(*args.ylim)
+    elif shown:
+        lo, hi = min(shown), max(shown)
+        pad = 0.08 * (hi - lo or 1.0)
+        ax.set_ylim(lo - pad, hi + pad)
     ax.set_xlabel("indenter travel u / R0")
     ax.set_ylabel("P / (E R0^2)  (whole indenter)")
     ax.set_title(args.title or "Vickers indentation of the film")

@@ -32,6 +32,15 @@ std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double 
   return path.path();
 }
 
+// P at travel u, interpolated linearly between the first two traced states around it (NaN if
+// the path does not reach u).
+double load_at(const std::vector<cgc::PathPoint>& path, double u) {
+  for (size_t i = 1; i < path.size(); ++i)
+    if ((path[i - 1].u - u) * (path[i].u - u) <= 0 && path[i].u != path[i - 1].u)
+      return path[i - 1].P + (u - path[i - 1].u) / (path[i].u - path[i - 1].u) * (path[i].P - path[i - 1].P);
+  return NAN;
+}
+
 }  // namespace
 
 TEST_CASE("coarse indent: the 3D film solves into contact, 2 ranks equal 1 rank") {
@@ -95,12 +104,6 @@ TEST_CASE("coarse indent: strong adhesion attracts before contact and lowers the
   CHECK(strong_min < 30 * weak_min);
   // At the same travel in contact (the last one both paths reached), the strongly adhering
   // film pushes back less.
-  auto load_at = [](const std::vector<cgc::PathPoint>& path, double u) {
-    for (size_t i = 1; i < path.size(); ++i)
-      if ((path[i - 1].u - u) * (path[i].u - u) <= 0 && path[i].u != path[i - 1].u)
-        return path[i - 1].P + (u - path[i - 1].u) / (path[i].u - path[i - 1].u) * (path[i].P - path[i - 1].P);
-    return static_cast<double>(NAN);
-  };
   const double u = std::min(weak.back().u, strong.back().u);
   CAPTURE(u);
   REQUIRE(u > gap);
@@ -113,12 +116,6 @@ TEST_CASE("coarse indent: weak adhesion is close to adhesion switched off") {
   // of the load once the indenter is well in contact.
   const auto weak = indent(PETSC_COMM_WORLD, 1000), off = indent(PETSC_COMM_WORLD, 1000, 0, false);
   for (const auto& p : off) CHECK(p.P >= 0);  // nothing attracts
-  auto load_at = [](const std::vector<cgc::PathPoint>& path, double u) {
-    for (size_t i = 1; i < path.size(); ++i)
-      if ((path[i - 1].u - u) * (path[i].u - u) <= 0 && path[i].u != path[i - 1].u)
-        return path[i - 1].P + (u - path[i - 1].u) / (path[i].u - path[i - 1].u) * (path[i].P - path[i - 1].P);
-    return static_cast<double>(NAN);
-  };
   const double u_end = std::min(weak.back().u, off.back().u), deep = 0.15 * 25.0;
   REQUIRE(u_end > deep);
   for (const auto& p : weak) {
