@@ -14,6 +14,10 @@
 // Stability along the traced path (under displacement control) changes at each limit point of
 // u; the physical quasi-static path then jumps at those points to the stable branch at the
 // same u. docs/theory.md gives the reasons.
+// The tangent is oriented like the secant of the step (steps whose end tangent turns from the
+// secant are repeated shorter), and by the sign of the bordered determinant where even a
+// shortest step cannot tell. The LU factorisation can be kept across Newton iterations and
+// states (reuse_its): docs/performance.md.
 #include <petscsnes.h>
 
 #include <functional>
