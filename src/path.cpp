@@ -26,7 +26,14 @@ void PathOptions::validate() const {
   need(u_stop < u_turn, "path: u_stop must lie below u_turn");
   need(record_tol > 0, "path: record_tol must be > 0");
   need(start_backoff >= 0 && max_backoff >= 0, "path: start_backoff and max_backoff must be >= 0");
+  need(jump_du > 0 && jump_du < ds_max, "-jump_du: need 0 < jump_du < ds_max");
   need(reuse_its >= 0, "-reuse_its must be >= 0 (0: factor at every Newton iteration)");
+}
+
+PathOptions::Following following_from_name(const std::string& name) {
+  if (name == "trace") return PathOptions::Following::trace;
+  if (name == "jump") return PathOptions::Following::jump;
+  throw std::invalid_argument("-path must be trace or jump, got " + name);
 }
 
 std::string PathPoint::branch() const {
@@ -83,7 +90,8 @@ PathFollower::PathFollower(EquilibriumSystem& system, const PathOptions& options
 PathFollower::~PathFollower() {
   SNESDestroy(&snes_);
   MatDestroy(&J_);
-  for (Vec* v : {&X_, &F_, &Xk_, &T_, &Tc_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_, &xview_, &rview_}) VecDestroy(v);
+  for (Vec* v : {&X_, &F_, &Xk_, &T_, &Tc_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_, &xview_, &rview_, &Dmp_, &Xanchor_, &Dw_})
+    VecDestroy(v);
 }
 
 PetscErrorCode PathFollower::setup() {
@@ -96,7 +104,8 @@ PetscErrorCode PathFollower::setup() {
   PetscCall(VecGetLocalSize(tmpl, &n_local_));
   PetscCall(VecGetSize(tmpl, &N_));
   PetscCall(VecCreateMPI(comm_, n_local_ + (rank_ == last_ ? 1 : 0), N_ + 1, &X_));
-  for (Vec* v : {&F_, &Xk_, &T_, &Tc_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_}) PetscCall(VecDuplicate(X_, v));
+  for (Vec* v : {&F_, &Xk_, &T_, &Tc_, &Xpred_, &W_, &D_, &D2_, &G_, &Xretry_, &Dmp_, &Xanchor_, &Dw_})
+    PetscCall(VecDuplicate(X_, v));
   PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &xview_));
   PetscCall(VecCreateMPIWithArray(comm_, 1, n_local_, N_, nullptr, &rview_));
 
@@ -148,6 +157,7 @@ PetscErrorCode PathFollower::setup() {
   // scene meshes, so the absolute tolerance sits above it (all overridable with -snes_*).
   PetscCall(SNESSetTolerances(snes_, 1e-8, 1e-10, 1e-12, 30, 100000));
   PetscCall(SNESSetFromOptions(snes_));
+  PetscCall(SNESGetTolerances(snes_, nullptr, &snes_rtol_, nullptr, &snes_max_its_, nullptr));
   PetscBool split;
   PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split));
   if (split) PetscCall(split_border(pc));
@@ -256,6 +266,11 @@ PetscErrorCode PathFollower::function(Vec X, Vec F) {
   if (rank_ == last_) f[n_local_] = c;
   PetscCall(VecRestoreArray(F, &f));
   PetscCall(VecRestoreArrayRead(X, &x));
+  if (damping_ > 0) {
+    PetscCall(VecWAXPY(Dw_, -1.0, Xanchor_, X));
+    PetscCall(VecPointwiseMult(Dw_, Dw_, Dmp_));
+    PetscCall(VecAXPY(F, damping_, Dw_));
+  }
   if (domain_error) PetscCall(SNESSetFunctionDomainError(snes_));
   PetscFunctionReturn(0);
 }
@@ -358,6 +373,10 @@ PetscErrorCode PathFollower::jacobian(Vec X, Mat J) {
   PetscCall(constraint_row(J, N_, W_, mode_ == Mode::displacement ? N_ : control_, g_control_, true));
   PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  if (damping_ > 0) {
+    PetscCall(VecAXPBY(Dw_, damping_, 0.0, Dmp_));
+    PetscCall(MatDiagonalSet(J, Dw_, ADD_VALUES));
+  }
   if (domain_error) PetscCall(SNESSetJacobianDomainError(snes_));
   PetscFunctionReturn(0);
 }
@@ -492,9 +511,10 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
   pt.seconds = c.seconds;
   pt.retracting = retracting_;
   // Under displacement control a branch is stable where u moves in the direction of travel;
-  // stability changes at every limit point of u.
-  pt.stable = path_.empty() || (retracting_ ? c.u < path_.back().u : c.u > path_.back().u);
-  if (!path_.empty()) {
+  // stability changes at every limit point of u. Following::jump accepts stable states only.
+  pt.stable = path_.empty() || opt_.following == PathOptions::Following::jump ||
+              (retracting_ ? c.u < path_.back().u : c.u > path_.back().u);
+  if (!path_.empty() && opt_.following == PathOptions::Following::trace) {
     double norm;
     PetscCall(VecWAXPY(T_, -1.0, Xk_, X_));
     PetscCall(weighted_norm(T_, &norm));
@@ -654,18 +674,19 @@ const RecordTarget* PathFollower::crossed_target(const Candidate& c) const {
   return nullptr;
 }
 
-// The step from the last accepted state crossed `target`: repeat it with a shorter ds
-// (regula falsi on ds) until the state lands on the target within record_tol.
-PetscErrorCode PathFollower::land_on(const RecordTarget& target, double ds, Candidate* c, bool* ok) {
+// The step of length s1 from the last accepted state crossed `target`: repeat it shorter
+// (regula falsi on its length) until the state lands on the target within record_tol.
+PetscErrorCode PathFollower::land_on(const RecordTarget& target, double s1, const Step& step, Candidate* c,
+                                     bool* ok) {
   PetscFunctionBeginUser;
   const PathPoint& p = path_.back();
   double s0 = 0, f0 = quantity_of(target, p.u, observed(p)) - target.value;
-  double s1 = ds, f1 = quantity_of(target, c->u, c->obs) - target.value;
+  double f1 = quantity_of(target, c->u, c->obs) - target.value;
   *ok = std::abs(f1) < opt_.record_tol;
   for (int iter = 0; iter < 20 && !*ok; ++iter) {
     const double s = s0 - f0 * (s1 - s0) / (f1 - f0);
     bool conv;
-    PetscCall(try_step(s, c, &conv));
+    PetscCall(step(s, c, &conv));
     if (!conv) PetscFunctionReturn(0);
     const double f = quantity_of(target, c->u, c->obs) - target.value;
     if (std::abs(f) < opt_.record_tol) *ok = true;
@@ -733,8 +754,16 @@ bool PathFollower::turn_reached(const PathPoint& p) const {
   return !p.retracting && p.stable && (opt_.a_turn > 0 ? p.a >= opt_.a_turn : p.u >= opt_.u_turn);
 }
 
+std::vector<Jump> PathFollower::jumps() const {
+  return opt_.following == PathOptions::Following::jump ? jumps_ : find_jumps(path_);
+}
+
 PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallback& on_state) {
   PetscFunctionBeginUser;
+  if (opt_.following == PathOptions::Following::jump) {
+    PetscCall(run_jumps(on_point, on_state));
+    PetscFunctionReturn(0);
+  }
   bool ok;
   PetscCall(start(on_point, &ok));
   if (!ok) PetscFunctionReturn(0);
@@ -765,7 +794,8 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
     bool record = false;
     const RecordTarget* target = crossed_target(c);
     if (target) {
-      PetscCall(land_on(*target, ds, &c, &record));
+      PetscCall(land_on(*target, ds, [this](double s, Candidate* cs, bool* conv) { return try_step(s, cs, conv); },
+                        &c, &record));
       if (!record) {  // no landing: retry from a shorter step
         PetscCall(PetscInfo(snes_, "landing on %s failed from ds %g\n", target->label.c_str(), ds));
         ds *= 0.5;

@@ -35,7 +35,8 @@ bool MaugisByContactRadius::interpolate(double r, double* P_out, double* u_out) 
   return true;
 }
 
-MaugisComparison compare_with_maugis(const std::vector<PathPoint>& path, const maugis::Model& model, double R) {
+MaugisComparison compare_with_maugis(const std::vector<PathPoint>& path, const std::vector<Jump>& jumps,
+                                     const maugis::Model& model, double R) {
   MaugisComparison c;
   const MaugisByContactRadius m = maugis_by_contact_radius(model, 0.6 * R);
   const double Pc = std::abs(model.load_control_pulloff().P);
@@ -48,7 +49,7 @@ MaugisComparison compare_with_maugis(const std::vector<PathPoint>& path, const m
     c.u_error_max = std::max(c.u_error_max, std::abs(p.u - uM) / R);
     ++c.compared_states;
   }
-  for (const Jump& j : find_jumps(path)) {
+  for (const Jump& j : jumps) {
     if (j.kind == "pull-off" && !c.has_pulloff_displacement) {
       c.pulloff_displacement = j.P_from;
       c.has_pulloff_displacement = true;
@@ -136,7 +137,7 @@ PetscErrorCode SphereReport::finish(Problem& problem, const PathFollower& path, 
   PetscMPIInt size;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm_, &size));
-  const MaugisComparison c = compare_with_maugis(path.path(), model_, R);
+  const MaugisComparison c = compare_with_maugis(path.path(), path.jumps(), model_, R);
   const maugis::ContactState pl = model_.load_control_pulloff(), pd = model_.displacement_control_pulloff();
   const auto jump = model_.jump_in();
   long its = 0;

@@ -18,6 +18,11 @@
 // secant are repeated shorter), and by the sign of the bordered determinant where even a
 // shortest step cannot tell. The LU factorisation can be kept across Newton iterations and
 // states (reuse_its): docs/performance.md.
+// Instead of tracing, the path can be followed as the displacement-controlled experiment goes
+// (Following::jump): stable states only, and at a limit point the state relaxes at fixed u to
+// the stable state a damped motion reaches (pseudo-transient continuation), reported as a jump.
+// Where the traced path is a cascade of small snaps (a coarse surface snapping ring by ring
+// onto a strongly adhesive indenter) this avoids tracing every unstable part.
 #include <petscsnes.h>
 
 #include <functional>
@@ -39,6 +44,8 @@ struct RecordTarget {
 };
 
 struct PathOptions {
+  enum class Following { trace, jump };
+  Following following = Following::trace;
   double u_start = -2.0;      // first state (bodies apart), in r0
   // Where no equilibrium exists at u_start (strong adhesion: the surfaces jump together at
   // once), the path starts further back, u_start - k start_backoff for k = 1..max_backoff; the
@@ -46,7 +53,7 @@ struct PathOptions {
   double start_backoff = 0.0;
   int max_backoff = 10;
   double du_first = 0.05;     // first step in u, in r0
-  double ds_max = 0.25;       // largest step, in the metric W
+  double ds_max = 0.25;       // largest step, in the metric W (jump: in u, r0)
   double ds_min = 1e-5;       // below this the run stops with a diagnosis
   double growth = 1.5;        // step growth after an easy step
   int easy_iterations = 4;    // Newton iterations that count as easy (the step grows) ...
@@ -56,6 +63,9 @@ struct PathOptions {
   // A step across a limit point of u is repeated shorter until it is at most this long, so
   // that jumps are located to about limit_ds^2 times the path's curvature there.
   double limit_ds = 0.01;
+  // Jump: a step that finds no stable state is repeated shorter down to jump_du (r0); below
+  // it the state jumps, so limit points are located to jump_du in u.
+  double jump_du = 1e-3;
   // A step is repeated shorter when its secant turns from the tangent by more than
   // acos(turn_cos) (25 degrees): it keeps the steps short where the path bends sharply.
   double turn_cos = 0.9;
@@ -73,6 +83,9 @@ struct PathOptions {
 
   void validate() const;      // throws std::invalid_argument naming the option
 };
+
+// "trace" or "jump" (the option -path); throws std::invalid_argument naming -path otherwise.
+PathOptions::Following following_from_name(const std::string& name);
 
 struct PathPoint {
   int step = 0;
@@ -114,6 +127,9 @@ public:
   bool completed() const { return completed_; }
   const std::string& diagnosis() const { return diagnosis_; }
   double u_started() const { return u_started_; }  // u_start, or where the back-off found a state
+  // The jumps of the experiment: found along the traced path (find_jumps), or as they happened
+  // (Following::jump; a jump at u_start means no equilibrium near the initial guess there).
+  std::vector<Jump> jumps() const;
   Vec state() const { return X_; }  // the last converged [x; u]
 
 private:
@@ -148,12 +164,20 @@ private:
   PetscErrorCode raw_tangent(Candidate* c);
   PetscErrorCode orient_tangent(const Candidate& c);
   PetscErrorCode try_step(double ds, Candidate* c, bool* ok);
-  PetscErrorCode land_on(const RecordTarget& target, double ds, Candidate* c, bool* ok);
+  using Step = std::function<PetscErrorCode(double s, Candidate* c, bool* ok)>;
+  PetscErrorCode land_on(const RecordTarget& target, double s1, const Step& step, Candidate* c, bool* ok);
   const RecordTarget* crossed_target(const Candidate& c) const;
   PetscErrorCode accept(const Candidate& c, const PointCallback& on_point);
   PetscErrorCode start(const PointCallback& on_point, bool* ok);
   PetscErrorCode solve_from_guess(double u, Vec guess, const PointCallback& on_point, bool* ok);
   PetscErrorCode split_border(PC pc);
+  // Following::jump (src/path_jump.cpp).
+  PetscErrorCode run_jumps(const PointCallback& on_point, const StateCallback& on_state);
+  PetscErrorCode start_jumps(const PointCallback& on_point, bool* ok);
+  PetscErrorCode static_step(double u, int max_its, Candidate* c, bool* ok);
+  PetscErrorCode relax(double u, Vec from, Candidate* c, bool* ok);
+  PetscErrorCode stable_state(bool* stable);
+  PetscErrorCode record_jump(const PathPoint& from, const Candidate& to);
   bool turn_reached(const PathPoint& p) const;
   bool crosses_limit(const Candidate& c) const;
 
@@ -174,6 +198,13 @@ private:
   Vec G_ = nullptr;  // rigid motion of the driven body per unit u (0 at u)
   Vec Xretry_ = nullptr;  // start of a Newton solve, for its retry with a fresh preconditioner
   Vec xview_ = nullptr, rview_ = nullptr;
+  // Pseudo-transient damping of relax(): F += damping_ Dmp_ (X - Xanchor_), J += damping_ Dmp_;
+  // Dmp_ the stiffness diagonal at the first state (elastic only: the bodies apart), 0 on u.
+  double damping_ = 0;
+  Vec Dmp_ = nullptr, Xanchor_ = nullptr, Dw_ = nullptr;
+  PetscInt snes_max_its_ = 30;  // SNES's own limits (as set up and by -snes_*), restored after relax()
+  PetscReal snes_rtol_ = 1e-8;
+  std::vector<Jump> jumps_;  // Following::jump
   Mode mode_ = Mode::displacement;
   bool retracting_ = false;
   double u_started_ = 0;

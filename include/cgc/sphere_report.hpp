@@ -32,7 +32,9 @@ struct MaugisComparison {
   double jumpin_u = 0;            // u where the approach jumps in
   bool has_pulloff_displacement = false, has_jumpin = false;
 };
-MaugisComparison compare_with_maugis(const std::vector<PathPoint>& path, const maugis::Model& model, double R);
+// `jumps`: the experiment's jumps along the path (PathFollower::jumps).
+MaugisComparison compare_with_maugis(const std::vector<PathPoint>& path, const std::vector<Jump>& jumps,
+                                     const maugis::Model& model, double R);
 
 class SphereReport {
 public:

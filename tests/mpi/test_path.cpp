@@ -187,3 +187,55 @@ TEST_CASE("path follower turns at limit points that its steps jump over") {
   CHECK(jumps[0].kind == "jump-in");
   CHECK(jumps[1].kind == "pull-off");
 }
+
+TEST_CASE("path followed as the experiment: stable states, jumps at the limit points") {
+  // Following::jump on the S-curve: only states on the stable branches, the jump-in and the
+  // pull-off located to jump_du in u, and each landing on the other stable branch at that u.
+  SpringsOnWall sys(3);
+  cgc::PathOptions opt;
+  opt.following = cgc::PathOptions::Following::jump;
+  opt.u_start = 0.0;
+  opt.du_first = 0.02;
+  opt.ds_max = 0.05;
+  opt.jump_du = 1e-4;
+  opt.u_turn = 4.5;
+  opt.u_stop = 0.2;
+  opt.progress = false;
+  using T = cgc::RecordTarget;
+  // Height 0.65 on the contact branch: reached after the jump-in lands (at 0.66).
+  opt.record = {T{T::Quantity::a, 0.65, T::Branch::any, "a"}};
+  cgc::PathFollower path(sys, opt);
+  REQUIRE(path.setup() == 0);
+  int recorded = 0;
+  REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
+                   [&](const T&, const cgc::PathPoint& p, Vec) {
+                     CHECK(p.a == Approx(0.65).margin(opt.record_tol));
+                     return ++recorded, 0;
+                   }) == 0);
+  CAPTURE(path.diagnosis());
+  REQUIRE(path.completed());
+  CHECK(recorded == 1);
+  const double z_in = limit_height(0.891, 3.0), z_off = limit_height(0.766, 0.891);
+  // Every state an equilibrium (as in the first test) on a stable branch: above the jump-in
+  // height or below the pull-off height, never between them.
+  for (const cgc::PathPoint& p : path.path()) {
+    CAPTURE(p.u, p.a);
+    CHECK(std::abs(u_of_height(p.a) - p.u) < 3e-8);
+    CHECK((p.a >= z_in || p.a <= z_off));
+    CHECK(p.stable);
+  }
+  const auto jumps = path.jumps();
+  REQUIRE(jumps.size() == 2);
+  CHECK(jumps[0].kind == "jump-in");
+  CHECK(jumps[1].kind == "pull-off");
+  // Each jump leaves from the last stable state before its limit point, which lies at most
+  // jump_du beyond it; Newton on the quadratic fold converges right up to the limit point
+  // (from outside the two nearby roots it goes to the nearer one), so nothing is lost before.
+  CHECK(jumps[0].u <= u_of_height(z_in));
+  CHECK(jumps[0].u > u_of_height(z_in) - opt.jump_du);
+  CHECK(jumps[1].u >= u_of_height(z_off));
+  CHECK(jumps[1].u < u_of_height(z_off) + opt.jump_du);
+  // The landings: in contact after the jump-in, far away after the pull-off.
+  CHECK(jumps[0].a_to < z_off);
+  CHECK(jumps[1].a_to > z_in);
+}

@@ -2,6 +2,7 @@
 // every state in equilibrium, and 1 rank equals 2 ranks.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -29,6 +30,7 @@ cgc::SphereSceneOptions coarse_scene(cgc::Kinematics kinematics = cgc::Kinematic
 
 struct Traced {
   std::vector<cgc::PathPoint> path;
+  std::vector<cgc::Jump> jumps;
   std::vector<double> residual;  // equilibrium residual norm at every state
   bool completed = false;
 };
@@ -61,6 +63,7 @@ Traced trace(MPI_Comm comm, const cgc::SphereSceneOptions& o) {
   REQUIRE(path.run(on_point, [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); }) == 0);
   VecDestroy(&r);
   t.path = path.path();
+  t.jumps = path.jumps();
   t.completed = path.completed();
   return t;
 }
@@ -109,7 +112,7 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
   // 2.5 % of |P_c| around the refined values, holds that and the run-to-run spread of the limit
   // points' sampling; a sign or factor error in the law, the contact force or E* moves them by
   // far more.
-  const auto c = cgc::compare_with_maugis(t.path, cgc::sphere_maugis(o), R);
+  const auto c = cgc::compare_with_maugis(t.path, t.jumps, cgc::sphere_maugis(o), R);
   const double Pc = cgc::sphere_maugis(o).load_control_pulloff().P;
   CHECK((c.pulloff_load - Pc) / std::abs(Pc) == Approx(-0.143).margin(0.025));
   CHECK(c.P_error_max == Approx(0.143).margin(0.025));
@@ -123,11 +126,54 @@ TEST_CASE("coarse sphere scene, finite strain: pull-off within its measured band
   const cgc::SphereSceneOptions o = coarse_scene(cgc::Kinematics::finite);
   const Traced t = trace(PETSC_COMM_WORLD, o);
   REQUIRE(t.completed);
-  const auto c = cgc::compare_with_maugis(t.path, cgc::sphere_maugis(o), o.R());
+  const auto c = cgc::compare_with_maugis(t.path, t.jumps, cgc::sphere_maugis(o), o.R());
   const double Pc = cgc::sphere_maugis(o).load_control_pulloff().P;
   CHECK((c.pulloff_load - Pc) / std::abs(Pc) == Approx(-0.099).margin(0.025));
   CHECK(c.has_jumpin);
   CHECK(c.has_pulloff_displacement);
+}
+
+TEST_CASE("coarse sphere scene followed as the experiment: jumps where the traced path has limit points") {
+  // Following::jump visits only stable states and jumps where u passes a limit point. Every
+  // jump it makes is one of the traced path's limit points, and it finds the same jump-in, the
+  // same final separation and the same load-control pull-off (the least P, on a stable part).
+  // Which of the small ring-by-ring snaps of this coarse mesh it meets in between depends on
+  // where each jump lands, so the two need not meet the same ones.
+  cgc::SphereSceneOptions o = coarse_scene();
+  const Traced traced = trace(PETSC_COMM_WORLD, o);
+  o.path.following = cgc::PathOptions::Following::jump;
+  const Traced jumped = trace(PETSC_COMM_WORLD, o);
+  REQUIRE(traced.completed);
+  REQUIRE(jumped.completed);
+  for (size_t i = 0; i < jumped.residual.size(); ++i) {
+    CAPTURE(i, jumped.path[i].u);
+    // SNES stops at 1e-8 or at 1e-10 of the first residual, which reaches a few hundred E r0^2
+    // for a long step from a rigid-motion guess (after a jump); measured at most 1.2e-8.
+    CHECK(jumped.residual[i] < 5e-8);
+    CHECK(jumped.path[i].stable);
+  }
+  const auto& tj = traced.jumps;
+  const auto& jj = jumped.jumps;
+  REQUIRE(jj.size() >= 2);
+  const double du = o.path.jump_du;  // jumps are located to jump_du; the traced ones to 1e-5 r0
+  for (const auto& j : jj) {
+    CAPTURE(j.kind, j.u, j.P_from);
+    CHECK(std::any_of(tj.begin(), tj.end(), [&](const cgc::Jump& t) { return t.kind == j.kind && std::abs(t.u - j.u) < du; }));
+  }
+  CHECK(jj.front().kind == "jump-in");
+  CHECK(jj.front().u == Approx(tj.front().u).margin(du));
+  CHECK(jj.back().kind == "pull-off");
+  CHECK(jj.back().a_to == 0);
+  CHECK(jj.back().u == Approx(tj.back().u).margin(du));
+  // At a limit point P departs from its value like the square root of the distance in u, so
+  // locating it to jump_du moves the force left there by about 0.5 % of |P_c| (measured).
+  const auto model = cgc::sphere_maugis(o);
+  const double Pc = std::abs(model.load_control_pulloff().P);
+  CHECK(jj.back().P_from == Approx(tj.back().P_from).margin(0.01 * Pc));
+  // The least P is where dP/du = 0: the states' spacing in u moves it by its square only.
+  const auto t = cgc::compare_with_maugis(traced.path, tj, model, o.R());
+  const auto j = cgc::compare_with_maugis(jumped.path, jj, model, o.R());
+  CHECK(j.pulloff_load == Approx(t.pulloff_load).margin(1e-3 * Pc));
 }
 
 TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {

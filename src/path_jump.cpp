@@ -1,0 +1,292 @@
+// Following::jump: the path as a displacement-controlled experiment goes (include/cgc/path.hpp).
+// Steps in u from stable state to stable state; where even a step of jump_du finds none, u has
+// passed a limit point and the state relaxes at that u to the stable state that a damped motion
+// from the last one reaches: pseudo-transient continuation, D (x - x_n) / tau + R(x) = 0 with
+// tau growing, which follows the gradient flow of the energy downhill and ends on a minimum
+// rather than on the saddle that Newton alone might find.
+#include <petsctime.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cgc/path.hpp"
+
+namespace cgc {
+
+namespace {
+// Relaxation: pseudo-time steps from tau_first (the damping 1/tau_first times the stiffness
+// diagonal), lengthened or shortened by how hard Newton found the last one. While the state
+// falls onto the other branch the longest step that converges shrinks as the contact front
+// advances, so steps stay below half the last one that failed (raised 10 % with each success);
+// once the motion slows down (in pseudo-time) the state settles and steps grow freely. Each damped
+// state is solved only to pseudo_rtol: the pseudo-time path need not be exact. The relaxation
+// is over once a step moves the surface by less than `settled` times the whole relaxation so
+// far and Newton without damping then converges.
+constexpr double tau_first = 16.0, tau_last = 1e8, settled = 1e-2, pseudo_rtol = 1e-3;
+constexpr int max_pseudo_steps = 200;
+struct PseudoTime {
+  double tau = tau_first, ceiling = 1e300, last_speed = 0;
+  void failed() {
+    ceiling = tau;
+    tau *= 0.3;
+  }
+  void converged(int its, double moved) {
+    const double speed = moved / tau;  // in pseudo-time
+    ceiling = speed < 0.9 * last_speed ? 1e300 : 1.1 * ceiling;
+    last_speed = speed;
+    tau = std::min(tau * (its <= 2 ? 4.0 : its <= 4 ? 2.0 : 0.7), std::max(tau, 0.5 * ceiling));
+  }
+};
+}  // namespace
+
+// Stable under displacement control: the stiffness K positive definite, so det K > 0, which is
+// the determinant of the bordered Jacobian (its constraint row is e_N). Known where the solve
+// factored the Jacobian (MUMPS); elsewhere assumed, for a short step from a stable state.
+PetscErrorCode PathFollower::stable_state(bool* stable) {
+  KSP ksp;
+  double sign;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(determinant_sign(ksp, &sign));
+  *stable = sign >= 0;
+  PetscFunctionReturn(0);
+}
+
+// A stable state at u from the guess in Xpred_, within max_its Newton iterations.
+PetscErrorCode PathFollower::static_step(double u, int max_its, Candidate* c, bool* ok) {
+  double t0, t1;
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, max_its, PETSC_DEFAULT));
+  PetscCall(solve_at_u(u, Xpred_, &c->its, ok));
+  PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, snes_max_its_, PETSC_DEFAULT));
+  if (*ok) {
+    bool stable;
+    PetscCall(stable_state(&stable));
+    if (!stable) PetscCall(PetscInfo(snes_, "state at u %g rejected: unstable (det K < 0)\n", u));
+    *ok = stable;
+  }
+  if (*ok) PetscCall(observe_state(X_, &c->u, &c->obs));
+  PetscCall(PetscTime(&t1));
+  c->seconds = t1 - t0;
+  PetscFunctionReturn(0);
+}
+
+// Relaxes the state `from` at fixed u to a stable equilibrium (see the top of the file).
+PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
+  double t0, t1;
+  Vec start;
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  mode_ = Mode::displacement;
+  u_target_ = u;
+  control_ = N_;
+  g_control_ = 0;
+  PetscCall(VecCopy(from, X_));
+  PetscCall(set_u(X_, u));
+  PetscCall(VecDuplicate(X_, &start));
+  PetscCall(VecCopy(X_, start));
+  PseudoTime pt;
+  int total = 0;
+  *ok = false;
+  for (int k = 0; k < max_pseudo_steps && !*ok && pt.tau > tau_first * 1e-8; ++k) {
+    int its;
+    bool conv;
+    PetscCall(VecCopy(X_, Xanchor_));
+    damping_ = 1.0 / pt.tau;
+    PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, pseudo_rtol, PETSC_DEFAULT, opt_.easy_iterations + 2, PETSC_DEFAULT));
+    PetscCall(solve(X_, &its, &conv));
+    damping_ = 0;
+    total += its;
+    if (!conv) {
+      PetscCall(PetscInfo(snes_, "relax at u %g: pseudo-step %d, tau %g failed\n", u, k, pt.tau));
+      PetscCall(VecCopy(Xanchor_, X_));
+      pt.failed();
+      continue;
+    }
+    double moved, travelled;
+    PetscCall(VecWAXPY(Dw_, -1.0, Xanchor_, X_));
+    PetscCall(weighted_norm(Dw_, &moved));
+    PetscCall(VecWAXPY(Dw_, -1.0, start, X_));
+    PetscCall(weighted_norm(Dw_, &travelled));
+    PetscCall(PetscInfo(snes_, "relax at u %g: pseudo-step %d, tau %g, %d its, moved %g of %g\n", u, k, pt.tau, its,
+                        moved, travelled));
+    const bool try_equilibrium = moved <= settled * travelled || pt.tau >= tau_last;
+    pt.converged(its, moved);
+    if (!try_equilibrium) continue;
+    // The motion has nearly stopped: the equilibrium it approaches, without damping, at full
+    // tolerance and within max_iterations (it is close).
+    PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, snes_rtol_, PETSC_DEFAULT, opt_.max_iterations, PETSC_DEFAULT));
+    PetscCall(VecCopy(X_, Xanchor_));
+    PetscCall(solve(X_, &its, &conv));
+    total += its;
+    bool stable = false;
+    if (conv) PetscCall(stable_state(&stable));
+    if (conv && stable) *ok = true;
+    else PetscCall(VecCopy(Xanchor_, X_));
+    PetscCall(PetscInfo(snes_, "relax at u %g: equilibrium %d (converged %d)\n", u, (int)*ok, (int)conv));
+  }
+  PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, snes_rtol_, PETSC_DEFAULT, snes_max_its_, PETSC_DEFAULT));
+  PetscCall(VecDestroy(&start));
+  c->its = total;
+  if (*ok) PetscCall(observe_state(X_, &c->u, &c->obs));
+  PetscCall(PetscTime(&t1));
+  c->seconds = t1 - t0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate& to) {
+  PetscFunctionBeginUser;
+  Jump j;
+  j.kind = retracting_ ? "pull-off" : "jump-in";
+  j.u = from.u;
+  j.P_from = from.P;
+  j.a_from = from.a;
+  j.P_to = to.obs.P;
+  j.a_to = to.obs.a;
+  j.landed = true;
+  jumps_.push_back(j);
+  if (opt_.progress)
+    PetscCall(PetscPrintf(comm_, "%s at u %+.6f: P %+.6e -> %+.6e\n", j.kind.c_str(), j.u, j.P_from, j.P_to));
+  PetscFunctionReturn(0);
+}
+
+// The first state at u_start, from the system's initial guess; where Newton finds no stable
+// state near it (strong adhesion), the guess relaxes: the experiment jumps at once. The damping
+// of the relaxations is the stiffness diagonal at that guess, the bodies (nearly) apart.
+PetscErrorCode PathFollower::start_jumps(const PointCallback& on_point, bool* ok) {
+  PetscFunctionBeginUser;
+  u_started_ = opt_.u_start;
+  PetscScalar* g;
+  PetscCall(VecGetArray(Xpred_, &g));
+  PetscCall(VecPlaceArray(xview_, g));
+  PetscCall(sys_.initial_guess(u_started_, xview_));
+  PetscCall(VecResetArray(xview_));
+  PetscCall(VecRestoreArray(Xpred_, &g));
+  PetscCall(set_u(Xpred_, u_started_));
+  if (!J_) PetscCall(build_matrix(Xpred_));
+  mode_ = Mode::displacement;
+  u_target_ = u_started_;
+  PetscCall(jacobian(Xpred_, J_));
+  PetscCall(MatGetDiagonal(J_, Dmp_));
+  PetscCall(VecAbs(Dmp_));
+  PetscCall(set_u(Dmp_, 0.0));
+
+  Candidate c;
+  PetscCall(static_step(u_started_, static_cast<int>(snes_max_its_), &c, ok));
+  if (!*ok) {
+    PathPoint from;
+    from.u = u_started_;
+    Observation obs;
+    PetscCall(observe_state(Xpred_, &from.u, &obs));
+    from.P = obs.P, from.a = obs.a;
+    PetscCall(PetscPrintf(comm_, "path: no stable equilibrium near the initial state at u = %g: it jumps\n", u_started_));
+    PetscCall(relax(u_started_, Xpred_, &c, ok));
+    if (*ok) PetscCall(record_jump(from, c));
+  }
+  if (!*ok) {
+    diagnosis_ = "no stable equilibrium found at the starting displacement u = " + std::to_string(u_started_);
+    PetscFunctionReturn(0);
+  }
+  PetscCall(accept(c, on_point));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const StateCallback& on_state) {
+  PetscFunctionBeginUser;
+  bool ok;
+  PetscCall(start_jumps(on_point, &ok));
+  if (!ok) PetscFunctionReturn(0);
+  recorded_.assign(opt_.record.size(), false);
+  double du = std::abs(opt_.du_first);
+  bool smooth = false;  // T_ holds dX/du of the last step (false: after a jump or the turn)
+  // The guess at u: along T_ on a smooth part, else the last state moved rigidly with u.
+  auto predict = [&](double u) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(VecWAXPY(Xpred_, u - path_.back().u, smooth ? T_ : G_, Xk_));
+    PetscCall(set_u(Xpred_, u));
+    PetscFunctionReturn(0);
+  };
+  while (static_cast<int>(path_.size()) < opt_.max_steps) {
+    const PathPoint p = path_.back();
+    const double dir = retracting_ ? -1.0 : 1.0;
+    double u = p.u + dir * du;
+    if (!retracting_ && opt_.a_turn == 0) u = std::min(u, opt_.u_turn);
+    if (retracting_) u = std::max(u, opt_.u_stop);
+    const double step = std::abs(u - p.u);
+    const bool shortest = step <= opt_.jump_du * (1 + 1e-9);  // (u - p.u rounds)
+    Candidate c;
+    PetscCall(predict(u));
+    PetscCall(static_step(u, opt_.max_iterations, &c, &ok));
+    // A step can also pass a small limit point with Newton landing on the next stable branch by
+    // itself: the correction then exceeds the change predicted along the branch (it is second
+    // order in the step on a smooth branch). Such steps are repeated shorter; at jump_du the
+    // jump is recorded. Corrections below a tenth of jump_du (surface RMS) are not jumps.
+    bool snapped = false;
+    if (ok && smooth) {
+      double correction, predicted;
+      PetscCall(VecWAXPY(Dw_, -1.0, Xpred_, X_));
+      PetscCall(weighted_norm(Dw_, &correction));
+      PetscCall(VecWAXPY(Dw_, -1.0, Xk_, Xpred_));
+      PetscCall(weighted_norm(Dw_, &predicted));
+      snapped = correction > predicted && correction > 0.1 * opt_.jump_du;
+      if (snapped) PetscCall(PetscInfo(snes_, "step to u %g: correction %g > predicted %g\n", u, correction, predicted));
+    }
+    if ((!ok || snapped) && !shortest) {
+      du = std::max(0.5 * step, opt_.jump_du);
+      continue;
+    }
+    if (!ok || snapped) {
+      if (!ok) {  // no stable state within jump_du: u passed a limit point
+        PetscCall(relax(u, Xk_, &c, &ok));
+        if (!ok) {
+          diagnosis_ = "no stable state found at u = " + std::to_string(u) + " after the limit point at u = " +
+                       std::to_string(p.u);
+          PetscCall(VecCopy(Xk_, X_));
+          break;
+        }
+      }
+      PetscCall(record_jump(p, c));
+      PetscCall(accept(c, on_point));
+      smooth = false;
+      du = std::abs(opt_.du_first);
+    } else {
+      bool record = false;
+      const RecordTarget* target = crossed_target(c);
+      if (target) {
+        auto shorter = [&](double s, Candidate* cs, bool* conv) -> PetscErrorCode {
+          PetscFunctionBeginUser;
+          PetscCall(predict(p.u + dir * s));
+          PetscCall(static_step(p.u + dir * s, opt_.max_iterations, cs, conv));
+          PetscFunctionReturn(0);
+        };
+        PetscCall(land_on(*target, step, shorter, &c, &record));
+        if (!record) {
+          du = std::max(0.5 * step, opt_.jump_du);
+          continue;
+        }
+      }
+      PetscCall(VecWAXPY(T_, -1.0, Xk_, X_));
+      PetscCall(VecScale(T_, 1.0 / (c.u - p.u)));
+      smooth = true;
+      PetscCall(accept(c, on_point));
+      if (record) {
+        recorded_[target - opt_.record.data()] = true;
+        PetscCall(on_state(*target, path_.back(), Xk_));
+      }
+      if (c.its <= opt_.easy_iterations) du = std::min(step * opt_.growth, opt_.ds_max);
+      else if (c.its > opt_.easy_iterations + 3) du = std::max(0.5 * step, opt_.jump_du);
+    }
+    if (turn_reached(path_.back())) {
+      retracting_ = true;
+      smooth = false;
+    } else if (retracting_ && path_.back().u <= opt_.u_stop) {
+      completed_ = true;
+      break;
+    }
+  }
+  if (!completed_ && diagnosis_.empty()) diagnosis_ = "max_steps reached";
+  PetscFunctionReturn(0);
+}
+
+}  // namespace cgc
