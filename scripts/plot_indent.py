@@ -3,7 +3,7 @@
 
   plot_indent.py curves OUT.png DIR:LABEL [DIR:LABEL ...] [--xlim U0 U1] [--ylim P0 P1] [--title T]
       P(u) of each run (curve.csv), loading and unloading; unstable parts of the traced path
-      dashed. --xlim/--ylim give an enlargement (e.g. around contact onset).
+      dashed, jumps (-path jump) dotted. --xlim/--ylim give an enlargement (e.g. around contact onset).
   plot_indent.py film FIELDS.h5 OUT.png [--field sigma_r] [--vmax V] [--extent X] [--title T]
       The deformed film under the indenter coloured by a cell field: the cut through the
       symmetry plane y = 0 (left) and the surface seen from above (right); lengths in R0.
@@ -38,7 +38,8 @@ def read_curve(path):
     u = np.array([float(r["u_over_R0"]) for r in rows])
     P = np.array([float(r["P_over_ER02"]) for r in rows])
     unstable = np.array(["unstable" in r["branch"] for r in rows])
-    return u, P, unstable
+    landed = np.array([r["branch"].endswith("-jump") for r in rows])
+    return u, P, unstable, landed
 
 
 def curves(args):
@@ -46,14 +47,15 @@ def curves(args):
     shown = []  # P within the enlargement's u range, for its P range
     for i, spec in enumerate(args.runs):
         d, _, label = spec.partition(":")
-        u, P, unstable = read_curve(os.path.join(d, "curve.csv"))
+        u, P, unstable, landed = read_curve(os.path.join(d, "curve.csv"))
         if args.xlim:
             shown.extend(P[(u >= args.xlim[0]) & (u <= args.xlim[1])])
         colour = f"C{i}"
-        # Solid where the state is stable under displacement control, dashed where not.
+        # Solid where the state is stable under displacement control, dashed where not, dotted
+        # (thin) for a jump of the experiment (-path jump) to the state it landed on.
         for k in range(1, len(u)):
-            ax.plot(u[k - 1:k + 1], P[k - 1:k + 1], color=colour, lw=1.3,
-                    ls="--" if unstable[k] else "-", label=(label or d) if k == 1 else None)
+            ax.plot(u[k - 1:k + 1], P[k - 1:k + 1], color=colour, lw=0.7 if landed[k] else 1.3,
+                    ls=":" if landed[k] else "--" if unstable[k] else "-", label=(label or d) if k == 1 else None)
     ax.axhline(0, color="0.6", lw=0.6)
     ax.axvline(0.06, color="0.6", lw=0.6, ls=":")  # the tip meets the undeformed film at u = g0
     if args.xlim:

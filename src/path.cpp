@@ -37,7 +37,7 @@ PathOptions::Following following_from_name(const std::string& name) {
 }
 
 std::string PathPoint::branch() const {
-  return std::string(retracting ? "retract" : "approach") + (stable ? "" : "-unstable");
+  return std::string(retracting ? "retract" : "approach") + (landed ? "-jump" : stable ? "" : "-unstable");
 }
 
 namespace {
@@ -510,6 +510,8 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
   pt.newton_its = c.its;
   pt.seconds = c.seconds;
   pt.retracting = retracting_;
+  pt.landed = landing_;
+  landing_ = false;
   // Under displacement control a branch is stable where u moves in the direction of travel;
   // stability changes at every limit point of u. Following::jump accepts stable states only.
   pt.stable = path_.empty() || opt_.following == PathOptions::Following::jump ||

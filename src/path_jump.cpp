@@ -135,6 +135,24 @@ PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
   PetscFunctionReturn(0);
 }
 
+// The tangent dX/du at the state just converged, into T_: the bordered Jacobian's last
+// factorisation (or GMRES on a kept one) applied to e_N; its constraint row is e_N^T, so the
+// tangent's u entry is 1.
+PetscErrorCode PathFollower::displacement_tangent(bool* ok) {
+  KSP ksp;
+  KSPConvergedReason reason;
+  PetscReal norm;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(VecZeroEntries(Dw_));
+  PetscCall(set_u(Dw_, 1.0));
+  PetscCall(KSPSolve(ksp, Dw_, T_));
+  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  PetscCall(VecNorm(T_, NORM_2, &norm));
+  *ok = reason > 0 && std::isfinite(norm);
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate& to) {
   PetscFunctionBeginUser;
   Jump j;
@@ -146,6 +164,7 @@ PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate&
   j.a_to = to.obs.a;
   j.landed = true;
   jumps_.push_back(j);
+  landing_ = true;
   if (opt_.progress)
     PetscCall(PetscPrintf(comm_, "%s at u %+.6f: P %+.6e -> %+.6e\n", j.kind.c_str(), j.u, j.P_from, j.P_to));
   PetscFunctionReturn(0);
@@ -199,8 +218,8 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
   if (!ok) PetscFunctionReturn(0);
   recorded_.assign(opt_.record.size(), false);
   double du = std::abs(opt_.du_first);
-  bool smooth = false;  // T_ holds dX/du of the last step (false: after a jump or the turn)
-  // The guess at u: along T_ on a smooth part, else the last state moved rigidly with u.
+  bool smooth = false;  // T_ holds the tangent dX/du at the last state (false: unknown)
+  // The guess at u: along the tangent, else the last state moved rigidly with u.
   auto predict = [&](double u) -> PetscErrorCode {
     PetscFunctionBeginUser;
     PetscCall(VecWAXPY(Xpred_, u - path_.back().u, smooth ? T_ : G_, Xk_));
@@ -219,20 +238,23 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
     PetscCall(predict(u));
     PetscCall(static_step(u, opt_.max_iterations, &c, &ok));
     // A step can also pass a small limit point with Newton landing on the next stable branch by
-    // itself: the correction then exceeds the change predicted along the branch (it is second
-    // order in the step on a smooth branch). Such steps are repeated shorter; at jump_du the
-    // jump is recorded. Corrections below a tenth of jump_du (surface RMS) are not jumps.
-    bool snapped = false;
+    // itself: the correction then exceeds the change predicted along the tangent, which it does
+    // not on a branch (it is of second order in the step; approaching a limit point at distance
+    // d in u it stays below step / 2d, under 1/2 as the step converged). Such steps are repeated
+    // shorter; at jump_du a correction three times the prediction is recorded as a jump.
+    // Corrections below a tenth of jump_du (surface RMS, r0) are no jumps.
+    bool snapped = false, suspect = false;
     if (ok && smooth) {
       double correction, predicted;
       PetscCall(VecWAXPY(Dw_, -1.0, Xpred_, X_));
       PetscCall(weighted_norm(Dw_, &correction));
       PetscCall(VecWAXPY(Dw_, -1.0, Xk_, Xpred_));
       PetscCall(weighted_norm(Dw_, &predicted));
-      snapped = correction > predicted && correction > 0.1 * opt_.jump_du;
-      if (snapped) PetscCall(PetscInfo(snes_, "step to u %g: correction %g > predicted %g\n", u, correction, predicted));
+      suspect = correction > predicted && correction > 0.1 * opt_.jump_du;
+      snapped = suspect && shortest && correction > 3 * predicted;
+      if (suspect) PetscCall(PetscInfo(snes_, "step to u %g: correction %g, predicted %g\n", u, correction, predicted));
     }
-    if ((!ok || snapped) && !shortest) {
+    if ((!ok || suspect) && !shortest) {
       du = std::max(0.5 * step, opt_.jump_du);
       continue;
     }
@@ -248,7 +270,6 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
       }
       PetscCall(record_jump(p, c));
       PetscCall(accept(c, on_point));
-      smooth = false;
       du = std::abs(opt_.du_first);
     } else {
       bool record = false;
@@ -266,9 +287,6 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
           continue;
         }
       }
-      PetscCall(VecWAXPY(T_, -1.0, Xk_, X_));
-      PetscCall(VecScale(T_, 1.0 / (c.u - p.u)));
-      smooth = true;
       PetscCall(accept(c, on_point));
       if (record) {
         recorded_[target - opt_.record.data()] = true;
@@ -277,9 +295,9 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
       if (c.its <= opt_.easy_iterations) du = std::min(step * opt_.growth, opt_.ds_max);
       else if (c.its > opt_.easy_iterations + 3) du = std::max(0.5 * step, opt_.jump_du);
     }
+    PetscCall(displacement_tangent(&smooth));
     if (turn_reached(path_.back())) {
       retracting_ = true;
-      smooth = false;
     } else if (retracting_ && path_.back().u <= opt_.u_stop) {
       completed_ = true;
       break;

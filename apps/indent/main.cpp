@@ -59,6 +59,16 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
   // likewise no pull-off without the unloading.
   if (best > o.path.record_tol) P_max_travel = NAN;
   if (!path.completed()) P_pulloff = NAN;
+  // The experiment's jumps: the jump-in (the first; at the start when the film jumps to the tip
+  // at once), the snaps of the contact front, the pull-off.
+  std::vector<double> jump_u, jump_from, jump_to;
+  long loading_jumps = 0;
+  for (const cgc::Jump& j : path.jumps()) {
+    jump_u.push_back(j.u / R0), jump_from.push_back(j.P_from / F), jump_to.push_back(j.P_to / F);
+    loading_jumps += j.kind == "jump-in";
+  }
+  const bool jumps_at_once = path.u_started() < 0 ||
+                             (!path.path().empty() && path.path().front().landed);
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   PetscMPIInt size;
@@ -70,7 +80,13 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
       .set("most_attractive_before_contact_over_ER02", P_attract / F)
       .set("pulloff_over_ER02", P_pulloff / F)
       .set("path_start_u_over_R0", path.u_started() / R0)
-      .set("jumps_to_the_tip_at_the_initial_gap", std::string(path.u_started() < 0 ? "yes" : "no"))
+      .set("jumps_to_the_tip_at_the_initial_gap", std::string(jumps_at_once ? "yes" : "no"))
+      .set("path", std::string(o.path.following == cgc::PathOptions::Following::jump ? "jump" : "trace"))
+      .set("jumps_on_loading", loading_jumps)
+      .set("jumps_on_unloading", static_cast<long>(jump_u.size()) - loading_jumps)
+      .set("jump_u_over_R0", jump_u)
+      .set("jump_P_from_over_ER02", jump_from)
+      .set("jump_P_to_over_ER02", jump_to)
       .set("completed", std::string(path.completed() ? "yes" : "no: " + path.diagnosis()))
       .set("wall_seconds", wall)
       .set("newton_iterations", its)

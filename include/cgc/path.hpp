@@ -94,7 +94,10 @@ struct PathPoint {
   double seconds = 0;
   bool retracting = false;
   bool stable = true;
-  std::string branch() const;  // approach / approach-unstable / retract / retract-unstable
+  bool landed = false;  // reached by a jump from the previous state (Following::jump)
+  // approach / approach-unstable / retract / retract-unstable; approach-jump / retract-jump for
+  // the (stable) state a jump landed on.
+  std::string branch() const;
 };
 
 // A jump of the displacement-controlled experiment: at the limit point u the state leaves
@@ -177,6 +180,7 @@ private:
   PetscErrorCode static_step(double u, int max_its, Candidate* c, bool* ok);
   PetscErrorCode relax(double u, Vec from, Candidate* c, bool* ok);
   PetscErrorCode stable_state(bool* stable);
+  PetscErrorCode displacement_tangent(bool* ok);
   PetscErrorCode record_jump(const PathPoint& from, const Candidate& to);
   bool turn_reached(const PathPoint& p) const;
   bool crosses_limit(const Candidate& c) const;
@@ -205,6 +209,7 @@ private:
   PetscInt snes_max_its_ = 30;  // SNES's own limits (as set up and by -snes_*), restored after relax()
   PetscReal snes_rtol_ = 1e-8;
   std::vector<Jump> jumps_;  // Following::jump
+  bool landing_ = false;     // the next accepted state is where the last jump landed
   Mode mode_ = Mode::displacement;
   bool retracting_ = false;
   double u_started_ = 0;

@@ -170,10 +170,12 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   const auto model = cgc::sphere_maugis(o);
   const double Pc = std::abs(model.load_control_pulloff().P);
   CHECK(jj.back().P_from == Approx(tj.back().P_from).margin(0.01 * Pc));
-  // The least P is where dP/du = 0: the states' spacing in u moves it by its square only.
+  // The least P is where dP/du = 0, sampled by states up to ds_max = 0.25 r0 apart there: a
+  // sampled minimum misses the true one by up to |P''| (ds_max / 2)^2 / 2, a few 0.1 % of |P_c|
+  // at the curvature of this part (the two measured 0.16 % apart).
   const auto t = cgc::compare_with_maugis(traced.path, tj, model, o.R());
   const auto j = cgc::compare_with_maugis(jumped.path, jj, model, o.R());
-  CHECK(j.pulloff_load == Approx(t.pulloff_load).margin(1e-3 * Pc));
+  CHECK(j.pulloff_load == Approx(t.pulloff_load).margin(5e-3 * Pc));
 }
 
 TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
