@@ -4,6 +4,9 @@
 # figures into results/indent/. Each run's summary.json carries its cost (wall, iterations,
 # memory) and results; bench/indent_convergence.py tabulates them.
 #
+# gamma_W = 2.17 is followed as the experiment (-path jump, PATH_217 to change): its traced path
+# is a cascade of ring-by-ring snaps (docs/validation.md).
+#
 # Usage: bash bench/indent_study.sh [build dir]   (GAMMAS="1000 10 2.17" MESHES="coarse 15")
 set -u
 BUILD=${1:-build}
@@ -15,9 +18,11 @@ mkdir -p "$OUT"
 for mesh in $MESHES; do
   for g in $GAMMAS; do
     dir="$OUT/gw${g}_${mesh}"
-    echo "== gamma_W $g, mesh $mesh -> $dir"
+    path=trace
+    [ "$g" = 2.17 ] && path=${PATH_217:-jump}
+    echo "== gamma_W $g, mesh $mesh, -path $path -> $dir"
     # A run that stops early (no convergence) keeps its curve and summary; go on with the rest.
-    /usr/bin/time -v mpirun -n 2 --oversubscribe "$BUILD/apps/indent" -gamma_w "$g" -mesh "$mesh" \
+    /usr/bin/time -v mpirun -n 2 --oversubscribe "$BUILD/apps/indent" -gamma_w "$g" -mesh "$mesh" -path "$path" \
       -output_dir "$dir" > "$dir.log" 2>&1 || echo "   (exit $?: see $dir.log)"
     tail -n 1 "$dir.log" | head -c 300
     grep -a "^indent:" "$dir.log" || true

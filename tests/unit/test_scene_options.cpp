@@ -50,4 +50,11 @@ TEST_CASE("indent scene options: defaults valid, bad values named", "[options]")
   bad([](auto& o) { o.u_max = 0.01; }, "-u_max");
   bad([](auto& o) { o.gap = 0; }, "-gap");
   bad([](auto& o) { o.path.reuse_its = -1; }, "-reuse_its");
+  bad([](auto& o) { o.path.jump_du = 0; }, "-jump_du");
+}
+
+TEST_CASE("path option: trace or jump, and nothing else") {
+  CHECK(cgc::following_from_name("trace") == cgc::PathOptions::Following::trace);
+  CHECK(cgc::following_from_name("jump") == cgc::PathOptions::Following::jump);
+  CHECK_THROWS_WITH(cgc::following_from_name("jumps"), Catch::Contains("-path"));
 }
