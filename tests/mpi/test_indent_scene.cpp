@@ -11,8 +11,9 @@ namespace {
 // A very coarse quarter film (4 elements through the thickness), weak adhesion, 25 states of
 // loading: enough to be in contact (the tip reaches the film at u = gap = 1.5 r0).
 std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double azimuth = 0,
-                                   bool attraction = true) {
+                                   bool attraction = true, std::vector<cgc::Jump>* jumps = nullptr) {
   cgc::IndentSceneOptions o;
+  if (jumps) o.path.following = cgc::PathOptions::Following::jump;
   o.gamma_W = gamma_W;
   o.azimuth = azimuth;
   o.attraction = attraction ? PETSC_TRUE : PETSC_FALSE;
@@ -29,6 +30,7 @@ std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double 
   REQUIRE(path.setup() == 0);
   REQUIRE(path.run([](const cgc::PathPoint&) { return PetscErrorCode(0); },
                    [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); }) == 0);
+  if (jumps) *jumps = path.jumps();
   return path.path();
 }
 
@@ -128,5 +130,30 @@ TEST_CASE("coarse indent: weak adhesion is close to adhesion switched off") {
     // contact (u = 0.08 R0) to 0.26-0.5 % beyond 0.15 R0 of travel (it acts on the ring around
     // the contact while the load grows with the contact area); 1 % leaves a factor 2.
     if (p.u >= deep) CHECK(Poff - p.P < 0.01 * Poff);
+  }
+}
+
+TEST_CASE("coarse indent, strong adhesion followed as the experiment: the film jumps to the tip at once") {
+  // gamma_W = 2.17: at the initial gap the flat film has no equilibrium nearby. Followed as the
+  // experiment (-path jump), the first state is where it lands, touching the tip and pulled
+  // harder, reported as a jump at u = 0; every later jump on loading (a ring of the surface
+  // snapping onto the faces) also lands more attracted; every state is stable.
+  std::vector<cgc::Jump> jumps;
+  const auto pts = indent(PETSC_COMM_WORLD, 2.17, 0, true, &jumps);
+  REQUIRE(pts.size() == 25);
+  REQUIRE(!jumps.empty());
+  CHECK(pts.front().landed);
+  CHECK(pts.front().u == 0);
+  CHECK(jumps.front().kind == "jump-in");
+  CHECK(jumps.front().u == 0);
+  CHECK(jumps.front().a_to > 0);
+  for (const auto& j : jumps) {
+    CAPTURE(j.u, j.P_from, j.P_to);
+    CHECK(j.P_to < j.P_from);
+  }
+  for (const auto& p : pts) {
+    CAPTURE(p.u, p.P);
+    CHECK(p.stable);
+    if (p.u < 1.5) CHECK(p.P < 0);  // before the tip reaches the undeformed surface (gap 1.5 r0)
   }
 }
