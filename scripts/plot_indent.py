@@ -6,7 +6,9 @@
       dashed, jumps (-path jump) dotted. --xlim/--ylim give an enlargement (e.g. around contact onset).
   plot_indent.py film FIELDS.h5 OUT.png [--field sigma_r] [--vmax V] [--extent X] [--title T]
       The deformed film under the indenter coloured by a cell field: the cut through the
-      symmetry plane y = 0 (left) and the surface seen from above (right); lengths in R0.
+      symmetry plane y = 0 (left) and the surface seen from above (right); lengths in R0. The
+      field is averaged over the cells around each node (Q1P0's pressure checkerboard removed);
+      --raw shows the cell values as written.
 
 Units: u and lengths in R0, P in E R0^2, stresses in E (what the app writes).
 """
@@ -75,6 +77,21 @@ def curves(args):
     print("wrote", args.out)
 
 
+def patch_average(cells, value, n_nodes):
+    """The cell field averaged onto the nodes (mean of the cells around each node).
+
+    Q1P0's cell-wise pressure carries a checkerboard mode (it has no inf-sup stability) that
+    alternates between neighbouring cells; the mean over the cells around a node removes it, as
+    a 2 x 2 x 2 patch average would. The faces are then coloured by the mean of their nodes.
+    """
+    total = np.zeros(n_nodes)
+    count = np.zeros(n_nodes)
+    for nodes, v in zip(cells, value):
+        total[nodes] += v
+        count[nodes] += 1
+    return total / np.maximum(count, 1)
+
+
 def film(args):
     with h5py.File(args.fields, "r") as f:
         states = sorted((k for k in f if k.startswith("state_")), key=lambda k: int(k.split("_")[1]))
@@ -90,6 +107,8 @@ def film(args):
             fail(f"no cell field {args.field} (have {', '.join(s['cell'])})")
         value = s["cell/" + args.field][()]
         u = float(s.attrs.get("time", float("nan")))
+    if not args.raw:
+        value = patch_average(cells, value, len(x))
     X = x - disp  # reference positions
     R0 = args.gamma_l
     x, X = x / R0, X / R0
@@ -105,7 +124,7 @@ def film(args):
             centre = p.mean(axis=0)
             order = np.argsort(np.arctan2(p[:, 1] - centre[1], p[:, 0] - centre[0]))
             polys.append(p[order])
-            vals.append(value[c])
+            vals.append(value[c] if args.raw else value[on].mean())
         return polys, np.array(vals)
 
     cut, vcut = polygons(lambda p: abs(p[1]) < tol, [0, 2])
@@ -147,6 +166,8 @@ def main():
     m.add_argument("--vmax", type=float)
     m.add_argument("--extent", type=float, default=2.0, help="lateral extent shown, R0")
     m.add_argument("--gamma_l", type=float, default=25.0, help="R0 / r0 of the run (the fields are in r0)")
+    m.add_argument("--raw", action="store_true",
+                   help="colour by the cell values as written (default: averaged over the cells around each node)")
     m.add_argument("--title")
     args = ap.parse_args()
     curves(args) if args.mode == "curves" else film(args)
