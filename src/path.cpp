@@ -436,7 +436,8 @@ PetscErrorCode PathFollower::solve(Vec X, int* its, bool* ok) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PathFollower::solve_at_u(double u, Vec guess, int* its, bool* ok) {
+// Displacement control at u: the constraint row holds u itself; X_ starts from `guess` at u.
+PetscErrorCode PathFollower::control_displacement(double u, Vec guess) {
   PetscFunctionBeginUser;
   mode_ = Mode::displacement;
   u_target_ = u;
@@ -444,6 +445,12 @@ PetscErrorCode PathFollower::solve_at_u(double u, Vec guess, int* its, bool* ok)
   g_control_ = 0;
   PetscCall(VecCopy(guess, X_));
   PetscCall(set_u(X_, u));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::solve_at_u(double u, Vec guess, int* its, bool* ok) {
+  PetscFunctionBeginUser;
+  PetscCall(control_displacement(u, guess));
   PetscCall(solve(X_, its, ok));
   PetscFunctionReturn(0);
 }
@@ -542,22 +549,14 @@ PetscErrorCode PathFollower::accept(const Candidate& c, const PointCallback& on_
 // secant from the last accepted state. False in c->tangent if the solve fails.
 PetscErrorCode PathFollower::raw_tangent(Candidate* c) {
   KSP ksp;
-  KSPConvergedReason reason;
-  Vec b;
+  bool solved;
   PetscFunctionBeginUser;
   c->tangent = false;
   PetscCall(SNESGetKSP(snes_, &ksp));
-  PetscCall(VecDuplicate(X_, &b));
-  PetscCall(VecZeroEntries(b));
-  if (rank_ == last_) PetscCall(VecSetValue(b, N_, 1.0, INSERT_VALUES));
-  PetscCall(VecAssemblyBegin(b));
-  PetscCall(VecAssemblyEnd(b));
-  PetscCall(KSPSolve(ksp, b, Tc_));
-  PetscCall(VecDestroy(&b));
-  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  PetscCall(border_solve(Tc_, &solved));
   double norm = 0, along, secant_norm;
-  if (reason > 0) PetscCall(weighted_norm(Tc_, &norm));
-  if (!(reason > 0 && std::isfinite(norm) && norm > 0)) PetscFunctionReturn(0);
+  if (solved) PetscCall(weighted_norm(Tc_, &norm));
+  if (!(solved && norm > 0)) PetscFunctionReturn(0);
   PetscCall(VecScale(Tc_, 1.0 / norm));
   PetscCall(determinant_sign(ksp, &c->det_sign));
   Vec secant;  // (metric_dot works in D_ and D2_)
@@ -568,6 +567,24 @@ PetscErrorCode PathFollower::raw_tangent(Candidate* c) {
   PetscCall(VecDestroy(&secant));
   c->cos_secant = secant_norm > 0 ? along / secant_norm : 0.0;
   c->tangent = secant_norm > 0;
+  PetscFunctionReturn(0);
+}
+
+// t = A^-1 e_N with the bordered Jacobian A of the last Newton iterate (its factorisation, or
+// GMRES on a kept one): dR = 0 along t and the constraint row fixes c.t = 1, so t is the path's
+// tangent (dX/du under displacement control). False in *ok if the solve fails.
+PetscErrorCode PathFollower::border_solve(Vec t, bool* ok) {
+  KSP ksp;
+  KSPConvergedReason reason;
+  PetscReal norm;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(VecZeroEntries(D_));
+  PetscCall(set_u(D_, 1.0));
+  PetscCall(KSPSolve(ksp, D_, t));
+  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  PetscCall(VecNorm(t, NORM_2, &norm));
+  *ok = reason > 0 && std::isfinite(norm);
   PetscFunctionReturn(0);
 }
 
@@ -723,15 +740,23 @@ PetscErrorCode PathFollower::start(const PointCallback& on_point, bool* ok) {
   PetscFunctionReturn(0);
 }
 
-// A state at fixed u from the system's initial guess; accepted (and reported) if it converges.
-PetscErrorCode PathFollower::solve_from_guess(double u, Vec guess, const PointCallback& on_point, bool* ok) {
-  PetscFunctionBeginUser;
+// The system's initial guess at u into X = [x; u].
+PetscErrorCode PathFollower::initial_state(double u, Vec X) {
   PetscScalar* g;
-  PetscCall(VecGetArray(guess, &g));
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArray(X, &g));
   PetscCall(VecPlaceArray(xview_, g));
   PetscCall(sys_.initial_guess(u, xview_));
   PetscCall(VecResetArray(xview_));
-  PetscCall(VecRestoreArray(guess, &g));
+  PetscCall(VecRestoreArray(X, &g));
+  PetscCall(set_u(X, u));
+  PetscFunctionReturn(0);
+}
+
+// A state at fixed u from the system's initial guess; accepted (and reported) if it converges.
+PetscErrorCode PathFollower::solve_from_guess(double u, Vec guess, const PointCallback& on_point, bool* ok) {
+  PetscFunctionBeginUser;
+  PetscCall(initial_state(u, guess));
   Candidate c;
   double t0, t1;
   PetscCall(PetscTime(&t0));
@@ -754,6 +779,26 @@ bool PathFollower::crosses_limit(const Candidate& c) const {
 
 bool PathFollower::turn_reached(const PathPoint& p) const {
   return !p.retracting && p.stable && (opt_.a_turn > 0 ? p.a >= opt_.a_turn : p.u >= opt_.u_turn);
+}
+
+// Accepts c (accept) and, if it landed on `target`, hands the state to on_state.
+PetscErrorCode PathFollower::accept_recording(const Candidate& c, const RecordTarget* target,
+                                              const PointCallback& on_point, const StateCallback& on_state) {
+  PetscFunctionBeginUser;
+  PetscCall(accept(c, on_point));
+  if (target) {
+    recorded_[target - opt_.record.data()] = true;
+    PetscCall(on_state(*target, path_.back(), Xk_));
+  }
+  PetscFunctionReturn(0);
+}
+
+// The next step after one of length `step` that took `its` Newton iterations: longer after an
+// easy one (up to ds_max), halved after a hard one (down to `shortest`).
+double PathFollower::next_step(double step, int its, double shortest) const {
+  if (its <= opt_.easy_iterations) return std::min(step * opt_.growth, opt_.ds_max);
+  if (its > opt_.easy_iterations + 3) return std::max(0.5 * step, shortest);
+  return step;
 }
 
 std::vector<Jump> PathFollower::jumps() const {
@@ -804,13 +849,8 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
         continue;
       }
     }
-    PetscCall(accept(c, on_point));
-    if (record) {
-      recorded_[target - opt_.record.data()] = true;
-      PetscCall(on_state(*target, path_.back(), Xk_));
-    }
-    if (c.its <= opt_.easy_iterations) ds = std::min(ds * opt_.growth, opt_.ds_max);
-    else if (c.its > opt_.easy_iterations + 3) ds = std::max(0.5 * ds, opt_.ds_min);
+    PetscCall(accept_recording(c, record ? target : nullptr, on_point, on_state));
+    ds = next_step(ds, c.its, opt_.ds_min);
     // Back below the start on the approach: the corrector turned onto the part already traced
     // (a tangent oriented the wrong way at a sharp limit point). Stop rather than retrace it.
     if (!retracting_ && path_.back().u < u_started_) {

@@ -78,12 +78,7 @@ PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
   Vec start;
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&t0));
-  mode_ = Mode::displacement;
-  u_target_ = u;
-  control_ = N_;
-  g_control_ = 0;
-  PetscCall(VecCopy(from, X_));
-  PetscCall(set_u(X_, u));
+  PetscCall(control_displacement(u, from));
   PetscCall(VecDuplicate(X_, &start));
   PetscCall(VecCopy(X_, start));
   PseudoTime pt;
@@ -135,24 +130,6 @@ PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
   PetscFunctionReturn(0);
 }
 
-// The tangent dX/du at the state just converged, into T_: the bordered Jacobian's last
-// factorisation (or GMRES on a kept one) applied to e_N; its constraint row is e_N^T, so the
-// tangent's u entry is 1.
-PetscErrorCode PathFollower::displacement_tangent(bool* ok) {
-  KSP ksp;
-  KSPConvergedReason reason;
-  PetscReal norm;
-  PetscFunctionBeginUser;
-  PetscCall(SNESGetKSP(snes_, &ksp));
-  PetscCall(VecZeroEntries(Dw_));
-  PetscCall(set_u(Dw_, 1.0));
-  PetscCall(KSPSolve(ksp, Dw_, T_));
-  PetscCall(KSPGetConvergedReason(ksp, &reason));
-  PetscCall(VecNorm(T_, NORM_2, &norm));
-  *ok = reason > 0 && std::isfinite(norm);
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate& to) {
   PetscFunctionBeginUser;
   Jump j;
@@ -176,16 +153,9 @@ PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate&
 PetscErrorCode PathFollower::start_jumps(const PointCallback& on_point, bool* ok) {
   PetscFunctionBeginUser;
   u_started_ = opt_.u_start;
-  PetscScalar* g;
-  PetscCall(VecGetArray(Xpred_, &g));
-  PetscCall(VecPlaceArray(xview_, g));
-  PetscCall(sys_.initial_guess(u_started_, xview_));
-  PetscCall(VecResetArray(xview_));
-  PetscCall(VecRestoreArray(Xpred_, &g));
-  PetscCall(set_u(Xpred_, u_started_));
+  PetscCall(initial_state(u_started_, Xpred_));
   if (!J_) PetscCall(build_matrix(Xpred_));
-  mode_ = Mode::displacement;
-  u_target_ = u_started_;
+  PetscCall(control_displacement(u_started_, Xpred_));
   PetscCall(jacobian(Xpred_, J_));
   PetscCall(MatGetDiagonal(J_, Dmp_));
   PetscCall(VecAbs(Dmp_));
@@ -287,15 +257,10 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
           continue;
         }
       }
-      PetscCall(accept(c, on_point));
-      if (record) {
-        recorded_[target - opt_.record.data()] = true;
-        PetscCall(on_state(*target, path_.back(), Xk_));
-      }
-      if (c.its <= opt_.easy_iterations) du = std::min(step * opt_.growth, opt_.ds_max);
-      else if (c.its > opt_.easy_iterations + 3) du = std::max(0.5 * step, opt_.jump_du);
+      PetscCall(accept_recording(c, record ? target : nullptr, on_point, on_state));
+      du = next_step(step, c.its, opt_.jump_du);
     }
-    PetscCall(displacement_tangent(&smooth));
+    PetscCall(border_solve(T_, &smooth));  // dX/du at the new state
     if (turn_reached(path_.back())) {
       retracting_ = true;
     } else if (retracting_ && path_.back().u <= opt_.u_stop) {

@@ -157,6 +157,7 @@ private:
   PetscErrorCode observe_state(Vec X, double* u, Observation* obs);
   PetscErrorCode build_matrix(Vec X);
   PetscErrorCode solve(Vec X, int* its, bool* ok);
+  PetscErrorCode control_displacement(double u, Vec guess);
   PetscErrorCode solve_at_u(double u, Vec guess, int* its, bool* ok);
   PetscErrorCode parametrised_step(double ds, int* its, bool* ok);
   PetscErrorCode weighted_norm(Vec d, double* norm) const;
@@ -164,6 +165,7 @@ private:
   PetscErrorCode choose_control();
   PetscErrorCode deformation(Vec d, Vec out) const;
   PetscErrorCode metric_dot(Vec a, Vec b, double* out) const;
+  PetscErrorCode border_solve(Vec t, bool* ok);
   PetscErrorCode raw_tangent(Candidate* c);
   PetscErrorCode orient_tangent(const Candidate& c);
   PetscErrorCode try_step(double ds, Candidate* c, bool* ok);
@@ -171,7 +173,11 @@ private:
   PetscErrorCode land_on(const RecordTarget& target, double s1, const Step& step, Candidate* c, bool* ok);
   const RecordTarget* crossed_target(const Candidate& c) const;
   PetscErrorCode accept(const Candidate& c, const PointCallback& on_point);
+  PetscErrorCode accept_recording(const Candidate& c, const RecordTarget* target, const PointCallback& on_point,
+                                  const StateCallback& on_state);
+  double next_step(double step, int its, double shortest) const;
   PetscErrorCode start(const PointCallback& on_point, bool* ok);
+  PetscErrorCode initial_state(double u, Vec X);
   PetscErrorCode solve_from_guess(double u, Vec guess, const PointCallback& on_point, bool* ok);
   PetscErrorCode split_border(PC pc);
   // Following::jump (src/path_jump.cpp).
@@ -180,7 +186,6 @@ private:
   PetscErrorCode static_step(double u, int max_its, Candidate* c, bool* ok);
   PetscErrorCode relax(double u, Vec from, Candidate* c, bool* ok);
   PetscErrorCode stable_state(bool* stable);
-  PetscErrorCode displacement_tangent(bool* ok);
   PetscErrorCode record_jump(const PathPoint& from, const Candidate& to);
   bool turn_reached(const PathPoint& p) const;
   bool crosses_limit(const Candidate& c) const;
