@@ -1,5 +1,7 @@
 #include "cgc/path.hpp"
 
+#include "cgc/interrupt.hpp"
+
 #include <petscmat.h>
 #include <petscpc.h>
 #include <petsctime.h>
@@ -805,6 +807,13 @@ std::vector<Jump> PathFollower::jumps() const {
   return opt_.following == PathOptions::Following::jump ? jumps_ : find_jumps(path_);
 }
 
+PetscErrorCode PathFollower::stop_by_signal(bool* stop) {
+  PetscFunctionBeginUser;
+  PetscCall(stop_requested(comm_, stop));
+  if (*stop) diagnosis_ = "stopped by a signal after u = " + std::to_string(path_.back().u);
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallback& on_state) {
   PetscFunctionBeginUser;
   if (opt_.following == PathOptions::Following::jump) {
@@ -821,6 +830,9 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
                         t.branch == RecordTarget::Branch::any ? "any" : t.branch == RecordTarget::Branch::stable ? "stable" : "unstable"));
   double ds = last_ds_;
   while (static_cast<int>(path_.size()) < opt_.max_steps) {
+    bool stop;
+    PetscCall(stop_by_signal(&stop));
+    if (stop) break;
     Candidate c;
     PetscCall(try_step(ds, &c, &ok));
     if (!ok) {

@@ -9,6 +9,7 @@
 
 #include "cgc/fields.hpp"
 #include "cgc/indent_scene.hpp"
+#include "cgc/interrupt.hpp"
 #include "cgc/options.hpp"
 #include "cgc/output.hpp"
 
@@ -134,6 +135,7 @@ static PetscErrorCode run() {
 
 int main(int argc, char** argv) {
   PetscCall(PetscInitialize(&argc, &argv, nullptr, help));
+  cgc::catch_stop_signals();
   PetscCall(run());
   PetscCall(PetscFinalize());
   return 0;

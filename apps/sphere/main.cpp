@@ -3,6 +3,7 @@
 #include <petscsys.h>
 #include <petsctime.h>
 
+#include "cgc/interrupt.hpp"
 #include "cgc/options.hpp"
 #include "cgc/output.hpp"
 #include "cgc/sphere_report.hpp"
@@ -45,6 +46,7 @@ static PetscErrorCode run() {
 
 int main(int argc, char** argv) {
   PetscCall(PetscInitialize(&argc, &argv, nullptr, help));
+  cgc::catch_stop_signals();
   PetscCall(run());
   PetscCall(PetscFinalize());
   return 0;

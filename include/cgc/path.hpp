@@ -124,7 +124,8 @@ public:
   PetscErrorCode setup();
   // Traces the path; every accepted state goes to on_point, recorded states to on_state.
   // Returns normally (with completed() false and a diagnosis) when the step falls below
-  // ds_min or max_steps is reached; the last converged state stays in state().
+  // ds_min, max_steps is reached or a stop signal came (cgc/interrupt.hpp); the last
+  // converged state stays in state().
   PetscErrorCode run(const PointCallback& on_point, const StateCallback& on_state);
   const std::vector<PathPoint>& path() const { return path_; }
   bool completed() const { return completed_; }
@@ -188,6 +189,7 @@ private:
   PetscErrorCode stable_state(bool* stable);
   PetscErrorCode record_jump(const PathPoint& from, const Candidate& to);
   bool turn_reached(const PathPoint& p) const;
+  PetscErrorCode stop_by_signal(bool* stop);  // sets the diagnosis (cgc/interrupt.hpp)
   bool crosses_limit(const Candidate& c) const;
 
   EquilibriumSystem& sys_;
