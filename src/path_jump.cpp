@@ -1,9 +1,9 @@
 // Following::jump: the path as a displacement-controlled experiment goes (include/cgc/path.hpp).
 // Steps in u from stable state to stable state; where even a step of jump_du finds none, u has
 // passed a limit point and the state relaxes at that u to the stable state that a damped motion
-// from the last one reaches: pseudo-transient continuation, D (x - x_n) / tau + R(x) = 0 with
-// tau growing, which follows the gradient flow of the energy downhill and ends on a minimum
-// rather than on the saddle that Newton alone might find.
+// from the last one reaches: pseudo-transient continuation, D (x - x_n) / tau + R(x) = 0, which
+// follows the gradient flow of the energy downhill and ends on a minimum rather than on the
+// saddle that Newton alone might find.
 #include <petsctime.h>
 
 #include <algorithm>
@@ -14,29 +14,16 @@
 namespace cgc {
 
 namespace {
-// Relaxation: pseudo-time steps from tau_first (the damping 1/tau_first times the stiffness
-// diagonal), lengthened or shortened by how hard Newton found the last one. While the state
-// falls onto the other branch the longest step that converges shrinks as the contact front
-// advances, so steps stay below half the last one that failed (raised 10 % with each success);
-// once the motion slows down (in pseudo-time) the state settles and steps grow freely. Each damped
-// state is solved only to pseudo_rtol: the pseudo-time path need not be exact. The relaxation
-// is over once a step moves the surface by less than `settled` times the whole relaxation so
-// far and Newton without damping then converges.
-constexpr double tau_first = 16.0, tau_last = 1e8, settled = 1e-2, pseudo_rtol = 1e-3;
-constexpr int max_pseudo_steps = 200;
-struct PseudoTime {
-  double tau = tau_first, ceiling = 1e300, last_speed = 0;
-  void failed() {
-    ceiling = tau;
-    tau *= 0.3;
-  }
-  void converged(int its, double moved) {
-    const double speed = moved / tau;  // in pseudo-time
-    ceiling = speed < 0.9 * last_speed ? 1e300 : 1.1 * ceiling;
-    last_speed = speed;
-    tau = std::min(tau * (its <= 2 ? 4.0 : its <= 4 ? 2.0 : 0.7), std::max(tau, 0.5 * ceiling));
-  }
-};
+// Relaxation: one Newton iteration per pseudo-time step (linearly implicit Euler), so the
+// effort goes into moving rather than into solving each pseudo-time state exactly. tau grows by
+// `grow` after a full step and is cut by `cut` where the step failed (restarted from its anchor)
+// or the line search had to shorten it (kept): tau stays near the longest step the instability
+// allows, which is short while a contact front zips in node by node and long while the state
+// creeps past the limit point or settles. The relaxation is over once a step moves the surface
+// by less than `settled` times the whole relaxation so far and Newton without damping then
+// converges to a stable state.
+constexpr double tau_first = 16.0, tau_last = 1e8, settled = 1e-2, grow = 1.5, cut = 0.5;
+constexpr int max_pseudo_steps = 2000;
 }  // namespace
 
 // Stable under displacement control: the stiffness K positive definite, so det K > 0, which is
@@ -72,6 +59,47 @@ PetscErrorCode PathFollower::static_step(double u, int max_its, Candidate* c, bo
   PetscFunctionReturn(0);
 }
 
+// Zeroes d off the contact surface (where the metric weights W_ are 0).
+PetscErrorCode PathFollower::keep_on_surface(Vec d) const {
+  PetscScalar* v;
+  const PetscScalar* w;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArray(d, &v));
+  PetscCall(VecGetArrayRead(W_, &w));
+  for (PetscInt i = 0; i < n_local_; ++i)
+    if (PetscRealPart(w[i]) == 0) v[i] = 0;
+  PetscCall(VecRestoreArrayRead(W_, &w));
+  PetscCall(VecRestoreArray(d, &v));
+  PetscFunctionReturn(0);
+}
+
+// One pseudo-time step of length tau from X_ (its anchor): one damped Newton iteration.
+// `full`: the line search took the whole Newton step; otherwise the step was shortened (kept)
+// or it failed (X_ back at the anchor).
+PetscErrorCode PathFollower::pseudo_step(double tau, PseudoStep* outcome) {
+  int its;
+  bool conv;
+  SNESConvergedReason reason;
+  PetscReal lambda;
+  SNESLineSearch ls;
+  PetscFunctionBeginUser;
+  PetscCall(VecCopy(X_, Xanchor_));
+  damping_ = 1.0 / tau;
+  PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, snes_rtol_, PETSC_DEFAULT, 1, PETSC_DEFAULT));
+  PetscCall(solve(X_, &its, &conv));
+  damping_ = 0;
+  PetscCall(SNESGetConvergedReason(snes_, &reason));
+  PetscCall(SNESGetLineSearch(snes_, &ls));
+  PetscCall(SNESLineSearchGetLambda(ls, &lambda));
+  if (!conv && reason != SNES_DIVERGED_MAX_IT) {
+    PetscCall(VecCopy(Xanchor_, X_));
+    *outcome = PseudoStep::failed;
+  } else {
+    *outcome = lambda < 0.999 ? PseudoStep::shortened : PseudoStep::full;
+  }
+  PetscFunctionReturn(0);
+}
+
 // Relaxes the state `from` at fixed u to a stable equilibrium (see the top of the file).
 PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
   double t0, t1;
@@ -81,41 +109,35 @@ PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
   PetscCall(control_displacement(u, from));
   PetscCall(VecDuplicate(X_, &start));
   PetscCall(VecCopy(X_, start));
-  PseudoTime pt;
+  double tau = tau_first;
   int total = 0;
   *ok = false;
-  for (int k = 0; k < max_pseudo_steps && !*ok && pt.tau > tau_first * 1e-8; ++k) {
-    int its;
-    bool conv;
-    PetscCall(VecCopy(X_, Xanchor_));
-    damping_ = 1.0 / pt.tau;
-    PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, pseudo_rtol, PETSC_DEFAULT, opt_.easy_iterations + 2, PETSC_DEFAULT));
-    PetscCall(solve(X_, &its, &conv));
-    damping_ = 0;
-    total += its;
-    if (!conv) {
-      PetscCall(PetscInfo(snes_, "relax at u %g: pseudo-step %d, tau %g failed\n", u, k, pt.tau));
-      PetscCall(VecCopy(Xanchor_, X_));
-      pt.failed();
-      continue;
-    }
+  for (int k = 0; k < max_pseudo_steps && !*ok && tau > tau_first * 1e-8; ++k) {
+    PseudoStep outcome;
+    PetscCall(pseudo_step(tau, &outcome));
+    ++total;
     double moved, travelled;
     PetscCall(VecWAXPY(Dw_, -1.0, Xanchor_, X_));
     PetscCall(weighted_norm(Dw_, &moved));
     PetscCall(VecWAXPY(Dw_, -1.0, start, X_));
     PetscCall(weighted_norm(Dw_, &travelled));
-    PetscCall(PetscInfo(snes_, "relax at u %g: pseudo-step %d, tau %g, %d its, moved %g of %g\n", u, k, pt.tau, its,
+    PetscCall(PetscInfo(snes_, "relax at u %g: pseudo-step %d, tau %g, %s, moved %g of %g\n", u, k, tau,
+                        outcome == PseudoStep::full ? "full" : outcome == PseudoStep::shortened ? "shortened" : "failed",
                         moved, travelled));
-    const bool try_equilibrium = moved <= settled * travelled || pt.tau >= tau_last;
-    pt.converged(its, moved);
-    if (!try_equilibrium) continue;
+    if (outcome != PseudoStep::full) {
+      tau *= cut;
+      continue;
+    }
+    tau *= grow;
+    if (moved > settled * travelled && tau < tau_last) continue;
     // The motion has nearly stopped: the equilibrium it approaches, without damping, at full
     // tolerance and within max_iterations (it is close).
+    int its;
+    bool conv, stable = false;
     PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, snes_rtol_, PETSC_DEFAULT, opt_.max_iterations, PETSC_DEFAULT));
     PetscCall(VecCopy(X_, Xanchor_));
     PetscCall(solve(X_, &its, &conv));
     total += its;
-    bool stable = false;
     if (conv) PetscCall(stable_state(&stable));
     if (conv && stable) *ok = true;
     else PetscCall(VecCopy(Xanchor_, X_));
@@ -149,7 +171,9 @@ PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate&
 
 // The first state at u_start, from the system's initial guess; where Newton finds no stable
 // state near it (strong adhesion), the guess relaxes: the experiment jumps at once. The damping
-// of the relaxations is the stiffness diagonal at that guess, the bodies (nearly) apart.
+// of the relaxations is the stiffness diagonal at that guess (the bodies nearly apart) on the
+// contact surface dofs, zero elsewhere: the instabilities are at the surface, and the bulk,
+// undamped, follows it quasi-statically at every pseudo-time instead of slowing it down.
 PetscErrorCode PathFollower::start_jumps(const PointCallback& on_point, bool* ok) {
   PetscFunctionBeginUser;
   u_started_ = opt_.u_start;
@@ -160,6 +184,7 @@ PetscErrorCode PathFollower::start_jumps(const PointCallback& on_point, bool* ok
   PetscCall(MatGetDiagonal(J_, Dmp_));
   PetscCall(VecAbs(Dmp_));
   PetscCall(set_u(Dmp_, 0.0));
+  PetscCall(keep_on_surface(Dmp_));
 
   Candidate c;
   PetscCall(static_step(u_started_, static_cast<int>(snes_max_its_), &c, ok));

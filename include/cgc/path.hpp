@@ -186,6 +186,9 @@ private:
   PetscErrorCode start_jumps(const PointCallback& on_point, bool* ok);
   PetscErrorCode static_step(double u, int max_its, Candidate* c, bool* ok);
   PetscErrorCode relax(double u, Vec from, Candidate* c, bool* ok);
+  enum class PseudoStep { full, shortened, failed };
+  PetscErrorCode pseudo_step(double tau, PseudoStep* outcome);
+  PetscErrorCode keep_on_surface(Vec d) const;
   PetscErrorCode stable_state(bool* stable);
   PetscErrorCode record_jump(const PathPoint& from, const Candidate& to);
   bool turn_reached(const PathPoint& p) const;
@@ -210,7 +213,8 @@ private:
   Vec Xretry_ = nullptr;  // start of a Newton solve, for its retry with a fresh preconditioner
   Vec xview_ = nullptr, rview_ = nullptr;
   // Pseudo-transient damping of relax(): F += damping_ Dmp_ (X - Xanchor_), J += damping_ Dmp_;
-  // Dmp_ the stiffness diagonal at the first state (elastic only: the bodies apart), 0 on u.
+  // Dmp_ the stiffness diagonal at the first state (elastic only: the bodies apart) on the
+  // contact surface dofs, 0 elsewhere and on u.
   double damping_ = 0;
   Vec Dmp_ = nullptr, Xanchor_ = nullptr, Dw_ = nullptr;
   PetscInt snes_max_its_ = 30;  // SNES's own limits (as set up and by -snes_*), restored after relax()
