@@ -14,6 +14,8 @@ void catch_stop_signals() {
   for (int s : {SIGUSR1, SIGTERM, SIGINT}) std::signal(s, note_signal);
 }
 
+void forget_stop_request() { signalled = 0; }
+
 PetscErrorCode stop_requested(MPI_Comm comm, bool* stop) {
   int mine = signalled ? 1 : 0, any = 0;
   PetscFunctionBeginUser;

@@ -9,6 +9,8 @@
 namespace cgc {
 
 void catch_stop_signals();
+// Forgets a signal already received: the next path in the same process (a test, a sweep) runs.
+void forget_stop_request();
 
 // Collective: true on every rank once any rank has been signalled (ranks stop together, at the
 // same point of the path, so that no collective operation is left waiting).

@@ -5,7 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <csignal>
 
+#include "cgc/interrupt.hpp"
 #include "cgc/law.hpp"
 #include "cgc/path.hpp"
 
@@ -238,4 +240,38 @@ TEST_CASE("path followed as the experiment: stable states, jumps at the limit po
   // The landings: in contact after the jump-in, far away after the pull-off.
   CHECK(jumps[0].a_to < z_off);
   CHECK(jumps[1].a_to > z_in);
+}
+
+TEST_CASE("a stop signal ends the path after the state it is on, on every rank") {
+  // Rank 0 alone is signalled while the third state is accepted; both ranks stop there (else
+  // the other would wait in a collective operation), and the run ends as one that did not
+  // complete, its states kept.
+  int rank;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  cgc::catch_stop_signals();
+  for (auto following : {cgc::PathOptions::Following::trace, cgc::PathOptions::Following::jump}) {
+    SpringsOnWall sys(3);
+    cgc::PathOptions opt;
+    opt.following = following;
+    opt.u_start = 0.0;
+    opt.du_first = 0.02;
+    opt.ds_max = 0.05;
+    opt.u_turn = 4.5;
+    opt.u_stop = 0.2;
+    opt.progress = false;
+    cgc::PathFollower path(sys, opt);
+    REQUIRE(path.setup() == 0);
+    int points = 0;
+    REQUIRE(path.run(
+                [&](const cgc::PathPoint&) {
+                  if (++points == 3 && rank == 0) std::raise(SIGUSR1);
+                  return 0;
+                },
+                [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return 0; }) == 0);
+    cgc::forget_stop_request();
+    CAPTURE(path.diagnosis());
+    CHECK(!path.completed());
+    CHECK(path.diagnosis().rfind("stopped by a signal", 0) == 0);
+    CHECK(path.path().size() == 3);
+  }
 }
