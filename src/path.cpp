@@ -810,7 +810,9 @@ std::vector<Jump> PathFollower::jumps() const {
 PetscErrorCode PathFollower::stop_by_signal(bool* stop) {
   PetscFunctionBeginUser;
   PetscCall(stop_requested(comm_, stop));
-  if (*stop) diagnosis_ = "stopped by a signal after u = " + std::to_string(path_.back().u);
+  if (*stop)
+    diagnosis_ = path_.empty() ? "stopped by a signal before the first state"
+                               : "stopped by a signal after u = " + std::to_string(path_.back().u);
   PetscFunctionReturn(0);
 }
 

@@ -113,6 +113,9 @@ PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
   int total = 0;
   *ok = false;
   for (int k = 0; k < max_pseudo_steps && !*ok && tau > tau_first * 1e-8; ++k) {
+    bool stop;
+    PetscCall(stop_by_signal(&stop));
+    if (stop) break;
     PseudoStep outcome;
     PetscCall(pseudo_step(tau, &outcome));
     ++total;
@@ -199,7 +202,8 @@ PetscErrorCode PathFollower::start_jumps(const PointCallback& on_point, bool* ok
     if (*ok) PetscCall(record_jump(from, c));
   }
   if (!*ok) {
-    diagnosis_ = "no stable equilibrium found at the starting displacement u = " + std::to_string(u_started_);
+    if (diagnosis_.empty())  // (else a stop signal ended the relaxation)
+      diagnosis_ = "no stable equilibrium found at the starting displacement u = " + std::to_string(u_started_);
     PetscFunctionReturn(0);
   }
   PetscCall(accept(c, on_point));
@@ -259,8 +263,9 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
       if (!ok) {  // no stable state within jump_du: u passed a limit point
         PetscCall(relax(u, Xk_, &c, &ok));
         if (!ok) {
-          diagnosis_ = "no stable state found at u = " + std::to_string(u) + " after the limit point at u = " +
-                       std::to_string(p.u);
+          if (diagnosis_.empty())  // (else a stop signal ended the relaxation)
+            diagnosis_ = "no stable state found at u = " + std::to_string(u) + " after the limit point at u = " +
+                         std::to_string(p.u);
           PetscCall(VecCopy(Xk_, X_));
           break;
         }
