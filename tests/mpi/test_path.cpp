@@ -93,18 +93,25 @@ double u_of_height(double z) {
   return H - z + cgc::surface_traction(law, z).value / k;
 }
 
+// The springs' S-curve from u = 0 (apart) to the turn at 4.5 (in contact) and back to 0.2,
+// quietly; steps of du in u and at most ds_max along the path.
+cgc::PathOptions springs_path(double du, double ds_max) {
+  cgc::PathOptions opt;
+  opt.u_start = 0.0;
+  opt.du_first = du;
+  opt.ds_max = ds_max;
+  opt.u_turn = 4.5;
+  opt.u_stop = 0.2;
+  opt.progress = false;
+  return opt;
+}
+
 }  // namespace
 
 TEST_CASE("path follower traces an S-shaped path through both limit points") {
   SpringsOnWall sys(3);
-  cgc::PathOptions opt;
-  opt.u_start = 0.0;
-  opt.du_first = 0.02;
-  opt.ds_max = 0.02;
+  cgc::PathOptions opt = springs_path(0.02, 0.02);
   opt.limit_ds = 4e-4;
-  opt.u_turn = 4.5;
-  opt.u_stop = 0.2;
-  opt.progress = false;
   // States to record: u = 2 on the unstable part (u decreases there), and height 0.74 in contact (below the pull-off height).
   using T = cgc::RecordTarget;
   opt.record = {T{T::Quantity::u, 2.0, T::Branch::unstable, "u"}, T{T::Quantity::a, 0.74, T::Branch::any, "a"}};
@@ -165,14 +172,8 @@ TEST_CASE("path follower turns at limit points that its steps jump over") {
   // determinant changes sign. The path must still trace the whole S: every state an
   // equilibrium, approach and retraction completed, both jumps found.
   SpringsOnWall sys(2);
-  cgc::PathOptions opt;
-  opt.u_start = 0.0;
-  opt.du_first = 0.1;
-  opt.ds_max = 0.2;
+  cgc::PathOptions opt = springs_path(0.1, 0.2);
   opt.limit_ds = 0.05;
-  opt.u_turn = 4.5;
-  opt.u_stop = 0.2;
-  opt.progress = false;
   cgc::PathFollower path(sys, opt);
   REQUIRE(path.setup() == 0);
   REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
@@ -194,15 +195,9 @@ TEST_CASE("path followed as the experiment: stable states, jumps at the limit po
   // Following::jump on the S-curve: only states on the stable branches, the jump-in and the
   // pull-off located to jump_du in u, and each landing on the other stable branch at that u.
   SpringsOnWall sys(3);
-  cgc::PathOptions opt;
+  cgc::PathOptions opt = springs_path(0.02, 0.05);
   opt.following = cgc::PathOptions::Following::jump;
-  opt.u_start = 0.0;
-  opt.du_first = 0.02;
-  opt.ds_max = 0.05;
   opt.jump_du = 1e-4;
-  opt.u_turn = 4.5;
-  opt.u_stop = 0.2;
-  opt.progress = false;
   using T = cgc::RecordTarget;
   // Height 0.65 on the contact branch: reached after the jump-in lands (at 0.66).
   opt.record = {T{T::Quantity::a, 0.65, T::Branch::any, "a"}};
@@ -251,14 +246,8 @@ TEST_CASE("a stop signal ends the path after the state it is on, on every rank")
   cgc::catch_stop_signals();
   for (auto following : {cgc::PathOptions::Following::trace, cgc::PathOptions::Following::jump}) {
     SpringsOnWall sys(3);
-    cgc::PathOptions opt;
+    cgc::PathOptions opt = springs_path(0.02, 0.05);
     opt.following = following;
-    opt.u_start = 0.0;
-    opt.du_first = 0.02;
-    opt.ds_max = 0.05;
-    opt.u_turn = 4.5;
-    opt.u_stop = 0.2;
-    opt.progress = false;
     cgc::PathFollower path(sys, opt);
     REQUIRE(path.setup() == 0);
     int points = 0;
