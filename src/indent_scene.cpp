@@ -37,7 +37,7 @@ void IndentSceneOptions::validate() const {
 }
 
 PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
-  char mesh[32] = "coarse", kin[32] = "finite", part[32] = "metis", following[16] = "trace", dir[PETSC_MAX_PATH_LEN];
+  char mesh[32] = "coarse", kin[32] = "finite", part[32] = "metis", dir[PETSC_MAX_PATH_LEN];
   PetscFunctionBeginUser;
   PetscCall(PetscStrncpy(dir, o->output_dir.c_str(), sizeof dir));
   PetscOptionsBegin(comm, nullptr, "Indent scene (MODEL.md 4); lengths in r0 or R0 as stated, moduli in E", "");
@@ -56,11 +56,7 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
   PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
   PetscCall(PetscOptionsBool("-attraction", "false: repulsive wall only (adhesion switched off)", "", o->attraction, &o->attraction, nullptr));
   PetscCall(PetscOptionsReal("-azimuth", "pyramid rotation about its axis, degrees", "", o->azimuth, &o->azimuth, nullptr));
-  PetscCall(PetscOptionsReal("-ds_max", "largest path step", "", o->path.ds_max, &o->path.ds_max, nullptr));
-  PetscCall(PetscOptionsInt("-max_steps", "most path steps", "", o->path.max_steps, &o->path.max_steps, nullptr));
-  PetscCall(PetscOptionsInt("-reuse_its", "keep the factorisation while GMRES needs at most this many iterations more than after it (0: factor at every Newton iteration)", "", o->path.reuse_its, &o->path.reuse_its, nullptr));
-  PetscCall(PetscOptionsString("-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", "", following, following, sizeof following, nullptr));
-  PetscCall(PetscOptionsReal("-jump_du", "path jump: limit points located to this step in u, r0", "", o->path.jump_du, &o->path.jump_du, nullptr));
+  PetscCall(read_path_options(PetscOptionsObject, comm, &o->path));
   PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
   PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
   PetscOptionsEnd();
@@ -78,7 +74,6 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
              "-kinematics must be finite or small, got %s", kin);
   o->kinematics = std::string(kin) == "small" ? Kinematics::small : Kinematics::finite;
   o->partitioner = part;
-  PetscCall(guard(comm, [&] { o->path.following = following_from_name(following); }));
   o->output_dir = dir;
   o->mesh.R0 = o->R0();
   PetscCall(guard(comm, [&] { o->validate(); }));

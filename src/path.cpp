@@ -12,32 +12,6 @@
 
 namespace cgc {
 
-void PathOptions::validate() const {
-  auto need = [](bool ok, const char* msg) {
-    if (!ok) throw std::invalid_argument(msg);
-  };
-  need(du_first != 0 && std::isfinite(du_first), "path: the first step du_first must be finite and nonzero");
-  need(ds_max > 0 && ds_min > 0 && ds_min < ds_max, "-ds_min and -ds_max: need 0 < ds_min < ds_max");
-  need(growth >= 1, "path: the step growth must be >= 1");
-  need(easy_iterations >= 1 && max_steps >= 2, "-max_steps must be >= 2 (and easy_iterations >= 1)");
-  need(max_iterations > easy_iterations, "path: max_iterations must exceed easy_iterations");
-  need(limit_ds >= ds_min && limit_ds <= ds_max, "path: limit_ds must lie in [-ds_min, -ds_max]");
-  need(turn_cos > 0 && turn_cos < 1, "path: turn_cos must lie in (0, 1)");
-  need(a_turn >= 0, "path: a_turn (contact radius to turn at) must be >= 0");
-  need(a_turn > 0 || u_turn > u_start, "path: u_turn must exceed u_start when a_turn is 0");
-  need(u_stop < u_turn, "path: u_stop must lie below u_turn");
-  need(record_tol > 0, "path: record_tol must be > 0");
-  need(start_backoff >= 0 && max_backoff >= 0, "path: start_backoff and max_backoff must be >= 0");
-  need(jump_du > 0 && jump_du < ds_max, "-jump_du: need 0 < jump_du < ds_max");
-  need(reuse_its >= 0, "-reuse_its must be >= 0 (0: factor at every Newton iteration)");
-}
-
-PathOptions::Following following_from_name(const std::string& name) {
-  if (name == "trace") return PathOptions::Following::trace;
-  if (name == "jump") return PathOptions::Following::jump;
-  throw std::invalid_argument("-path must be trace or jump, got " + name);
-}
-
 std::string PathPoint::branch() const {
   return std::string(retracting ? "retract" : "approach") + (landed ? "-jump" : stable ? "" : "-unstable");
 }

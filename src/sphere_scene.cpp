@@ -47,7 +47,7 @@ double SphereSceneOptions::sphere_modulus() const {
 }
 
 PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
-  char kin[32] = "finite", part[32] = "metis", form[8] = "SF", following[16] = "trace", dir[PETSC_MAX_PATH_LEN];
+  char kin[32] = "finite", part[32] = "metis", form[8] = "SF", dir[PETSC_MAX_PATH_LEN];
   PetscInt nrec = 8;
   double rec[8];
   PetscBool set;
@@ -79,12 +79,7 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
   PetscCall(PetscOptionsRealArray("-record_a", "Maugis contact radii of the recorded states, R0", "", rec, &nrec, &set));
   if (set) o->record_a.assign(rec, rec + nrec);
   PetscCall(PetscOptionsReal("-u_start", "first approach (apart), r0, < -1", "", o->u_start, &o->u_start, nullptr));
-  PetscCall(PetscOptionsReal("-ds_max", "largest path step (deformation metric, r0), > ds_min", "", o->path.ds_max, &o->path.ds_max, nullptr));
-  PetscCall(PetscOptionsReal("-ds_min", "smallest path step before the run stops", "", o->path.ds_min, &o->path.ds_min, nullptr));
-  PetscCall(PetscOptionsInt("-max_steps", "most path steps, >= 2", "", o->path.max_steps, &o->path.max_steps, nullptr));
-  PetscCall(PetscOptionsInt("-reuse_its", "keep the factorisation while GMRES needs at most this many iterations more than after it (0: factor at every Newton iteration)", "", o->path.reuse_its, &o->path.reuse_its, nullptr));
-  PetscCall(PetscOptionsString("-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", "", following, following, sizeof following, nullptr));
-  PetscCall(PetscOptionsReal("-jump_du", "path jump: limit points located to this step in u, r0", "", o->path.jump_du, &o->path.jump_du, nullptr));
+  PetscCall(read_path_options(PetscOptionsObject, comm, &o->path));
   PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
   PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
   PetscOptionsEnd();
@@ -96,7 +91,6 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
              "-kinematics must be finite or small, got %s", kin);
   o->kinematics = std::string(kin) == "small" ? Kinematics::small : Kinematics::finite;
   o->partitioner = part;
-  PetscCall(guard(comm, [&] { o->path.following = following_from_name(following); }));
   o->output_dir = dir;
   o->mesh.R = o->R();
   o->path.u_start = o->u_start;

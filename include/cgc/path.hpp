@@ -87,6 +87,10 @@ struct PathOptions {
 // "trace" or "jump" (the option -path); throws std::invalid_argument naming -path otherwise.
 PathOptions::Following following_from_name(const std::string& name);
 
+// Reads the path options every app offers (-ds_max, -ds_min, -max_steps, -reuse_its, -path,
+// -jump_du) into p, inside the caller's PetscOptionsBegin/End block; p's values are the defaults.
+PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, PathOptions* p);
+
 struct PathPoint {
   int step = 0;
   double u = 0, P = 0, a = 0;
