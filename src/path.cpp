@@ -70,9 +70,26 @@ PathFollower::~PathFollower() {
     VecDestroy(v);
 }
 
+// The log stages of the path (-log_view shows where a run's time goes), registered once per
+// process however many followers it makes.
+static PetscErrorCode register_stages(PetscLogStage* step, PetscLogStage* relax, PetscLogStage* tangent) {
+  static PetscLogStage ids[3];
+  static bool registered = false;
+  PetscFunctionBeginUser;
+  if (!registered) {
+    PetscCall(PetscLogStageRegister("cgc path step", &ids[0]));
+    PetscCall(PetscLogStageRegister("cgc jump relax", &ids[1]));
+    PetscCall(PetscLogStageRegister("cgc tangent", &ids[2]));
+    registered = true;
+  }
+  *step = ids[0], *relax = ids[1], *tangent = ids[2];
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PathFollower::setup() {
   PetscMPIInt size;
   PetscFunctionBeginUser;
+  PetscCall(register_stages(&stage_step_, &stage_relax_, &stage_tangent_));
   PetscCallMPI(MPI_Comm_rank(comm_, &rank_));
   PetscCallMPI(MPI_Comm_size(comm_, &size));
   last_ = size - 1;
@@ -554,6 +571,7 @@ PetscErrorCode PathFollower::border_solve(Vec t, bool* ok) {
   KSPConvergedReason reason;
   PetscReal norm;
   PetscFunctionBeginUser;
+  PetscCall(PetscLogStagePush(stage_tangent_));
   PetscCall(SNESGetKSP(snes_, &ksp));
   PetscCall(VecZeroEntries(D_));
   PetscCall(set_u(D_, 1.0));
@@ -561,6 +579,7 @@ PetscErrorCode PathFollower::border_solve(Vec t, bool* ok) {
   PetscCall(KSPGetConvergedReason(ksp, &reason));
   PetscCall(VecNorm(t, NORM_2, &norm));
   *ok = reason > 0 && std::isfinite(norm);
+  PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
 
@@ -621,6 +640,7 @@ PetscErrorCode PathFollower::determinant_sign(KSP ksp, double* sign) {
 PetscErrorCode PathFollower::try_step(double ds, Candidate* c, bool* ok) {
   double t0, t1;
   PetscFunctionBeginUser;
+  PetscCall(PetscLogStagePush(stage_step_));
   PetscCall(PetscTime(&t0));
   PetscCall(parametrised_step(ds, &c->its, ok));
   if (*ok) PetscCall(observe_state(X_, &c->u, &c->obs));
@@ -636,6 +656,7 @@ PetscErrorCode PathFollower::try_step(double ds, Candidate* c, bool* ok) {
   }
   PetscCall(PetscTime(&t1));
   c->seconds = t1 - t0;
+  PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
 

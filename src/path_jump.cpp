@@ -43,6 +43,7 @@ PetscErrorCode PathFollower::stable_state(bool* stable) {
 PetscErrorCode PathFollower::static_step(double u, int max_its, Candidate* c, bool* ok) {
   double t0, t1;
   PetscFunctionBeginUser;
+  PetscCall(PetscLogStagePush(stage_step_));
   PetscCall(PetscTime(&t0));
   PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, max_its, PETSC_DEFAULT));
   PetscCall(solve_at_u(u, Xpred_, &c->its, ok));
@@ -56,6 +57,7 @@ PetscErrorCode PathFollower::static_step(double u, int max_its, Candidate* c, bo
   if (*ok) PetscCall(observe_state(X_, &c->u, &c->obs));
   PetscCall(PetscTime(&t1));
   c->seconds = t1 - t0;
+  PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
 
@@ -105,6 +107,7 @@ PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
   double t0, t1;
   Vec start;
   PetscFunctionBeginUser;
+  PetscCall(PetscLogStagePush(stage_relax_));
   PetscCall(PetscTime(&t0));
   PetscCall(control_displacement(u, from));
   PetscCall(VecDuplicate(X_, &start));
@@ -152,6 +155,7 @@ PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
   if (*ok) PetscCall(observe_state(X_, &c->u, &c->obs));
   PetscCall(PetscTime(&t1));
   c->seconds = t1 - t0;
+  PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
 

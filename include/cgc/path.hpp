@@ -225,6 +225,7 @@ private:
   PetscReal snes_rtol_ = 1e-8;
   std::vector<Jump> jumps_;  // Following::jump
   bool landing_ = false;     // the next accepted state is where the last jump landed
+  PetscLogStage stage_step_ = 0, stage_relax_ = 0, stage_tangent_ = 0;  // -log_view
   Mode mode_ = Mode::displacement;
   bool retracting_ = false;
   double u_started_ = 0;
