@@ -1,0 +1,115 @@
+#!/usr/bin/python3
+"""Cost of the jumps of the indent scene followed as the experiment (-path jump, gamma_W = 2.17).
+
+Runs apps/indent with -gamma_w 2.17 -path jump on the first --states states (the film jumps to
+the tip at once, then one jump per ring of the contact front: six jumps by u = 0.2 R0 on the
+coarse mesh) with -log_view, and reports from curve.csv the Newton iterations and seconds of
+the jumps against the ordinary states, and from -log_view the time in the path's stages (cgc
+path step, cgc jump relax, cgc tangent) and the events inside the relaxations. Writes
+bench/results/indent_jumps.md.
+
+Usage: bench/indent_jumps.py [--build build] [--ranks 2] [--mesh coarse] [--states 60]
+"""
+import argparse
+import csv
+import os
+import re
+import subprocess
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+STAGES = ["Main Stage", "cgc path step", "cgc jump relax", "cgc tangent"]
+EVENTS = ["SNESJacobianEval", "SNESFunctionEval", "MatLUFactorNum", "MatSolve", "KSPSolve"]
+
+
+def stage_times(text):
+    times = {}
+    for line in text.splitlines():
+        m = re.match(r"\s*\d+:\s+(.+?): (\S+)\s+(\S+)%", line)
+        if m and m.group(1).strip() in STAGES:
+            times[m.group(1).strip()] = float(m.group(2))
+    return times
+
+
+def relax_events(text):
+    """Per-event count and time inside the 'cgc jump relax' stage of -log_view."""
+    events, inside = {}, False
+    for line in text.splitlines():
+        if line.startswith("--- Event Stage"):
+            inside = "cgc jump relax" in line
+        elif inside:
+            fields = line.split()
+            if fields and fields[0] in EVENTS:
+                events[fields[0]] = (int(fields[1]), float(fields[3]))
+    return events
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--ranks", type=int, default=2)
+    ap.add_argument("--mesh", default="coarse")
+    ap.add_argument("--states", type=int, default=60)
+    args = ap.parse_args()
+    out = f"/tmp/cgc-indent-jumps-{os.getpid()}"
+    cmd = [os.path.join(args.build, "apps", "indent"), "-gamma_w", "2.17", "-path", "jump", "-mesh", args.mesh,
+           "-max_steps", str(args.states), "-output_dir", out, "-log_view"]
+    if args.ranks > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(args.ranks)] + cmd
+    t0 = time.monotonic()
+    text = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    wall = time.monotonic() - t0
+    with open(os.path.join(out, "curve.csv")) as f:
+        rows = list(csv.DictReader(f))
+    jumps = [r for r in rows if r["branch"].endswith("-jump")]
+    ordinary = [r for r in rows if not r["branch"].endswith("-jump")]
+
+    def total(rs, key):
+        return sum(float(r[key]) for r in rs)
+
+    stages = stage_times(text)
+    events = relax_events(text)
+    load = os.getloadavg()[0]
+    lines = [
+        "# Jumps of the indent scene followed as the experiment (gamma_W = 2.17)",
+        "",
+        f"`bench/indent_jumps.py --mesh {args.mesh} --states {args.states} --ranks {args.ranks}`: "
+        f"`{' '.join(cmd[cmd.index(os.path.join(args.build, 'apps', 'indent')):])}`; "
+        f"wall {wall:.1f} s, load average {load:.2f} at the end.",
+        "",
+        f"States {len(rows)} up to u = {float(rows[-1]['u_over_R0']):.4f} R0, of which {len(jumps)} landed by a jump.",
+        "",
+        "| | states | Newton iterations | seconds | seconds per state | seconds per iteration |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, rs in (("jumps (relaxation)", jumps), ("ordinary states", ordinary)):
+        its, secs = total(rs, "newton_its"), total(rs, "seconds")
+        lines.append(f"| {name} | {len(rs)} | {its:.0f} | {secs:.1f} | {secs / max(len(rs), 1):.2f} | "
+                     f"{secs / max(its, 1):.3f} |")
+    lines += ["", "The seconds of a state are its own solve (curve.csv); the steps that failed before it (the",
+              "halvings that locate a limit point to jump_du) count in the stage cgc path step below.",
+              "", "Each jump: u / R0, P after (E R0^2), iterations, seconds:", "",
+              "| u / R0 | P after | iterations | seconds |", "|---|---|---|---|"]
+    for r in jumps:
+        lines.append(f"| {float(r['u_over_R0']):.4f} | {float(r['P_over_ER02']):+.4e} | {r['newton_its']} | "
+                     f"{float(r['seconds']):.1f} |")
+    lines += ["", "PETSc log stages (-log_view, seconds, rank 0):", "", "| stage | seconds |", "|---|---|"]
+    for s in STAGES:
+        if s in stages:
+            lines.append(f"| {s} | {stages[s]:.1f} |")
+    lines += ["", "Inside the relaxations (stage cgc jump relax): count and seconds of each event:", "",
+              "| event | count | seconds |", "|---|---|---|"]
+    for e in EVENTS:
+        if e in events:
+            lines.append(f"| {e} | {events[e][0]} | {events[e][1]:.1f} |")
+    os.makedirs(os.path.join(HERE, "results"), exist_ok=True)
+    path = os.path.join(HERE, "results", "indent_jumps.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    print(f"-> {path}")
+
+
+if __name__ == "__main__":
+    main()
