@@ -150,6 +150,7 @@ PetscErrorCode PathFollower::setup() {
   // scene meshes, so the absolute tolerance sits above it (all overridable with -snes_*).
   PetscCall(SNESSetTolerances(snes_, 1e-8, 1e-10, 1e-12, 30, 100000));
   PetscCall(SNESSetFromOptions(snes_));
+  PetscCall(SNESSetConvergenceTest(snes_, converged, this, nullptr));
   PetscCall(SNESGetTolerances(snes_, nullptr, &snes_rtol_, nullptr, &snes_max_its_, nullptr));
   PetscBool split;
   PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split));
@@ -230,6 +231,21 @@ PetscErrorCode PathFollower::choose_rebuild() {
   PetscCall(SNESSetLagPreconditioner(snes_, rebuild_ ? -2 : -1));
   if (rebuild_) fresh_its_ = -1, factored_this_step_ = true;
   rebuild_ = false;
+  PetscFunctionReturn(0);
+}
+
+// SNES's own test, and with give_up_stalled_ (the static steps of Following::jump) Newton gives
+// up once it stalls: from the third iteration on, a residual that fell by less than half in one
+// iteration is not converging quadratically, and the step is repeated shorter or jumps anyway,
+// so the iterations up to max_iterations would be spent for nothing.
+PetscErrorCode PathFollower::converged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal step, PetscReal fnorm,
+                                       SNESConvergedReason* reason, void* ctx) {
+  auto* self = static_cast<PathFollower*>(ctx);
+  PetscFunctionBeginUser;
+  PetscCall(SNESConvergedDefault(snes, it, xnorm, step, fnorm, reason, nullptr));
+  if (*reason == SNES_CONVERGED_ITERATING && self->give_up_stalled_ && it >= 3 && fnorm > 0.5 * self->last_fnorm_)
+    *reason = SNES_DIVERGED_DTOL;
+  self->last_fnorm_ = fnorm;
   PetscFunctionReturn(0);
 }
 

@@ -46,8 +46,15 @@ PetscErrorCode PathFollower::static_step(double u, int max_its, Candidate* c, bo
   PetscCall(PetscLogStagePush(stage_step_));
   PetscCall(PetscTime(&t0));
   PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, max_its, PETSC_DEFAULT));
+  give_up_stalled_ = true;
   PetscCall(solve_at_u(u, Xpred_, &c->its, ok));
+  give_up_stalled_ = false;
   PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, snes_max_its_, PETSC_DEFAULT));
+  if (!*ok) {
+    SNESConvergedReason reason;
+    PetscCall(SNESGetConvergedReason(snes_, &reason));
+    PetscCall(PetscInfo(snes_, "static step to u %g failed after %d its: %s\n", u, c->its, SNESConvergedReasons[reason]));
+  }
   if (*ok) {
     bool stable;
     PetscCall(stable_state(&stable));

@@ -153,6 +153,8 @@ private:
   };
   static PetscErrorCode form_function(SNES, Vec X, Vec F, void* ctx);
   static PetscErrorCode form_jacobian(SNES, Vec X, Mat J, Mat P, void* ctx);
+  static PetscErrorCode converged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal step, PetscReal fnorm,
+                                  SNESConvergedReason* reason, void* ctx);
   PetscErrorCode choose_rebuild();
   PetscErrorCode determinant_sign(KSP ksp, double* sign);
   PetscErrorCode function(Vec X, Vec F);
@@ -221,6 +223,8 @@ private:
   // contact surface dofs, 0 elsewhere and on u.
   double damping_ = 0;
   Vec Dmp_ = nullptr, Xanchor_ = nullptr, Dw_ = nullptr;
+  bool give_up_stalled_ = false;  // converged(): stalled Newton fails (static steps)
+  PetscReal last_fnorm_ = 0;
   PetscInt snes_max_its_ = 30;  // SNES's own limits (as set up and by -snes_*), restored after relax()
   PetscReal snes_rtol_ = 1e-8;
   std::vector<Jump> jumps_;  // Following::jump
