@@ -48,18 +48,18 @@ static PetscErrorCode write_fields(cgc::Problem& problem, const cgc::IndentScene
 // The summary of the traced path (lengths in R0, forces in E R0^2).
 static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFollower& path, double wall) {
   const double R0 = o.R0(), F = o.E * R0 * R0;
-  double P_max_travel = NAN, P_attract = 0, P_pulloff = 0, best = 1e300;
+  double P_max_travel = NAN, P_attract = 0, P_pulloff = NAN, P_least_unloading = NAN, best = 1e300;
   long its = 0;
   for (const cgc::PathPoint& p : path.path()) {
     its += p.newton_its;
     if (!p.retracting && std::abs(p.u - o.u_max * R0) < best) best = std::abs(p.u - o.u_max * R0), P_max_travel = p.P;
     if (!p.retracting && p.u < o.gap * R0) P_attract = std::min(P_attract, p.P);
-    if (p.retracting) P_pulloff = std::min(P_pulloff, p.P);
+    if (p.retracting) P_least_unloading = std::fmin(P_least_unloading, p.P);  // (fmin: NaN is none)
   }
+  if (path.completed()) P_pulloff = P_least_unloading;
   // Not reached (the path stopped before the turn): null rather than the nearest state's force;
-  // likewise no pull-off without the unloading.
+  // likewise no pull-off without the whole unloading (the least force so far is beside it).
   if (best > o.path.record_tol) P_max_travel = NAN;
-  if (!path.completed()) P_pulloff = NAN;
   // The experiment's jumps: the jump-in (the first; at the start when the film jumps to the tip
   // at once), the snaps of the contact front, the pull-off.
   std::vector<double> jump_u, jump_from, jump_to;
@@ -80,6 +80,7 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
       .set("P_at_u_max_over_ER02", P_max_travel / F)
       .set("most_attractive_before_contact_over_ER02", P_attract / F)
       .set("pulloff_over_ER02", P_pulloff / F)
+      .set("least_force_on_unloading_over_ER02", P_least_unloading / F)  // so far, if stopped
       .set("path_start_u_over_R0", path.u_started() / R0)
       .set("jumps_to_the_tip_at_the_initial_gap", std::string(jumps_at_once ? "yes" : "no"))
       .set("path", std::string(o.path.following == cgc::PathOptions::Following::jump ? "jump" : "trace"))
