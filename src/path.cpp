@@ -1,7 +1,5 @@
 #include "cgc/path.hpp"
 
-#include "cgc/interrupt.hpp"
-
 #include <petscmat.h>
 #include <petscpc.h>
 #include <petsctime.h>
@@ -9,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "cgc/interrupt.hpp"
 
 namespace cgc {
 

@@ -237,8 +237,9 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
     PetscFunctionReturn(0);
   };
   while (static_cast<int>(path_.size()) < opt_.max_steps) {
-    PetscCall(stop_by_signal(&ok));
-    if (ok) break;
+    bool stop;
+    PetscCall(stop_by_signal(&stop));
+    if (stop) break;
     const PathPoint p = path_.back();
     const double dir = retracting_ ? -1.0 : 1.0;
     double u = p.u + dir * du;
