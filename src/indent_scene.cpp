@@ -1,6 +1,7 @@
 #include "cgc/indent_scene.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -32,6 +33,7 @@ void IndentSceneOptions::validate() const {
   need(u_max > gap && u_max < 0.9, "-u_max (indenter travel, R0) must be in (gap, 0.9)");
   need(u_end < gap, "-u_end must lie below the initial gap (the indenter ends apart)");
   need(cutoff > 2, "-cutoff must be > 2 r0");
+  need(checkpoint_interval >= 0, "-checkpoint_interval (seconds) must be >= 0");
   partitioner_from_name(partitioner);
   path.validate();
 }
@@ -59,6 +61,9 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
   PetscCall(read_path_options(PetscOptionsObject, comm, &o->path));
   PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
   PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
+  PetscCall(PetscOptionsBool("-resume", "go on from the checkpoint in -output_dir", "", o->resume, &o->resume, nullptr));
+  PetscCall(PetscOptionsReal("-checkpoint_interval", "seconds between checkpoints, >= 0 (0: every state)", "",
+                             o->checkpoint_interval, &o->checkpoint_interval, nullptr));
   PetscOptionsEnd();
   const std::string m = mesh;
   if (m == "coarse") o->mesh.elements_per_R0 = 10;
@@ -112,6 +117,20 @@ PathOptions indent_path_options(const IndentSceneOptions& o) {
   // The fields are written at the turn, u = u_max (sigma_r about the tip).
   p.record = {RecordTarget{RecordTarget::Quantity::u, o.u_max * o.R0(), RecordTarget::Branch::any, "u_max"}};
   return p;
+}
+
+std::string indent_scene_name(const IndentSceneOptions& o) {
+  const IndentMeshOptions& m = o.mesh;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "indent gamma_l %.15g gamma_w %.15g E %.15g nu %.15g mesh %d fine_extent %.15g width %.15g "
+                "growth %.15g grade_depth %d gap %.15g u_max %.15g u_end %.15g quadrature %d kinematics %s "
+                "cutoff %.15g attraction %d azimuth %.15g path %s",
+                o.gamma_L, o.gamma_W, o.E, o.nu, m.elements_per_R0, m.fine_extent, m.width, m.growth,
+                static_cast<int>(m.grade_depth), o.gap, o.u_max, o.u_end, o.quadrature,
+                o.kinematics == Kinematics::small ? "small" : "finite", o.cutoff, static_cast<int>(o.attraction),
+                o.azimuth, o.path.following == PathOptions::Following::jump ? "jump" : "trace");
+  return line;
 }
 
 }  // namespace cgc

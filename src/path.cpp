@@ -827,21 +827,26 @@ PetscErrorCode PathFollower::stop_by_signal(bool* stop) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallback& on_state) {
+PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallback& on_state,
+                                 const SettledCallback& on_settled) {
   PetscFunctionBeginUser;
+  if (completed_) PetscFunctionReturn(0);  // (resumed from a run that had completed)
   if (opt_.following == PathOptions::Following::jump) {
-    PetscCall(run_jumps(on_point, on_state));
+    PetscCall(run_jumps(on_point, on_state, on_settled));
     PetscFunctionReturn(0);
   }
   bool ok;
-  PetscCall(start(on_point, &ok));
-  if (!ok) PetscFunctionReturn(0);
-  recorded_.assign(opt_.record.size(), false);
+  if (!resumed_) {
+    PetscCall(start(on_point, &ok));
+    if (!ok) PetscFunctionReturn(0);
+    recorded_.assign(opt_.record.size(), false);
+    step_ = last_ds_;
+  }
   for (const RecordTarget& t : opt_.record)
     PetscCall(PetscInfo(snes_, "record %s where %s = %g on the %s part\n", t.label.c_str(),
                         quantity_name(t.quantity), t.value,
                         t.branch == RecordTarget::Branch::any ? "any" : t.branch == RecordTarget::Branch::stable ? "stable" : "unstable"));
-  double ds = last_ds_;
+  double& ds = step_;
   while (static_cast<int>(path_.size()) < opt_.max_steps) {
     bool stop;
     PetscCall(stop_by_signal(&stop));
@@ -891,8 +896,74 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
       completed_ = true;
       break;
     }
+    if (on_settled) PetscCall(on_settled());
   }
   if (!completed_ && diagnosis_.empty()) diagnosis_ = "max_steps reached";
+  PetscFunctionReturn(0);
+}
+
+// This rank's part of X's x entries, and X's u.
+static PetscErrorCode split_state(Vec X, PetscInt n_local, std::vector<double>* x) {
+  const PetscScalar* a;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArrayRead(X, &a));
+  x->resize(n_local);
+  for (PetscInt i = 0; i < n_local; ++i) (*x)[i] = PetscRealPart(a[i]);
+  PetscCall(VecRestoreArrayRead(X, &a));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode join_state(const std::vector<double>& x, double u, PetscInt n_local, bool has_u, Vec X) {
+  PetscScalar* a;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArray(X, &a));
+  for (PetscInt i = 0; i < n_local; ++i) a[i] = x[i];
+  if (has_u) a[n_local] = u;
+  PetscCall(VecRestoreArray(X, &a));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::checkpoint(PathCheckpoint* cp) const {
+  PetscFunctionBeginUser;
+  cp->path = path_;
+  cp->jumps = jumps_;
+  cp->recorded = recorded_;
+  cp->retracting = retracting_;
+  cp->completed = completed_;
+  cp->u_started = u_started_;
+  cp->orientation = orientation_;
+  cp->step = step_;
+  cp->tangent = opt_.following == PathOptions::Following::jump ? tangent_known_ : path_.size() >= 2;
+  PetscCall(split_state(Xk_, n_local_, &cp->x));
+  PetscCall(split_state(T_, n_local_, &cp->t));
+  PetscCall(get_u(Xk_, &cp->u));
+  PetscCall(get_u(T_, &cp->t_u));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PathFollower::resume(const PathCheckpoint& cp) {
+  PetscFunctionBeginUser;
+  PetscCheck(X_, comm_, PETSC_ERR_ORDER, "PathFollower::resume: call setup() first");
+  PetscCheck(static_cast<PetscInt>(cp.x.size()) == n_local_ && cp.t.size() == cp.x.size(), PETSC_COMM_SELF,
+             PETSC_ERR_ARG_SIZ, "resume: the checkpoint has %d local entries, the system %d", (int)cp.x.size(),
+             (int)n_local_);
+  PetscCheck(!cp.path.empty() && cp.recorded.size() == opt_.record.size(), comm_, PETSC_ERR_ARG_WRONG,
+             "resume: the checkpoint has no state, or other record targets than this run");
+  PetscCheck(cp.step > 0, comm_, PETSC_ERR_ARG_WRONG, "resume: the checkpoint's step must be > 0");
+  path_ = cp.path;
+  jumps_ = cp.jumps;
+  recorded_ = cp.recorded;
+  retracting_ = cp.retracting;
+  completed_ = cp.completed;
+  u_started_ = cp.u_started;
+  orientation_ = cp.orientation;
+  step_ = cp.step;
+  tangent_known_ = cp.tangent;
+  PetscCall(join_state(cp.x, cp.u, n_local_, rank_ == last_, Xk_));
+  PetscCall(join_state(cp.t, cp.t_u, n_local_, rank_ == last_, T_));
+  if (opt_.following == PathOptions::Following::jump) PetscCall(relaxation_damping());
+  PetscCall(VecCopy(Xk_, X_));
+  resumed_ = true;
   PetscFunctionReturn(0);
 }
 

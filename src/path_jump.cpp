@@ -183,14 +183,12 @@ PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate&
   PetscFunctionReturn(0);
 }
 
-// The first state at u_start, from the system's initial guess; where Newton finds no stable
-// state near it (strong adhesion), the guess relaxes: the experiment jumps at once. The damping
-// of the relaxations is the stiffness diagonal at that guess (the bodies nearly apart) on the
-// contact surface dofs, zero elsewhere: the instabilities are at the surface, and the bulk,
-// undamped, follows it quasi-statically at every pseudo-time instead of slowing it down.
-PetscErrorCode PathFollower::start_jumps(const PointCallback& on_point, bool* ok) {
+// The damping of the relaxations: the stiffness diagonal at the system's initial guess at
+// u_started_ (the bodies nearly apart) on the contact surface dofs, zero elsewhere: the
+// instabilities are at the surface, and the bulk, undamped, follows it quasi-statically at
+// every pseudo-time instead of slowing it down. Leaves the initial guess in Xpred_.
+PetscErrorCode PathFollower::relaxation_damping() {
   PetscFunctionBeginUser;
-  u_started_ = opt_.u_start;
   PetscCall(initial_state(u_started_, Xpred_));
   if (!J_) PetscCall(build_matrix(Xpred_));
   PetscCall(control_displacement(u_started_, Xpred_));
@@ -199,7 +197,15 @@ PetscErrorCode PathFollower::start_jumps(const PointCallback& on_point, bool* ok
   PetscCall(VecAbs(Dmp_));
   PetscCall(set_u(Dmp_, 0.0));
   PetscCall(keep_on_surface(Dmp_));
+  PetscFunctionReturn(0);
+}
 
+// The first state at u_start, from the system's initial guess; where Newton finds no stable
+// state near it (strong adhesion), the guess relaxes: the experiment jumps at once.
+PetscErrorCode PathFollower::start_jumps(const PointCallback& on_point, bool* ok) {
+  PetscFunctionBeginUser;
+  u_started_ = opt_.u_start;
+  PetscCall(relaxation_damping());
   Candidate c;
   PetscCall(static_step(u_started_, static_cast<int>(snes_max_its_), &c, ok));
   if (!*ok) {
@@ -221,14 +227,19 @@ PetscErrorCode PathFollower::start_jumps(const PointCallback& on_point, bool* ok
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const StateCallback& on_state) {
+PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const StateCallback& on_state,
+                                       const SettledCallback& on_settled) {
   PetscFunctionBeginUser;
   bool ok;
-  PetscCall(start_jumps(on_point, &ok));
-  if (!ok) PetscFunctionReturn(0);
-  recorded_.assign(opt_.record.size(), false);
-  double du = std::abs(opt_.du_first);
-  bool smooth = false;  // T_ holds the tangent dX/du at the last state (false: unknown)
+  if (!resumed_) {
+    PetscCall(start_jumps(on_point, &ok));
+    if (!ok) PetscFunctionReturn(0);
+    recorded_.assign(opt_.record.size(), false);
+    step_ = std::abs(opt_.du_first);
+    tangent_known_ = false;
+  }
+  double& du = step_;
+  bool& smooth = tangent_known_;  // T_ holds the tangent dX/du at the last state (false: unknown)
   // The guess at u: along the tangent, else the last state moved rigidly with u.
   auto predict = [&](double u) -> PetscErrorCode {
     PetscFunctionBeginUser;
@@ -311,6 +322,7 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
       completed_ = true;
       break;
     }
+    if (on_settled) PetscCall(on_settled());
   }
   if (!completed_ && diagnosis_.empty()) diagnosis_ = "max_steps reached";
   PetscFunctionReturn(0);

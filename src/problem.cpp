@@ -112,6 +112,21 @@ PetscInt Problem::global_dofs() const {
   return n;
 }
 
+std::vector<double> Problem::dof_positions() const {
+  PetscInt lo, hi;
+  VecGetOwnershipRange(x_template_, &lo, &hi);
+  std::vector<double> out(4 * (hi - lo), 0.0);
+  for (PetscInt off : node_offset_)
+    for (int c = 0; c < dim_; ++c) {
+      const PetscInt g = dof_global_[off + c];
+      if (g < lo || g >= hi) continue;  // constrained, or owned by another rank
+      double* key = &out[4 * (g - lo)];
+      for (int k = 0; k < dim_; ++k) key[k] = reference_[off + k];
+      key[3] = c;
+    }
+  return out;
+}
+
 PetscErrorCode Problem::setup() {
   PetscFunctionBeginUser;
   PetscCall(DMGetDimension(dm_, &dim_));

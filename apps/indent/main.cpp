@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cgc/checkpoint.hpp"
 #include "cgc/fields.hpp"
 #include "cgc/indent_scene.hpp"
 #include "cgc/interrupt.hpp"
@@ -15,7 +16,8 @@
 
 static const char help[] =
     "cgc indent scene: Vickers pyramid into a film bonded to a rigid substrate.\n"
-    "Writes curve.csv, summary.json and fields.xmf/.h5 (at the turn) to -output_dir.\n\n";
+    "Writes curve.csv, summary.json, fields.xmf/.h5 (at the turn) and checkpoint.bin to -output_dir;\n"
+    "-resume goes on from the checkpoint there.\n\n";
 
 // The film at state x in the indenter's frame: the substrate fixed, the indenter lowered by u.
 static PetscErrorCode write_fields(cgc::Problem& problem, const cgc::IndentSceneOptions& o, const cgc::PathPoint& p,
@@ -115,17 +117,51 @@ static PetscErrorCode run() {
   cgc::PathFollower path(*problem, cgc::indent_path_options(opt));
   PetscCall(path.setup());
   PetscCall(cgc::reject_unknown_options(comm));
+  // The runs before this one, if it resumes one (none: runs 0).
+  const std::string checkpoint_file = opt.output_dir + "/checkpoint.bin";
+  cgc::SavedRun before;
+  before.scene = cgc::indent_scene_name(opt);
+  before.runs = 0;
+  if (opt.resume) {
+    PetscCall(cgc::read_checkpoint(checkpoint_file, before.scene, *problem, &before));
+    PetscCheck(!before.path.completed, comm, PETSC_ERR_USER_INPUT,
+               "-resume: the run in %s has completed; nothing to go on with", opt.output_dir.c_str());
+    PetscCall(path.resume(before.path));
+    PetscCall(PetscPrintf(comm, "indent: resuming after state %d at u = %g R0 (%.1f s in %ld run(s) so far)\n",
+                          static_cast<int>(before.path.path.size()) - 1, before.path.u / opt.R0(),
+                          before.wall_seconds, before.runs));
+  }
   cgc::CsvFile curve;
   PetscCall(curve.open(comm, opt.output_dir + "/curve.csv", "u_over_R0,P_over_ER02,branch,newton_its,seconds"));
   const double R0 = opt.R0(), F = opt.E * R0 * R0;
+  auto row = [&](const cgc::PathPoint& p) {
+    return curve.row(cgc::csv_values({p.u / R0, p.P / F}) + "," + p.branch() + "," + std::to_string(p.newton_its) +
+                     "," + cgc::csv_values({p.seconds}));
+  };
+  for (const cgc::PathPoint& p : before.path.path) PetscCall(row(p));
+  PetscLogDouble saved_at = t0;
+  auto save = [&]() -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    cgc::SavedRun now;
+    now.scene = before.scene;
+    PetscCall(PetscTime(&saved_at));
+    now.wall_seconds = before.wall_seconds + (saved_at - t0);
+    now.runs = before.runs + 1;
+    PetscCall(path.checkpoint(&now.path));
+    PetscCall(cgc::write_checkpoint(checkpoint_file, *problem, now));
+    PetscFunctionReturn(0);
+  };
   PetscCall(path.run(
-      [&](const cgc::PathPoint& p) {
-        return curve.row(cgc::csv_values({p.u / R0, p.P / F}) + "," + p.branch() + "," +
-                         std::to_string(p.newton_its) + "," + cgc::csv_values({p.seconds}));
-      },
-      [&](const cgc::RecordTarget&, const cgc::PathPoint& p, Vec X) { return write_fields(*problem, opt, p, X); }));
+      row, [&](const cgc::RecordTarget&, const cgc::PathPoint& p, Vec X) { return write_fields(*problem, opt, p, X); },
+      [&]() -> PetscErrorCode {
+        PetscLogDouble now;
+        PetscCall(PetscTime(&now));
+        return now - saved_at >= opt.checkpoint_interval ? save() : 0;
+      }));
+  PetscCall(save());
   PetscCall(PetscTime(&t1));
-  cgc::Json summary = summarise(opt, path, t1 - t0);
+  cgc::Json summary = summarise(opt, path, before.wall_seconds + (t1 - t0));
+  summary.set("runs", before.runs + 1);
   summary.set("dofs", static_cast<long>(problem->global_dofs()));
   PetscCall(cgc::write_text(comm, opt.output_dir + "/summary.json", summary.str() + "\n"));
   PetscCall(PetscPrintf(comm, "indent: %s, %d states, %.1f s\n", path.completed() ? "completed" : path.diagnosis().c_str(),

@@ -30,6 +30,8 @@ struct IndentSceneOptions {
   PetscBool attraction = PETSC_TRUE;  // PETSC_FALSE: adhesion switched off (repulsive wall only)
   std::string partitioner = "metis";
   std::string output_dir = "results/indent";
+  PetscBool resume = PETSC_FALSE;   // go on from output_dir/checkpoint.bin (cgc/checkpoint.hpp)
+  double checkpoint_interval = 60;  // seconds between checkpoints (0: after every state)
   // 3D: a factorisation costs about 50 triangular solves (docs/performance.md), so it is kept
   // while GMRES needs at most 10 iterations more than right after it.
   PathOptions path = [] {
@@ -47,5 +49,8 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* opt);
 CellMesh indent_mesh(const IndentSceneOptions& opt);
 ProblemSpec indent_problem_spec(const IndentSceneOptions& opt);
 PathOptions indent_path_options(const IndentSceneOptions& opt);
+// The options that define the problem and its path (not how it is solved), in one line: what a
+// checkpoint must agree with to be resumed.
+std::string indent_scene_name(const IndentSceneOptions& opt);
 
 }  // namespace cgc

@@ -115,10 +115,29 @@ struct Jump {
 // Limit points of u along a traced path and where the experiment lands after each.
 std::vector<Jump> find_jumps(const std::vector<PathPoint>& path);
 
+// Where a follower stands after an accepted state, to go on from there in another run
+// (PathFollower::checkpoint and resume; cgc/checkpoint.hpp saves it to a file): the states and
+// jumps so far, the step control, and the last state and tangent. x and t are this rank's
+// part of them in the system's layout (template_vector), their u entries beside.
+struct PathCheckpoint {
+  std::vector<PathPoint> path;
+  std::vector<Jump> jumps;     // Following::jump
+  std::vector<bool> recorded;  // per record target
+  bool retracting = false;
+  bool completed = false;
+  double u_started = 0;
+  double orientation = 0;      // sign of det[J; t^T] along the traced path (0: not known)
+  double step = 0;             // the next step: ds (trace) or du (jump)
+  bool tangent = false;        // t holds the tangent (jump: dX/du, else unknown)
+  std::vector<double> x, t;
+  double u = 0, t_u = 0;
+};
+
 class PathFollower {
 public:
   using PointCallback = std::function<PetscErrorCode(const PathPoint&)>;
   using StateCallback = std::function<PetscErrorCode(const RecordTarget&, const PathPoint&, Vec x)>;
+  using SettledCallback = std::function<PetscErrorCode()>;
 
   PathFollower(EquilibriumSystem& system, const PathOptions& options);
   ~PathFollower();
@@ -129,8 +148,15 @@ public:
   // Traces the path; every accepted state goes to on_point, recorded states to on_state.
   // Returns normally (with completed() false and a diagnosis) when the step falls below
   // ds_min, max_steps is reached or a stop signal came (cgc/interrupt.hpp); the last
-  // converged state stays in state().
-  PetscErrorCode run(const PointCallback& on_point, const StateCallback& on_state);
+  // converged state stays in state(). on_settled, if given, is called after each accepted
+  // state once the follower is ready for the next step: where checkpoint() can be taken.
+  PetscErrorCode run(const PointCallback& on_point, const StateCallback& on_state,
+                     const SettledCallback& on_settled = nullptr);
+  // The follower's state at its last accepted state: in on_settled, or after run() returned.
+  PetscErrorCode checkpoint(PathCheckpoint* cp) const;
+  // After setup(): the next run() goes on from cp (of the same system and options, on any
+  // number of ranks) instead of starting at u_start. max_steps counts cp's states too.
+  PetscErrorCode resume(const PathCheckpoint& cp);
   const std::vector<PathPoint>& path() const { return path_; }
   bool completed() const { return completed_; }
   const std::string& diagnosis() const { return diagnosis_; }
@@ -188,8 +214,10 @@ private:
   PetscErrorCode solve_from_guess(double u, Vec guess, const PointCallback& on_point, bool* ok);
   PetscErrorCode split_border(PC pc);
   // Following::jump (src/path_jump.cpp).
-  PetscErrorCode run_jumps(const PointCallback& on_point, const StateCallback& on_state);
+  PetscErrorCode run_jumps(const PointCallback& on_point, const StateCallback& on_state,
+                           const SettledCallback& on_settled);
   PetscErrorCode start_jumps(const PointCallback& on_point, bool* ok);
+  PetscErrorCode relaxation_damping();
   PetscErrorCode static_step(double u, int max_its, Candidate* c, bool* ok);
   PetscErrorCode relax(double u, Vec from, Candidate* c, bool* ok);
   enum class PseudoStep { full, shortened, failed };
@@ -234,6 +262,9 @@ private:
   bool retracting_ = false;
   double u_started_ = 0;
   double last_ds_ = 0;  // weighted length of the last accepted step
+  double step_ = 0;     // the next step: ds (trace) or du (jump)
+  bool tangent_known_ = false;  // jump: T_ holds dX/du at the last state
+  bool resumed_ = false;        // run() goes on from a checkpoint (resume)
   double u_target_ = 0;
   PetscInt control_ = -1;  // the entry of X held fixed in a local-parametrisation step
   double g_control_ = 0;   // G at that entry

@@ -82,6 +82,9 @@ public:
   PetscErrorCode local_displacement(Vec x, double u, Vec local);
   DM dm() const { return dm_; }
   PetscInt global_dofs() const;
+  // Per free dof of x on this rank, in x's local order: the reference position of its node
+  // (x, y, z; z = 0 in 2D) and its component, 4 values each. A dof's key whatever the partition.
+  std::vector<double> dof_positions() const;
 
 private:
   struct Cell;

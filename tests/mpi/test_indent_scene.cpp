@@ -4,32 +4,45 @@
 #include <cmath>
 #include <vector>
 
+#include "cgc/checkpoint.hpp"
 #include "cgc/indent_scene.hpp"
 
 namespace {
 
-// A very coarse quarter film (4 elements through the thickness), weak adhesion, 25 states of
-// loading: enough to be in contact (the tip reaches the film at u = gap = 1.5 r0).
+// A very coarse quarter film: `elements` through the thickness (quadrature 13 resolves r0 at 4),
+// weak adhesion, `states` states of loading.
+cgc::IndentSceneOptions small_indent(int states, int elements = 4) {
+  cgc::IndentSceneOptions o;
+  o.mesh.elements_per_R0 = elements;
+  o.quadrature = 13;
+  o.path.max_steps = states;
+  o.path.progress = false;
+  o.mesh.R0 = o.R0();
+  return o;
+}
+
+std::unique_ptr<cgc::Problem> indent_problem(MPI_Comm comm, const cgc::IndentSceneOptions& o) {
+  o.validate();
+  std::unique_ptr<cgc::Problem> problem;
+  REQUIRE(cgc::make_problem(comm, cgc::indent_mesh(o), cgc::Partitioner::metis, cgc::indent_problem_spec(o), &problem) == 0);
+  return problem;
+}
+
+PetscErrorCode no_point(const cgc::PathPoint&) { return 0; }
+PetscErrorCode no_state(const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return 0; }
+
+// 25 states of loading: enough to be in contact (the tip reaches the film at u = gap = 1.5 r0).
 std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double azimuth = 0,
                                    bool attraction = true, std::vector<cgc::Jump>* jumps = nullptr) {
-  cgc::IndentSceneOptions o;
+  cgc::IndentSceneOptions o = small_indent(25);
   if (jumps) o.path.following = cgc::PathOptions::Following::jump;
   o.gamma_W = gamma_W;
   o.azimuth = azimuth;
   o.attraction = attraction ? PETSC_TRUE : PETSC_FALSE;
-  o.mesh.elements_per_R0 = 4;
-  o.quadrature = 13;
-  o.path.max_steps = 25;
-  o.path.progress = false;
-  o.mesh.R0 = o.R0();
-  o.validate();
-  std::unique_ptr<cgc::Problem> owner;
-  REQUIRE(cgc::make_problem(comm, cgc::indent_mesh(o), cgc::Partitioner::metis, cgc::indent_problem_spec(o), &owner) == 0);
-  cgc::Problem& problem = *owner;
-  cgc::PathFollower path(problem, cgc::indent_path_options(o));
+  auto problem = indent_problem(comm, o);
+  cgc::PathFollower path(*problem, cgc::indent_path_options(o));
   REQUIRE(path.setup() == 0);
-  REQUIRE(path.run([](const cgc::PathPoint&) { return PetscErrorCode(0); },
-                   [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); }) == 0);
+  REQUIRE(path.run(no_point, no_state) == 0);
   if (jumps) *jumps = path.jumps();
   return path.path();
 }
@@ -156,4 +169,67 @@ TEST_CASE("coarse indent, strong adhesion followed as the experiment: the film j
     CHECK(p.stable);
     if (p.u < 1.5) CHECK(p.P < 0);  // before the tip reaches the undeformed surface (gap 1.5 r0)
   }
+}
+
+TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
+  // 10 states on every rank, saved to a file; each rank then reads it into a serial problem
+  // and goes on to state 14: the same states as the serial run that never stopped, to the
+  // margin of partition independence (the first test), which is what separates the saved state
+  // from the serial run's.
+  PetscMPIInt size;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  const std::string file = "indent_checkpoint_" + std::to_string(size) + ".bin";
+  const cgc::IndentSceneOptions o10 = small_indent(10), o14 = small_indent(14);
+  const std::string scene = cgc::indent_scene_name(o10);
+  CHECK(cgc::indent_scene_name(o14) == scene);  // max_steps does not make another scene
+  {
+    auto problem = indent_problem(PETSC_COMM_WORLD, o10);
+    cgc::PathFollower path(*problem, cgc::indent_path_options(o10));
+    REQUIRE(path.setup() == 0);
+    REQUIRE(path.run(no_point, no_state) == 0);
+    cgc::SavedRun saved;
+    saved.scene = scene;
+    saved.wall_seconds = 12.5;
+    REQUIRE(path.checkpoint(&saved.path) == 0);
+    REQUIRE(cgc::write_checkpoint(file, *problem, saved) == 0);
+  }
+  auto serial = indent_problem(PETSC_COMM_SELF, o14);
+  cgc::PathFollower whole(*serial, cgc::indent_path_options(o14));
+  REQUIRE(whole.setup() == 0);
+  REQUIRE(whole.run(no_point, no_state) == 0);
+  cgc::SavedRun saved;
+  REQUIRE(cgc::read_checkpoint(file, scene, *serial, &saved) == 0);
+  CHECK(saved.wall_seconds == 12.5);
+  CHECK(saved.runs == 1);
+  REQUIRE(saved.path.path.size() == 10);
+  cgc::PathFollower rest(*serial, cgc::indent_path_options(o14));
+  REQUIRE(rest.setup() == 0);
+  REQUIRE(rest.resume(saved.path) == 0);
+  REQUIRE(rest.run(no_point, no_state) == 0);
+  const auto& a = whole.path();
+  const auto& b = rest.path();
+  REQUIRE(a.size() == 14);
+  REQUIRE(b.size() == 14);
+  double Pmax = 0;
+  for (const auto& p : a) Pmax = std::max(Pmax, std::abs(p.P));
+  for (size_t i = 0; i < a.size(); ++i) {
+    CAPTURE(i);
+    CHECK(std::abs(a[i].u - b[i].u) < 1e-8);
+    CHECK(std::abs(a[i].P - b[i].P) < 1e-8 * Pmax);
+  }
+  // Not read into another scene, another mesh, or from a file that is not there.
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  cgc::IndentSceneOptions other = o10;
+  other.gamma_W = 10;
+  saved.scene = cgc::indent_scene_name(other);  // (the scene asked for may be the one read into)
+  CHECK(cgc::read_checkpoint(file, saved.scene, *serial, &saved) != 0);
+  auto finer = indent_problem(PETSC_COMM_SELF, small_indent(10, 5));
+  CHECK(cgc::read_checkpoint(file, scene, *finer, &saved) != 0);
+  cgc::IndentSceneOptions wider = o10;  // the same number of nodes, other positions
+  wider.mesh.width *= 1.0001;
+  auto moved = indent_problem(PETSC_COMM_SELF, wider);
+  REQUIRE(moved->global_dofs() == serial->global_dofs());
+  CHECK(cgc::read_checkpoint(file, scene, *moved, &saved) != 0);
+  CHECK(cgc::read_checkpoint(file + ".missing", scene, *serial, &saved) != 0);
+  PetscPopErrorHandler();
 }

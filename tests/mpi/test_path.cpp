@@ -264,3 +264,53 @@ TEST_CASE("a stop signal ends the path after the state it is on, on every rank")
     CHECK(path.path().size() == 3);
   }
 }
+
+TEST_CASE("a path resumed from a checkpoint goes on as if it had not stopped") {
+  // A run stopped by max_steps at state m, its checkpoint handed to a new follower: the resumed
+  // run's states are the uninterrupted run's, before the jump-in, on the contact branch and
+  // after the turn, traced and followed as the experiment. The same factorisations see the same
+  // matrices, so the states agree to rounding (1e-12: a fresh matrix assembles its entries in
+  // another order than one kept since the start).
+  for (auto following : {cgc::PathOptions::Following::trace, cgc::PathOptions::Following::jump}) {
+    cgc::PathOptions opt = springs_path(0.02, 0.05);
+    opt.following = following;
+    auto no_point = [](const cgc::PathPoint&) { return PetscErrorCode(0); };
+    auto no_state = [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); };
+    SpringsOnWall sys(3);
+    cgc::PathFollower whole(sys, opt);
+    REQUIRE(whole.setup() == 0);
+    REQUIRE(whole.run(no_point, no_state) == 0);
+    REQUIRE(whole.completed());
+    const auto& ref = whole.path();
+    const int n = static_cast<int>(ref.size());
+    for (int m : {3, n / 2, n - 4}) {
+      CAPTURE(static_cast<int>(following), m, n);
+      cgc::PathOptions first_part = opt;
+      first_part.max_steps = m;
+      cgc::PathCheckpoint cp;
+      {
+        cgc::PathFollower part(sys, first_part);
+        REQUIRE(part.setup() == 0);
+        REQUIRE(part.run(no_point, no_state) == 0);
+        REQUIRE(!part.completed());
+        REQUIRE(part.checkpoint(&cp) == 0);
+      }
+      REQUIRE(cp.path.size() == static_cast<size_t>(m));
+      cgc::PathFollower rest(sys, opt);
+      REQUIRE(rest.setup() == 0);
+      REQUIRE(rest.resume(cp) == 0);
+      int settled = 0;
+      REQUIRE(rest.run(no_point, no_state, [&] { return ++settled, PetscErrorCode(0); }) == 0);
+      CHECK(rest.completed());
+      REQUIRE(rest.path().size() == ref.size());
+      CHECK(settled == n - m - 1);  // after each new state but the last (the run then ends)
+      for (int i = 0; i < n; ++i) {
+        CAPTURE(i);
+        CHECK(rest.path()[i].u == Approx(ref[i].u).margin(1e-12));
+        CHECK(rest.path()[i].P == Approx(ref[i].P).margin(1e-12));
+        CHECK(rest.path()[i].retracting == ref[i].retracting);
+      }
+      CHECK(rest.jumps().size() == whole.jumps().size());
+    }
+  }
+}
