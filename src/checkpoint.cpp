@@ -126,6 +126,15 @@ bool place_dofs(const double* records, size_t n, const std::vector<double>& keys
   return true;
 }
 
+// The event of writing a checkpoint (-log_view), registered once per process.
+PetscErrorCode write_event(PetscLogEvent* event) {
+  static PetscLogEvent id = -1;
+  PetscFunctionBeginUser;
+  if (id < 0) PetscCall(PetscLogEventRegister("cgc checkpoint", PETSC_OBJECT_CLASSID, &id));
+  *event = id;
+  PetscFunctionReturn(0);
+}
+
 }  // namespace
 
 PetscErrorCode write_checkpoint(const std::string& file, const Problem& problem, const SavedRun& run) {
@@ -134,6 +143,9 @@ PetscErrorCode write_checkpoint(const std::string& file, const Problem& problem,
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscLogEvent event;
+  PetscCall(write_event(&event));
+  PetscCall(PetscLogEventBegin(event, 0, 0, 0, 0));
   const std::vector<double> keys = problem.dof_positions();
   const size_t mine = keys.size() / 4;
   PetscCheck(run.path.x.size() == mine && run.path.t.size() == mine, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
@@ -172,6 +184,7 @@ PetscErrorCode write_checkpoint(const std::string& file, const Problem& problem,
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
   PetscCheck(ok, comm, PETSC_ERR_FILE_WRITE, "cannot write the checkpoint %s", file.c_str());
+  PetscCall(PetscLogEventEnd(event, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 

@@ -150,7 +150,13 @@ PetscErrorCode PathFollower::setup() {
   // scene meshes, so the absolute tolerance sits above it (all overridable with -snes_*).
   PetscCall(SNESSetTolerances(snes_, 1e-8, 1e-10, 1e-12, 30, 100000));
   PetscCall(SNESSetFromOptions(snes_));
-  PetscCall(SNESSetConvergenceTest(snes_, converged, this, nullptr));
+  // The default test, and the give-up of a stalled Newton (converged); a user's
+  // -snes_convergence_test takes the place of both.
+  const char* prefix;
+  PetscBool user_test;
+  PetscCall(SNESGetOptionsPrefix(snes_, &prefix));
+  PetscCall(PetscOptionsHasName(nullptr, prefix, "-snes_convergence_test", &user_test));
+  if (!user_test) PetscCall(SNESSetConvergenceTest(snes_, converged, this, nullptr));
   PetscCall(SNESGetTolerances(snes_, nullptr, &snes_rtol_, nullptr, &snes_max_its_, nullptr));
   PetscBool split;
   PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split));
