@@ -19,7 +19,7 @@ namespace {
 // free dofs as (x, y, z, component, value, tangent).
 constexpr char magic[] = "cgc checkpoint 1";
 constexpr size_t magic_size = sizeof magic - 1;
-constexpr int dof_record = 6;
+constexpr int point_record = 9, jump_record = 7, dof_record = 6;  // doubles each
 
 void put(std::vector<double>* b, std::initializer_list<double> values) { b->insert(b->end(), values); }
 
@@ -72,7 +72,7 @@ void decode_run(Cursor& in, SavedRun* r) {
   c.tangent = in.next() != 0;
   c.u = in.next();
   c.t_u = in.next();
-  c.path.resize(in.count(9));
+  c.path.resize(in.count(point_record));
   for (PathPoint& p : c.path) {
     p.step = static_cast<int>(in.next());
     p.u = in.next(), p.P = in.next(), p.a = in.next();
@@ -80,7 +80,7 @@ void decode_run(Cursor& in, SavedRun* r) {
     p.seconds = in.next();
     p.retracting = in.next() != 0, p.stable = in.next() != 0, p.landed = in.next() != 0;
   }
-  c.jumps.resize(in.count(7));
+  c.jumps.resize(in.count(jump_record));
   for (Jump& j : c.jumps) {
     j.kind = in.next() != 0 ? "pull-off" : "jump-in";
     j.u = in.next(), j.P_from = in.next(), j.a_from = in.next(), j.P_to = in.next(), j.a_to = in.next();

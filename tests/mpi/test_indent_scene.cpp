@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <vector>
 
 #include "cgc/checkpoint.hpp"
@@ -231,5 +233,14 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
   REQUIRE(moved->global_dofs() == serial->global_dofs());
   CHECK(cgc::read_checkpoint(file, scene, *moved, &saved) != 0);
   CHECK(cgc::read_checkpoint(file + ".missing", scene, *serial, &saved) != 0);
+  int rank;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  const std::string cut = file + ".cut" + std::to_string(rank);  // the first half of it
+  {
+    std::ifstream in(file, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  CHECK(cgc::read_checkpoint(cut, scene, *serial, &saved) != 0);
   PetscPopErrorHandler();
 }
