@@ -908,7 +908,7 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
   PetscFunctionReturn(0);
 }
 
-// This rank's part of X's x entries, and X's u.
+// This rank's x entries of X = [x; u] (join_state: back, with u on the last rank).
 static PetscErrorCode split_state(Vec X, PetscInt n_local, std::vector<double>* x) {
   const PetscScalar* a;
   PetscFunctionBeginUser;
