@@ -939,7 +939,7 @@ PetscErrorCode PathFollower::checkpoint(PathCheckpoint* cp) const {
   cp->u_started = u_started_;
   cp->orientation = orientation_;
   cp->step = step_;
-  cp->tangent = opt_.following == PathOptions::Following::jump ? tangent_known_ : path_.size() >= 2;
+  cp->tangent = tangent_known_;
   PetscCall(split_state(Xk_, n_local_, &cp->x));
   PetscCall(split_state(T_, n_local_, &cp->t));
   PetscCall(get_u(Xk_, &cp->u));

@@ -128,7 +128,7 @@ struct PathCheckpoint {
   double u_started = 0;
   double orientation = 0;      // sign of det[J; t^T] along the traced path (0: not known)
   double step = 0;             // the next step: ds (trace) or du (jump)
-  bool tangent = false;        // t holds the tangent (jump: dX/du, else unknown)
+  bool tangent = false;        // jump: t holds dX/du (trace: t is always the oriented tangent)
   std::vector<double> x, t;
   double u = 0, t_u = 0;
 };
