@@ -15,9 +15,10 @@ namespace cgc {
 namespace {
 
 // The file: this magic, the scene's length (uint64) and text, the body's length in doubles
-// (uint64) and the body: the run's scalars, the states, the jumps, the record flags, and the
-// free dofs as (x, y, z, component, value, tangent).
-constexpr char magic[] = "cgc checkpoint 1";
+// (uint64) and the body: the run's scalars, the states, the jumps, the record flags, the
+// located minima, and the free dofs as (x, y, z, component, value, tangent). Format 1 (before
+// the minima were located) is read as a run without minima.
+constexpr char magic[] = "cgc checkpoint 2", magic_v1[] = "cgc checkpoint 1";
 constexpr size_t magic_size = sizeof magic - 1;
 constexpr int point_record = 9, jump_record = 7, dof_record = 6;  // doubles each
 
@@ -28,15 +29,19 @@ std::vector<double> encode_run(const SavedRun& r) {
   std::vector<double> b;
   put(&b, {r.wall_seconds, static_cast<double>(r.runs), double(c.retracting), double(c.completed), c.u_started,
            c.orientation, c.step, double(c.tangent), c.u, c.t_u});
-  b.push_back(static_cast<double>(c.path.size()));
-  for (const PathPoint& p : c.path)
-    put(&b, {double(p.step), p.u, p.P, p.a, double(p.newton_its), p.seconds, double(p.retracting), double(p.stable),
-             double(p.landed)});
+  auto put_points = [&b](const std::vector<PathPoint>& points) {
+    b.push_back(static_cast<double>(points.size()));
+    for (const PathPoint& p : points)
+      put(&b, {double(p.step), p.u, p.P, p.a, double(p.newton_its), p.seconds, double(p.retracting),
+               double(p.stable), double(p.landed)});
+  };
+  put_points(c.path);
   b.push_back(static_cast<double>(c.jumps.size()));
   for (const Jump& j : c.jumps)
     put(&b, {j.kind == "pull-off" ? 1.0 : 0.0, j.u, j.P_from, j.a_from, j.P_to, j.a_to, double(j.landed)});
   b.push_back(static_cast<double>(c.recorded.size()));
   for (bool done : c.recorded) b.push_back(done);
+  put_points(c.minima);
   return b;
 }
 
@@ -60,7 +65,18 @@ private:
   size_t n_, i_ = 0;
 };
 
-void decode_run(Cursor& in, SavedRun* r) {
+void decode_points(Cursor& in, std::vector<PathPoint>* points) {
+  points->resize(in.count(point_record));
+  for (PathPoint& p : *points) {
+    p.step = static_cast<int>(in.next());
+    p.u = in.next(), p.P = in.next(), p.a = in.next();
+    p.newton_its = static_cast<int>(in.next());
+    p.seconds = in.next();
+    p.retracting = in.next() != 0, p.stable = in.next() != 0, p.landed = in.next() != 0;
+  }
+}
+
+void decode_run(Cursor& in, int format, SavedRun* r) {
   PathCheckpoint& c = r->path;
   r->wall_seconds = in.next();
   r->runs = static_cast<long>(in.next());
@@ -72,14 +88,7 @@ void decode_run(Cursor& in, SavedRun* r) {
   c.tangent = in.next() != 0;
   c.u = in.next();
   c.t_u = in.next();
-  c.path.resize(in.count(point_record));
-  for (PathPoint& p : c.path) {
-    p.step = static_cast<int>(in.next());
-    p.u = in.next(), p.P = in.next(), p.a = in.next();
-    p.newton_its = static_cast<int>(in.next());
-    p.seconds = in.next();
-    p.retracting = in.next() != 0, p.stable = in.next() != 0, p.landed = in.next() != 0;
-  }
+  decode_points(in, &c.path);
   c.jumps.resize(in.count(jump_record));
   for (Jump& j : c.jumps) {
     j.kind = in.next() != 0 ? "pull-off" : "jump-in";
@@ -88,6 +97,8 @@ void decode_run(Cursor& in, SavedRun* r) {
   }
   c.recorded.resize(in.count(1));
   for (size_t i = 0; i < c.recorded.size(); ++i) c.recorded[i] = in.next() != 0;
+  c.minima.clear();
+  if (format >= 2) decode_points(in, &c.minima);
 }
 
 // A dof's key: its node's reference position and its component. The positions come from the
@@ -215,8 +226,11 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
 
   // Every rank has the same bytes: the checks below fail alike on all of them.
   uint64_t scene_size = 0, body_size = 0;
-  const bool is_checkpoint = bytes.size() >= magic_size + 8 && bytes.compare(0, magic_size, magic) == 0;
-  PetscCheck(is_checkpoint, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a cgc checkpoint", file.c_str());
+  const bool has_magic = bytes.size() >= magic_size + 8;
+  const int format = !has_magic ? 0 : bytes.compare(0, magic_size, magic) == 0 ? 2
+                     : bytes.compare(0, magic_size, magic_v1) == 0             ? 1
+                                                                                : 0;
+  PetscCheck(format > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a cgc checkpoint", file.c_str());
   std::memcpy(&scene_size, &bytes[magic_size], 8);
   const size_t body_at = magic_size + 8 + scene_size + 8;
   PetscCheck(scene_size <= bytes.size() && body_at <= bytes.size(), comm, PETSC_ERR_FILE_UNEXPECTED,
@@ -235,7 +249,7 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   size_t dofs = 0;
   PetscCall(guard(comm, [&] {
     try {
-      decode_run(in, run);
+      decode_run(in, format, run);
       dofs = in.count(dof_record);
     } catch (const std::runtime_error&) {
       throw std::runtime_error("the checkpoint " + file + " is truncated");

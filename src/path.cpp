@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "cgc/interrupt.hpp"
+#include "cgc/minimum.hpp"
 
 namespace cgc {
 
@@ -796,6 +797,68 @@ bool PathFollower::crosses_limit(const Candidate& c) const {
   return stable != p.stable;
 }
 
+// After a state is accepted: if the last three states bracket a local minimum of P on one
+// stretch of the path (u monotone, no jump, no turn between them), locate it to minimum_du in u
+// by solves at fixed u, each from the last one solved, moved along dX/du (the tangent at the
+// last state; a static step's tangent or, unknown, the rigid motion). A solve that fails ends
+// the search without a minimum: the states still bound it. X_ is left at the last state.
+PetscErrorCode PathFollower::locate_minimum() {
+  PetscFunctionBeginUser;
+  const size_t n = path_.size();
+  if (opt_.minimum_du <= 0 || n < 3) PetscFunctionReturn(0);
+  const PathPoint &a = path_[n - 3], &b = path_[n - 2], &c = path_[n - 1];
+  const bool one_stretch = !b.landed && !c.landed && a.retracting == c.retracting && (a.u - b.u) * (b.u - c.u) > 0;
+  if (!one_stretch || !(b.P < a.P && b.P < c.P)) PetscFunctionReturn(0);
+  Vec dir, near;
+  PetscCall(VecDuplicate(X_, &dir));
+  PetscCall(VecDuplicate(X_, &near));
+  if (opt_.following == PathOptions::Following::trace) {
+    double t_u;
+    PetscCall(get_u(T_, &t_u));
+    PetscCall(VecAXPBY(dir, 1.0 / t_u, 0.0, T_));  // (t_u != 0: u is monotone here)
+  } else {
+    PetscCall(VecCopy(tangent_known_ ? T_ : G_, dir));
+  }
+  PetscCall(VecCopy(Xk_, near));
+  double u_near = c.u, u;
+  BracketedMinimum search(a.u, a.P, b.u, b.P, c.u, c.P, opt_.minimum_du);
+  PathPoint best = b;
+  best.newton_its = 0, best.seconds = 0;
+  bool ok = true;
+  constexpr int max_solves = 40;  // golden sections alone reach 1e-8 of the bracket in 40
+  while (ok && search.evaluations() < max_solves && search.next(&u)) {
+    Candidate e;
+    double t0, t1;
+    PetscCall(PetscLogStagePush(stage_step_));
+    PetscCall(PetscTime(&t0));
+    PetscCall(VecWAXPY(Xpred_, u - u_near, dir, near));
+    PetscCall(solve_at_u(u, Xpred_, &e.its, &ok));
+    ok = ok && e.its <= opt_.max_iterations;  // (else it may have left the stretch)
+    if (ok) PetscCall(observe_state(X_, &e.u, &e.obs));
+    PetscCall(PetscTime(&t1));
+    PetscCall(PetscLogStagePop());
+    best.newton_its += e.its, best.seconds += t1 - t0;
+    if (!ok) break;
+    search.tell(u, e.obs.P);
+    PetscCall(VecCopy(X_, near));
+    u_near = u;
+    if (search.x() == u) best.u = u, best.P = e.obs.P, best.a = e.obs.a;
+  }
+  ok = ok && !search.next(&u);
+  PetscCall(VecDestroy(&dir));
+  PetscCall(VecDestroy(&near));
+  PetscCall(VecCopy(Xk_, X_));
+  if (!ok) {
+    PetscCall(PetscInfo(snes_, "minimum of P near u %g not located (%d solves)\n", b.u, search.evaluations()));
+    PetscFunctionReturn(0);
+  }
+  minima_.push_back(best);
+  if (opt_.progress)
+    PetscCall(PetscPrintf(comm_, "minimum    u %+.6f  P %+.6e  a %8.4f  its %2d  %6.2f s  (%d solves)\n", best.u,
+                          best.P, best.a, best.newton_its, best.seconds, search.evaluations()));
+  PetscFunctionReturn(0);
+}
+
 bool PathFollower::turn_reached(const PathPoint& p) const {
   return !p.retracting && p.stable && (opt_.a_turn > 0 ? p.a >= opt_.a_turn : p.u >= opt_.u_turn);
 }
@@ -887,6 +950,7 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
     }
     PetscCall(accept_recording(c, record ? target : nullptr, on_point, on_state));
     ds = next_step(ds, c.its, opt_.ds_min);
+    PetscCall(locate_minimum());
     // Back below the start on the approach: the corrector turned onto the part already traced
     // (a tangent oriented the wrong way at a sharp limit point). Stop rather than retrace it.
     if (!retracting_ && path_.back().u < u_started_) {
@@ -934,6 +998,7 @@ PetscErrorCode PathFollower::checkpoint(PathCheckpoint* cp) const {
   cp->path = path_;
   cp->jumps = jumps_;
   cp->recorded = recorded_;
+  cp->minima = minima_;
   cp->retracting = retracting_;
   cp->completed = completed_;
   cp->u_started = u_started_;
@@ -959,6 +1024,7 @@ PetscErrorCode PathFollower::resume(const PathCheckpoint& cp) {
   path_ = cp.path;
   jumps_ = cp.jumps;
   recorded_ = cp.recorded;
+  minima_ = cp.minima;
   retracting_ = cp.retracting;
   completed_ = cp.completed;
   u_started_ = cp.u_started;

@@ -316,6 +316,7 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
       du = next_step(step, c.its, opt_.jump_du);
     }
     PetscCall(border_solve(T_, &smooth));  // dX/du at the new state
+    PetscCall(locate_minimum());
     if (turn_reached(path_.back())) {
       retracting_ = true;
     } else if (retracting_ && path_.back().u <= opt_.u_stop) {

@@ -16,7 +16,7 @@ void PathOptions::validate() const {
   need(growth >= 1, "path: the step growth must be >= 1");
   need(easy_iterations >= 1 && max_steps >= 2, "-max_steps must be >= 2 (and easy_iterations >= 1)");
   need(max_iterations > easy_iterations, "path: max_iterations must exceed easy_iterations");
-  need(limit_ds >= ds_min && limit_ds <= ds_max, "path: limit_ds must lie in [-ds_min, -ds_max]");
+  need(limit_ds >= ds_min && limit_ds <= ds_max, "path: limit_ds must lie in [ds_min, ds_max] (-ds_min, -ds_max)");
   need(turn_cos > 0 && turn_cos < 1, "path: turn_cos must lie in (0, 1)");
   need(a_turn >= 0, "path: a_turn (contact radius to turn at) must be >= 0");
   need(a_turn > 0 || u_turn > u_start, "path: u_turn must exceed u_start when a_turn is 0");
@@ -24,6 +24,7 @@ void PathOptions::validate() const {
   need(record_tol > 0, "path: record_tol must be > 0");
   need(start_backoff >= 0 && max_backoff >= 0, "path: start_backoff and max_backoff must be >= 0");
   need(jump_du > 0 && jump_du < ds_max, "-jump_du: need 0 < jump_du < ds_max");
+  need(minimum_du >= 0, "-minimum_du must be >= 0 (0: minima of P not located)");
   need(reuse_its >= 0, "-reuse_its must be >= 0 (0: factor at every Newton iteration)");
 }
 
@@ -43,6 +44,7 @@ PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm 
   PetscCall(PetscOptionsInt("-reuse_its", "keep the factorisation while GMRES needs at most this many iterations more than after it (0: factor at every Newton iteration)", "", p->reuse_its, &p->reuse_its, nullptr));
   PetscCall(PetscOptionsString("-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", "", following, following, sizeof following, nullptr));
   PetscCall(PetscOptionsReal("-jump_du", "path jump: limit points located to this step in u, r0", "", p->jump_du, &p->jump_du, nullptr));
+  PetscCall(PetscOptionsReal("-minimum_du", "local minima of P (pull-off, attraction) located to this tolerance in u, r0 (0: off)", "", p->minimum_du, &p->minimum_du, nullptr));
   PetscCall(guard(comm, [&] { p->following = following_from_name(following); }));
   PetscFunctionReturn(0);
 }

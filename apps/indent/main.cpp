@@ -16,7 +16,8 @@
 
 static const char help[] =
     "cgc indent scene: Vickers pyramid into a film bonded to a rigid substrate.\n"
-    "Writes curve.csv, summary.json, fields.xmf/.h5 (at the turn) and checkpoint.bin to -output_dir;\n"
+    "Writes curve.csv, minima.csv (the least forces located between states), summary.json,\n"
+    "fields.xmf/.h5 (at the turn) and checkpoint.bin to -output_dir;\n"
     "-resume goes on from the checkpoint there.\n\n";
 
 // The film at state x in the indenter's frame: the substrate fixed, the indenter lowered by u.
@@ -51,13 +52,20 @@ static PetscErrorCode write_fields(cgc::Problem& problem, const cgc::IndentScene
 static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFollower& path, double wall) {
   const double R0 = o.R0(), F = o.E * R0 * R0;
   double P_max_travel = NAN, P_attract = 0, P_pulloff = NAN, P_least_unloading = NAN, best = 1e300;
+  double u_least_unloading = NAN;
   long its = 0;
+  // The least forces: over the states, and the minima located between them (a minimum between
+  // states is what the experiment sees, wherever the states fell).
+  auto least = [&](const cgc::PathPoint& p) {
+    if (!p.retracting && p.u < o.gap * R0) P_attract = std::min(P_attract, p.P);
+    if (p.retracting && !(p.P >= P_least_unloading)) P_least_unloading = p.P, u_least_unloading = p.u;  // (NaN: none)
+  };
   for (const cgc::PathPoint& p : path.path()) {
     its += p.newton_its;
     if (!p.retracting && std::abs(p.u - o.u_max * R0) < best) best = std::abs(p.u - o.u_max * R0), P_max_travel = p.P;
-    if (!p.retracting && p.u < o.gap * R0) P_attract = std::min(P_attract, p.P);
-    if (p.retracting) P_least_unloading = std::fmin(P_least_unloading, p.P);  // (fmin: NaN is none)
+    least(p);
   }
+  for (const cgc::PathPoint& p : path.minima()) its += p.newton_its, least(p);
   if (path.completed()) P_pulloff = P_least_unloading;
   // Not reached (the path stopped before the turn): null rather than the nearest state's force;
   // likewise no pull-off without the whole unloading (the least force so far is beside it).
@@ -83,6 +91,8 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
       .set("most_attractive_before_contact_over_ER02", P_attract / F)
       .set("pulloff_over_ER02", P_pulloff / F)
       .set("least_force_on_unloading_over_ER02", P_least_unloading / F)  // so far, if stopped
+      .set("least_force_on_unloading_u_over_R0", u_least_unloading / R0)
+      .set("minima_located", static_cast<long>(path.minima().size()))
       .set("path_start_u_over_R0", path.u_started() / R0)
       .set("jumps_to_the_tip_at_the_initial_gap", std::string(jumps_at_once ? "yes" : "no"))
       .set("path", std::string(o.path.following == cgc::PathOptions::Following::jump ? "jump" : "trace"))
@@ -131,13 +141,15 @@ static PetscErrorCode run() {
                           static_cast<int>(before.path.path.size()) - 1, before.path.u / opt.R0(),
                           before.wall_seconds, before.runs));
   }
+  const char* columns = "u_over_R0,P_over_ER02,branch,newton_its,seconds";
   cgc::CsvFile curve;
-  PetscCall(curve.open(comm, opt.output_dir + "/curve.csv", "u_over_R0,P_over_ER02,branch,newton_its,seconds"));
+  PetscCall(curve.open(comm, opt.output_dir + "/curve.csv", columns));
   const double R0 = opt.R0(), F = opt.E * R0 * R0;
-  auto row = [&](const cgc::PathPoint& p) {
-    return curve.row(cgc::csv_values({p.u / R0, p.P / F}) + "," + p.branch() + "," + std::to_string(p.newton_its) +
-                     "," + cgc::csv_values({p.seconds}));
+  auto line = [&](const cgc::PathPoint& p) {
+    return cgc::csv_values({p.u / R0, p.P / F}) + "," + p.branch() + "," + std::to_string(p.newton_its) + "," +
+           cgc::csv_values({p.seconds});
   };
+  auto row = [&](const cgc::PathPoint& p) { return curve.row(line(p)); };
   for (const cgc::PathPoint& p : before.path.path) PetscCall(row(p));
   PetscLogDouble saved_at = t0;
   auto save = [&]() -> PetscErrorCode {
@@ -159,6 +171,9 @@ static PetscErrorCode run() {
         return now - saved_at >= opt.checkpoint_interval ? save() : 0;
       }));
   PetscCall(save());
+  cgc::CsvFile minima;  // the least forces located between states (PathOptions::minimum_du)
+  PetscCall(minima.open(comm, opt.output_dir + "/minima.csv", columns));
+  for (const cgc::PathPoint& p : path.minima()) PetscCall(minima.row(line(p)));
   PetscCall(PetscTime(&t1));
   cgc::Json summary = summarise(opt, path, before.wall_seconds + (t1 - t0));
   summary.set("runs", before.runs + 1);

@@ -33,10 +33,13 @@ struct IndentSceneOptions {
   PetscBool resume = PETSC_FALSE;   // go on from output_dir/checkpoint.bin (cgc/checkpoint.hpp)
   double checkpoint_interval = 60;  // seconds between checkpoints (0: after every state)
   // 3D: a factorisation costs about 50 triangular solves (docs/performance.md), so it is kept
-  // while GMRES needs at most 10 iterations more than right after it.
+  // while GMRES needs at most 10 iterations more than right after it. The least forces (before
+  // contact, on unloading) are located to 1e-3 r0 in u: P then differs from its minimum by
+  // about P'' du^2 / 2 < 1e-5 E r0^2, under 1e-3 of the weakest pull-off (gamma_W = 1000).
   PathOptions path = [] {
     PathOptions p;
     p.reuse_its = 10;
+    p.minimum_du = 1e-3;
     return p;
   }();
 

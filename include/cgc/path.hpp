@@ -80,6 +80,12 @@ struct PathOptions {
   // long as GMRES on the current Jacobian needs at most K iterations, and rebuilds it at the
   // next Jacobian otherwise, or at once when a linear solve fails.
   int reuse_its = 0;
+  // Each local minimum of P that three successive states bracket on one smooth stretch of the
+  // path (u monotone, no jump between them: the most attractive force before contact, a
+  // pull-off without a jump) is located to this tolerance in u (r0) by solves at fixed u
+  // (BracketedMinimum, cgc/minimum.hpp), so that it does not depend on where the states fell.
+  // 0: off.
+  double minimum_du = 0;
 
   void validate() const;      // throws std::invalid_argument naming the option
 };
@@ -88,7 +94,7 @@ struct PathOptions {
 PathOptions::Following following_from_name(const std::string& name);
 
 // Reads the path options every app offers (-ds_max, -ds_min, -max_steps, -reuse_its, -path,
-// -jump_du) into p, inside the caller's PetscOptionsBegin/End block; p's values are the defaults.
+// -jump_du, -minimum_du) into p, inside the caller's PetscOptionsBegin/End block; p's values are the defaults.
 PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, PathOptions* p);
 
 struct PathPoint {
@@ -123,6 +129,7 @@ struct PathCheckpoint {
   std::vector<PathPoint> path;
   std::vector<Jump> jumps;     // Following::jump
   std::vector<bool> recorded;  // per record target
+  std::vector<PathPoint> minima;  // located so far (PathOptions::minimum_du)
   bool retracting = false;
   bool completed = false;
   double u_started = 0;
@@ -158,6 +165,10 @@ public:
   // number of ranks) instead of starting at u_start. max_steps counts cp's states too.
   PetscErrorCode resume(const PathCheckpoint& cp);
   const std::vector<PathPoint>& path() const { return path_; }
+  // The local minima of P located between states (PathOptions::minimum_du), in path order;
+  // each one's step is that of the state it refines, its newton_its and seconds what locating
+  // it took.
+  const std::vector<PathPoint>& minima() const { return minima_; }
   bool completed() const { return completed_; }
   const std::string& diagnosis() const { return diagnosis_; }
   double u_started() const { return u_started_; }  // u_start, or where the back-off found a state
@@ -228,6 +239,7 @@ private:
   bool turn_reached(const PathPoint& p) const;
   PetscErrorCode stop_by_signal(bool* stop);  // sets the diagnosis (cgc/interrupt.hpp)
   bool crosses_limit(const Candidate& c) const;
+  PetscErrorCode locate_minimum();
 
   EquilibriumSystem& sys_;
   PathOptions opt_;
@@ -270,6 +282,7 @@ private:
   double g_control_ = 0;   // G at that entry
   std::vector<PathPoint> path_;
   std::vector<bool> recorded_;  // per record target
+  std::vector<PathPoint> minima_;
   bool completed_ = false;
   std::string diagnosis_;
 };

@@ -4,6 +4,7 @@
 // a maximum (jump-in) and a minimum (pull-off) where T'(z) = k.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 
@@ -17,7 +18,7 @@ constexpr double H = 5.0, k = 0.5;
 
 class SpringsOnWall : public cgc::EquilibriumSystem {
 public:
-  explicit SpringsOnWall(PetscInt n_local) {
+  explicit SpringsOnWall(PetscInt n_local, double stiffness = k) : k_(stiffness) {
     VecCreateMPI(PETSC_COMM_WORLD, n_local, PETSC_DETERMINE, &tmpl_);
     VecGetSize(tmpl_, &n_);
   }
@@ -26,7 +27,7 @@ public:
   Vec template_vector() const override { return tmpl_; }
   PetscErrorCode initial_guess(double u, Vec x) override { return VecSet(x, H - u); }
   PetscErrorCode residual(Vec x, double u, Vec r, bool* dom) override {
-    return each(x, r, [&](double z) { return k * (z - (H - u)) - cgc::surface_traction(law_, z).value; }, dom);
+    return each(x, r, [&](double z) { return k_ * (z - (H - u)) - cgc::surface_traction(law_, z).value; }, dom);
   }
   PetscErrorCode jacobian(Vec x, double, Mat J, PetscInt col_u, bool* dom) override {
     PetscInt lo, hi;
@@ -34,8 +35,8 @@ public:
     VecGetOwnershipRange(x, &lo, &hi);
     VecGetArrayRead(x, &z);
     for (PetscInt i = lo; i < hi; ++i) {
-      MatSetValue(J, i, i, k - cgc::surface_traction(law_, z[i - lo]).derivative, ADD_VALUES);
-      MatSetValue(J, i, col_u, k, ADD_VALUES);
+      MatSetValue(J, i, i, k_ - cgc::surface_traction(law_, z[i - lo]).derivative, ADD_VALUES);
+      MatSetValue(J, i, col_u, k_, ADD_VALUES);
       *dom = *dom || z[i - lo] <= 0;
     }
     VecRestoreArrayRead(x, &z);
@@ -73,14 +74,16 @@ private:
     return 0;
   }
   cgc::InteractionLaw law_;
+  double k_;
   Vec tmpl_ = nullptr;
   PetscInt n_ = 0;
 };
 
-// Heights where T'(z) = k, found by bisection on either side of the maximum of T'.
-double limit_height(double lo, double hi) {
+// Heights where T'(z) = slope, found by bisection on either side of the maximum of T': with
+// slope k the limit points, with 0 the most attractive traction (below both).
+double limit_height(double lo, double hi, double slope = k) {
   cgc::InteractionLaw law;
-  auto g = [&](double z) { return cgc::surface_traction(law, z).derivative - k; };
+  auto g = [&](double z) { return cgc::surface_traction(law, z).derivative - slope; };
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
     (g(lo) * g(mid) <= 0 ? hi : lo) = mid;
@@ -88,9 +91,9 @@ double limit_height(double lo, double hi) {
   return 0.5 * (lo + hi);
 }
 
-double u_of_height(double z) {
+double u_of_height(double z, double stiffness = k) {
   cgc::InteractionLaw law;
-  return H - z + cgc::surface_traction(law, z).value / k;
+  return H - z + cgc::surface_traction(law, z).value / stiffness;
 }
 
 // The springs' S-curve from u = 0 (apart) to the turn at 4.5 (in contact) and back to 0.2,
@@ -237,6 +240,47 @@ TEST_CASE("path followed as the experiment: stable states, jumps at the limit po
   CHECK(jumps[1].a_to > z_in);
 }
 
+TEST_CASE("the least force between states is located to minimum_du, traced and as the experiment") {
+  // P = T(z) is least where T'(z) = 0, at z_m below the pull-off height (a stable contact
+  // state). The traced path passes it on approach and on retraction. The experiment only on
+  // retraction (its jump-in lands below z_m), and with the springs stiffened 4 times: with k the
+  // pull-off comes 3e-3 in u after z_m, closer than the states, and the minimum is then not
+  // bracketed by states (the jump leaves before a state past it). Located to du = 1e-6 (within
+  // 2e-6 in u, and |dz/du| = 1 / |-1 + T'/k| <= 1 at z_m) P is T(z_m) to
+  // |T''| (2e-6)^2 / 2 = 1.2e-10 (|T''| < 61 there), and z is z_m to 2e-6 plus Newton's 2e-8
+  // (first test); the states, 0.02 or 0.005 apart, miss it by up to |T''| (0.01)^2 / 2 = 3e-3.
+  const double z_m = limit_height(0.7, 0.766, 0.0);
+  cgc::InteractionLaw law;
+  const double P_m = cgc::surface_traction(law, z_m).value;
+  for (auto following : {cgc::PathOptions::Following::trace, cgc::PathOptions::Following::jump}) {
+    const bool trace = following == cgc::PathOptions::Following::trace;
+    CAPTURE(trace);
+    const double stiffness = trace ? k : 4 * k;
+    SpringsOnWall sys(3, stiffness);
+    cgc::PathOptions opt = springs_path(0.02, trace ? 0.02 : 0.005);
+    opt.following = following;
+    opt.limit_ds = std::min(opt.limit_ds, opt.ds_max);  // (traced paths only)
+    opt.minimum_du = 1e-6;
+    cgc::PathFollower path(sys, opt);
+    REQUIRE(path.setup() == 0);
+    REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
+                     [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return 0; }) == 0);
+    REQUIRE(path.completed());
+    const auto& minima = path.minima();
+    REQUIRE(minima.size() == (trace ? 2u : 1u));
+    for (const cgc::PathPoint& m : minima) {
+      CAPTURE(m.u, m.a, m.P - P_m);
+      CHECK(std::abs(m.P - P_m) < 2e-10);
+      CHECK(std::abs(m.a - z_m) < 2.1e-6);
+      CHECK(std::abs(u_of_height(m.a, stiffness) - m.u) < 3e-8);  // an equilibrium
+      CHECK(m.newton_its > 0);
+    }
+    CHECK(minima.back().retracting);
+    // The states themselves stay above the located minimum.
+    for (const cgc::PathPoint& p : path.path()) CHECK(p.P >= minima.back().P);
+  }
+}
+
 TEST_CASE("a stop signal ends the path after the state it is on, on every rank") {
   // Rank 0 alone is signalled while the third state is accepted; both ranks stop there (else
   // the other would wait in a collective operation), and the run ends as one that did not
@@ -274,6 +318,7 @@ TEST_CASE("a path resumed from a checkpoint goes on as if it had not stopped") {
   for (auto following : {cgc::PathOptions::Following::trace, cgc::PathOptions::Following::jump}) {
     cgc::PathOptions opt = springs_path(0.02, 0.05);
     opt.following = following;
+    opt.minimum_du = 1e-6;  // the located minima (traced: two) are part of the checkpoint too
     auto no_point = [](const cgc::PathPoint&) { return PetscErrorCode(0); };
     auto no_state = [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); };
     SpringsOnWall sys(3);
@@ -311,6 +356,9 @@ TEST_CASE("a path resumed from a checkpoint goes on as if it had not stopped") {
         CHECK(rest.path()[i].retracting == ref[i].retracting);
       }
       CHECK(rest.jumps().size() == whole.jumps().size());
+      REQUIRE(rest.minima().size() == whole.minima().size());
+      if (following == cgc::PathOptions::Following::trace) REQUIRE(!rest.minima().empty());  // (previous test)
+      for (size_t i = 0; i < rest.minima().size(); ++i) CHECK(rest.minima()[i].P == Approx(whole.minima()[i].P).margin(1e-12));
     }
   }
 }
