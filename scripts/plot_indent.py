@@ -3,7 +3,8 @@
 
   plot_indent.py curves OUT.png DIR:LABEL [DIR:LABEL ...] [--xlim U0 U1] [--ylim P0 P1] [--title T]
       P(u) of each run (curve.csv), loading and unloading; unstable parts of the traced path
-      dashed, jumps (-path jump) dotted. --xlim/--ylim give an enlargement (e.g. around contact onset).
+      dashed, jumps (-path jump) dotted, the least forces located between states (minima.csv,
+      where the run wrote one) as crosses. --xlim/--ylim give an enlargement (e.g. around contact onset).
   plot_indent.py film FIELDS.h5 OUT.png [--field sigma_r] [--vmax V] [--extent X] [--title T]
       The deformed film under the indenter coloured by a cell field: the cut through the
       symmetry plane y = 0 (left) and the surface seen from above (right); lengths in R0. The
@@ -58,6 +59,13 @@ def curves(args):
         for k in range(1, len(u)):
             ax.plot(u[k - 1:k + 1], P[k - 1:k + 1], color=colour, lw=0.7 if landed[k] else 1.3,
                     ls=":" if landed[k] else "--" if unstable[k] else "-", label=(label or d) if k == 1 else None)
+        minima = os.path.join(d, "minima.csv")
+        if os.path.exists(minima) and os.path.getsize(minima) > 0:
+            with open(minima) as f:
+                rows = list(csv.DictReader(f))
+            if rows:
+                ax.plot([float(r["u_over_R0"]) for r in rows], [float(r["P_over_ER02"]) for r in rows], "x",
+                        color=colour, ms=7)
     ax.axhline(0, color="0.6", lw=0.6)
     ax.axvline(0.06, color="0.6", lw=0.6, ls=":")  # the tip meets the undeformed film at u = g0
     if args.xlim:

@@ -36,11 +36,12 @@ bool MaugisByContactRadius::interpolate(double r, double* P_out, double* u_out) 
 }
 
 MaugisComparison compare_with_maugis(const std::vector<PathPoint>& path, const std::vector<Jump>& jumps,
-                                     const maugis::Model& model, double R) {
+                                     const maugis::Model& model, double R, const std::vector<PathPoint>& minima) {
   MaugisComparison c;
   const MaugisByContactRadius m = maugis_by_contact_radius(model, 0.6 * R);
   const double Pc = std::abs(model.load_control_pulloff().P);
   c.pulloff_load = 1e300;
+  for (const PathPoint& p : minima) c.pulloff_load = std::min(c.pulloff_load, p.P);
   for (const PathPoint& p : path) {
     c.pulloff_load = std::min(c.pulloff_load, p.P);
     double PM, uM;
@@ -137,7 +138,7 @@ PetscErrorCode SphereReport::finish(Problem& problem, const PathFollower& path, 
   PetscMPIInt size;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm_, &size));
-  const MaugisComparison c = compare_with_maugis(path.path(), path.jumps(), model_, R);
+  const MaugisComparison c = compare_with_maugis(path.path(), path.jumps(), model_, R, path.minima());
   const maugis::ContactState pl = model_.load_control_pulloff(), pd = model_.displacement_control_pulloff();
   const auto jump = model_.jump_in();
   long its = 0;

@@ -34,8 +34,8 @@ struct IndentSceneOptions {
   double checkpoint_interval = 60;  // seconds between checkpoints (0: after every state)
   // 3D: a factorisation costs about 50 triangular solves (docs/performance.md), so it is kept
   // while GMRES needs at most 10 iterations more than right after it. The least forces (before
-  // contact, on unloading) are located to 1e-3 r0 in u: P then differs from its minimum by
-  // about P'' du^2 / 2 < 1e-5 E r0^2, under 1e-3 of the weakest pull-off (gamma_W = 1000).
+  // contact, on unloading) are located to 1e-3 r0 in u: on the coarse gamma_W = 1000 film that
+  // gives P to 2e-6 of its value located to 1e-5 r0, in the same 9 solves per minimum.
   PathOptions path = [] {
     PathOptions p;
     p.reuse_its = 10;

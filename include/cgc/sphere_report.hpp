@@ -27,14 +27,16 @@ struct MaugisComparison {
   double P_error_max = 0;         // max |P - P_M(a)| / |P_c| for 0.05 <= a/R0 <= 0.2 (approach)
   double u_error_max = 0;         // max |u - u_M(a)| / R0 over the same states
   int compared_states = 0;
-  double pulloff_load = 0;        // min P over the path
+  double pulloff_load = 0;        // min P over the path (its states and located minima)
   double pulloff_displacement = 0;  // P where the retraction jumps off
   double jumpin_u = 0;            // u where the approach jumps in
   bool has_pulloff_displacement = false, has_jumpin = false;
 };
-// `jumps`: the experiment's jumps along the path (PathFollower::jumps).
+// `jumps`: the experiment's jumps along the path (PathFollower::jumps); `minima`: the minima of
+// P located between its states (PathFollower::minima, with -minimum_du).
 MaugisComparison compare_with_maugis(const std::vector<PathPoint>& path, const std::vector<Jump>& jumps,
-                                     const maugis::Model& model, double R);
+                                     const maugis::Model& model, double R,
+                                     const std::vector<PathPoint>& minima = {});
 
 class SphereReport {
 public:
