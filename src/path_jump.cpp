@@ -149,6 +149,10 @@ PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
     bool conv, stable = false;
     PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, snes_rtol_, PETSC_DEFAULT, opt_.max_iterations, PETSC_DEFAULT));
     PetscCall(VecCopy(X_, Xanchor_));
+    // Factored afresh, so that the landing's stability is that of its own stiffness (at the
+    // settled state Newton starts from) rather than assumed under a kept factorisation: one
+    // factorisation per jump, against the tens of pseudo-steps before it.
+    rebuild_ = true;
     PetscCall(solve(X_, &its, &conv));
     total += its;
     if (conv) PetscCall(stable_state(&stable));
