@@ -3,9 +3,11 @@
 
 Reads results/indent/gw<G>_<mesh>/summary.json for every case present and writes
 bench/results/indent_convergence.md: per gamma_W and mesh the force at u = 0.5 R0, the most
-attractive force before contact, the pull-off force, whether the run completed, and its cost;
-differences are taken against the finest completed mesh of the same gamma_W (named in the
-table), so they estimate the discretisation error of the coarser ones.
+attractive force before contact, the pull-off force and where it is, how many least forces the
+path located between its states (PathOptions::minimum_du; "-": a run before they were), whether
+the run completed, and its cost. Differences are taken against the finest mesh of the same
+gamma_W that reached the turn (P at 0.5 R0) or completed the unloading (pull-off), marked
+"ref", so they estimate the discretisation error of the coarser ones.
 
 Usage: bench/indent_convergence.py [--results results/indent] [--out bench/results/indent_convergence.md]
 """
@@ -37,29 +39,34 @@ def main():
     with open(args.out, "w") as f:
         f.write("# Indent scene: mesh convergence per gamma_W\n\n")
         f.write("Runs: `bash bench/indent_study.sh` (2 ranks); table: `bench/indent_convergence.py`. "
-                "Forces for the whole indenter in E R0^2; differences against the finest completed "
-                "mesh of the same gamma_W.\n\n")
+                "Forces for the whole indenter in E R0^2; differences against the finest mesh of the same "
+                "gamma_W that reached the turn (P) or completed (pull-off).\n\n")
         f.write("| gamma_W | mesh (el./R0) | dofs | completed | P(0.5 R0) | diff | most attractive before contact | "
-                "pull-off | diff | states | Newton its | wall s | peak MB (rank 0) |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+                "pull-off | at u/R0 | diff | minima located | states | Newton its | wall s | peak MB (rank 0) |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for g in sorted(runs, reverse=True):
             cases = sorted(runs[g], key=lambda c: c[1]["elements_per_R0"])
+            # P(0.5 R0) against the finest mesh that reached the turn; the pull-off against the
+            # finest one that completed the unloading.
+            turned = [s for _, s in cases if s.get("P_at_u_max_over_ER02") is not None]
             done = [s for _, s in cases if s.get("completed") == "yes"]
-            ref = done[-1] if done else None
+            ref_P = turned[-1] if turned else None
+            ref_off = done[-1] if done else None
             for name, s in cases:
                 P = s.get("P_at_u_max_over_ER02")
                 off = s.get("pulloff_over_ER02")
                 dP = doff = None
-                if ref is not None and s is not ref and s.get("completed") == "yes":
-                    dP = (P - ref["P_at_u_max_over_ER02"]) / abs(ref["P_at_u_max_over_ER02"])
-                    if off is not None and ref.get("pulloff_over_ER02"):
-                        doff = (off - ref["pulloff_over_ER02"]) / abs(ref["pulloff_over_ER02"])
+                if ref_P is not None and s is not ref_P and P is not None:
+                    dP = (P - ref_P["P_at_u_max_over_ER02"]) / abs(ref_P["P_at_u_max_over_ER02"])
+                if ref_off is not None and s is not ref_off and off is not None:
+                    doff = (off - ref_off["pulloff_over_ER02"]) / abs(ref_off["pulloff_over_ER02"])
+                u_off = s.get("least_force_on_unloading_u_over_R0") if off is not None else None
                 f.write(f"| {g:g} | {name} ({s['elements_per_R0']}) | {s['dofs']} | {'yes' if s.get('completed') == 'yes' else 'no'} | "
-                        f"{fmt(P)} | {fmt(dP, '+.2%') if dP is not None else ('ref' if s is ref else '-')} | "
-                        f"{fmt(s.get('most_attractive_before_contact_over_ER02'))} | {fmt(off)} | "
-                        f"{fmt(doff, '+.2%') if doff is not None else ('ref' if s is ref else '-')} | "
-                        f"{s.get('steps')} | {s.get('newton_iterations')} | {fmt(s.get('wall_seconds'), '.0f')} | "
-                        f"{fmt(s.get('peak_memory_MB_rank0'), '.0f')} |\n")
+                        f"{fmt(P)} | {fmt(dP, '+.2%') if dP is not None else ('ref' if s is ref_P else '-')} | "
+                        f"{fmt(s.get('most_attractive_before_contact_over_ER02'))} | {fmt(off)} | {fmt(u_off, '.4f')} | "
+                        f"{fmt(doff, '+.2%') if doff is not None else ('ref' if s is ref_off else '-')} | "
+                        f"{s.get('minima_located', '-')} | {s.get('steps')} | {s.get('newton_iterations')} | "
+                        f"{fmt(s.get('wall_seconds'), '.0f')} | {fmt(s.get('peak_memory_MB_rank0'), '.0f')} |\n")
     print("wrote", args.out)
 
 

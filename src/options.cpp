@@ -1,6 +1,8 @@
 #include "cgc/options.hpp"
 
 #include <cstring>
+#include <string>
+#include <vector>
 
 namespace cgc {
 
@@ -18,6 +20,28 @@ bool petsc_family(const char* name) {
   return false;
 }
 }  // namespace
+
+PetscErrorCode accept_cgc_prefix() {
+  struct Renamed {
+    std::string from, to, value;
+    bool flag;  // given without a value
+  };
+  std::vector<Renamed> renamed;
+  PetscInt n;
+  char **names, **values;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsLeftGet(nullptr, &n, &names, &values));  // (nothing is read yet: all of them)
+  for (PetscInt i = 0; i < n; ++i)
+    if (std::strncmp(names[i], "cgc_", 4) == 0 && names[i][4] != '\0')
+      renamed.push_back({std::string("-") + names[i], std::string("-") + (names[i] + 4), values[i] ? values[i] : "",
+                         values[i] == nullptr});
+  PetscCall(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
+  for (const Renamed& r : renamed) {
+    PetscCall(PetscOptionsSetValue(nullptr, r.to.c_str(), r.flag ? nullptr : r.value.c_str()));
+    PetscCall(PetscOptionsClearValue(nullptr, r.from.c_str()));
+  }
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode reject_unknown_options(MPI_Comm comm) {
   PetscInt n;

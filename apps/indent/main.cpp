@@ -187,6 +187,7 @@ static PetscErrorCode run() {
 
 int main(int argc, char** argv) {
   PetscCall(PetscInitialize(&argc, &argv, nullptr, help));
+  PetscCall(cgc::accept_cgc_prefix());
   cgc::catch_stop_signals();
   PetscCall(run());
   PetscCall(PetscFinalize());

@@ -14,6 +14,7 @@
 
 #include "cgc/law.hpp"
 #include "cgc/maugis.hpp"
+#include "cgc/options.hpp"
 
 namespace mg = cgc::maugis;
 
@@ -260,7 +261,9 @@ int main(int argc, char** argv) {
   std::error_code ec;
   PetscFunctionBeginUser;
   PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCall(cgc::accept_cgc_prefix());
   PetscCall(process_options(&opt));
+  PetscCall(cgc::reject_unknown_options(PETSC_COMM_WORLD));
   PetscCallCXX(scene.emplace(make_scene(opt)));
 
   PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));

@@ -22,6 +22,11 @@ PetscErrorCode guard(MPI_Comm comm, F&& f) {
   PetscFunctionReturn(0);
 }
 
+// The spelling of DESIGN.md's conventions, -cgc_<name>, beside the apps' own -<name>: every
+// -cgc_<name> in the database (command line or options file) becomes -<name>, in place of
+// a -<name> given too (an options file's, say). Call it right after PetscInitialize.
+PetscErrorCode accept_cgc_prefix();
+
 // Fails naming the first option in the database that no component has read, outside the
 // families PETSc reads lazily (snes_, ksp_, pc_, ...). Call it once every component has read
 // its options (after SNESSetFromOptions).
