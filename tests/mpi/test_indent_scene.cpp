@@ -35,7 +35,8 @@ PetscErrorCode no_state(const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { 
 
 // 25 states of loading: enough to be in contact (the tip reaches the film at u = gap = 1.5 r0).
 std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double azimuth = 0,
-                                   bool attraction = true, std::vector<cgc::Jump>* jumps = nullptr) {
+                                   bool attraction = true, std::vector<cgc::Jump>* jumps = nullptr,
+                                   std::vector<cgc::PathPoint>* minima = nullptr) {
   cgc::IndentSceneOptions o = small_indent(25);
   if (jumps) o.path.following = cgc::PathOptions::Following::jump;
   o.gamma_W = gamma_W;
@@ -46,6 +47,7 @@ std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double 
   REQUIRE(path.setup() == 0);
   REQUIRE(path.run(no_point, no_state) == 0);
   if (jumps) *jumps = path.jumps();
+  if (minima) *minima = path.minima();
   return path.path();
 }
 
@@ -64,17 +66,27 @@ TEST_CASE("coarse indent: the 3D film solves into contact, 2 ranks equal 1 rank"
   PetscMPIInt rank, size;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  // The states, then the least force located between them (the attraction before contact).
   std::vector<double> serial;
   int n = 0;
   if (rank == 0) {
-    for (const auto& p : indent(PETSC_COMM_SELF)) serial.insert(serial.end(), {p.u, p.P});
+    std::vector<cgc::PathPoint> minima;
+    for (const auto& p : indent(PETSC_COMM_SELF, 1000, 0, true, nullptr, &minima)) serial.insert(serial.end(), {p.u, p.P});
     n = static_cast<int>(serial.size() / 2);
+    for (const auto& p : minima) serial.insert(serial.end(), {p.u, p.P});
   }
+  int m = static_cast<int>(serial.size() / 2) - n;
   MPI_Bcast(&n, 1, MPI_INT, 0, PETSC_COMM_WORLD);
-  serial.resize(2 * n);
-  MPI_Bcast(serial.data(), 2 * n, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
-  const auto pts = indent(PETSC_COMM_WORLD);
+  MPI_Bcast(&m, 1, MPI_INT, 0, PETSC_COMM_WORLD);
+  serial.resize(2 * (n + m));
+  MPI_Bcast(serial.data(), 2 * (n + m), MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+  std::vector<cgc::PathPoint> minima;
+  const auto pts = indent(PETSC_COMM_WORLD, 1000, 0, true, nullptr, &minima);
   REQUIRE(static_cast<int>(pts.size()) == n);
+  REQUIRE(static_cast<int>(minima.size()) == m);
+  REQUIRE(m == 1);  // the most attractive state before contact, at u = 0.96 r0
+  CHECK(minima[0].u < 1.5);
+  CHECK(minima[0].P < 0);
   REQUIRE(n == 25);
   // The path reached contact: the load turns compressive once the tip meets the film.
   CHECK(pts.back().u > 1.5);
@@ -91,6 +103,10 @@ TEST_CASE("coarse indent: the 3D film solves into contact, 2 ranks equal 1 rank"
     CHECK(std::abs(pts[i].u - serial[2 * i]) < 1e-8);
     CHECK(std::abs(pts[i].P - serial[2 * i + 1]) < 1e-8 * Pmax);
   }
+  // The located minimum: its solves follow the same decisions on either partition, so it
+  // agrees like the states do.
+  CHECK(std::abs(minima[0].u - serial[2 * n]) < 1e-8);
+  CHECK(std::abs(minima[0].P - serial[2 * n + 1]) < 1e-8 * Pmax);
 }
 
 TEST_CASE("coarse indent: the quarter model sees the pyramid's fourfold symmetry") {
