@@ -114,8 +114,12 @@ PathOptions indent_path_options(const IndentSceneOptions& o) {
   p.a_turn = 0.0;
   p.u_turn = o.u_max * o.R0();
   p.u_stop = o.u_end * o.R0();
-  // The fields are written at the turn, u = u_max (sigma_r about the tip).
-  p.record = {RecordTarget{RecordTarget::Quantity::u, o.u_max * o.R0(), RecordTarget::Branch::any, "u_max"}};
+  // The fields are written at the turn, u = u_max (sigma_r about the tip). A state at u = gap,
+  // where the tip reaches the undeformed surface, closes the stretch over which the most
+  // attractive force before contact is taken (wherever the states before it fell). (Appended
+  // after u_max: a checkpoint written before it existed resumes without it, PathFollower::resume.)
+  p.record = {RecordTarget{RecordTarget::Quantity::u, o.u_max * o.R0(), RecordTarget::Branch::any, "u_max"},
+              RecordTarget{RecordTarget::Quantity::u, o.gap * o.R0(), RecordTarget::Branch::any, "contact_onset"}};
   return p;
 }
 

@@ -1018,12 +1018,15 @@ PetscErrorCode PathFollower::resume(const PathCheckpoint& cp) {
   PetscCheck(static_cast<PetscInt>(cp.x.size()) == n_local_ && cp.t.size() == cp.x.size(), PETSC_COMM_SELF,
              PETSC_ERR_ARG_SIZ, "resume: the checkpoint has %d local entries, the system %d", (int)cp.x.size(),
              (int)n_local_);
-  PetscCheck(!cp.path.empty() && cp.recorded.size() == opt_.record.size(), comm_, PETSC_ERR_ARG_WRONG,
-             "resume: the checkpoint has no state, or other record targets than this run");
+  // (A run may record more targets than the one that wrote cp, appended after its own: a newer
+  // app's; they start unrecorded.)
+  PetscCheck(!cp.path.empty() && cp.recorded.size() <= opt_.record.size(), comm_, PETSC_ERR_ARG_WRONG,
+             "resume: the checkpoint has no state, or more record targets than this run");
   PetscCheck(cp.step > 0, comm_, PETSC_ERR_ARG_WRONG, "resume: the checkpoint's step must be > 0");
   path_ = cp.path;
   jumps_ = cp.jumps;
   recorded_ = cp.recorded;
+  recorded_.resize(opt_.record.size(), false);
   minima_ = cp.minima;
   retracting_ = cp.retracting;
   completed_ = cp.completed;

@@ -57,7 +57,7 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
   // The least forces: over the states, and the minima located between them (a minimum between
   // states is what the experiment sees, wherever the states fell).
   auto least = [&](const cgc::PathPoint& p) {
-    if (!p.retracting && p.u < o.gap * R0) P_attract = std::min(P_attract, p.P);
+    if (!p.retracting && p.u <= o.gap * R0 + o.path.record_tol) P_attract = std::min(P_attract, p.P);
     if (p.retracting && !(p.P >= P_least_unloading)) P_least_unloading = p.P, u_least_unloading = p.u;  // (NaN: none)
   };
   for (const cgc::PathPoint& p : path.path()) {
@@ -164,7 +164,10 @@ static PetscErrorCode run() {
     PetscFunctionReturn(0);
   };
   PetscCall(path.run(
-      row, [&](const cgc::RecordTarget&, const cgc::PathPoint& p, Vec X) { return write_fields(*problem, opt, p, X); },
+      row,
+      [&](const cgc::RecordTarget& t, const cgc::PathPoint& p, Vec X) {
+        return t.label == "u_max" ? write_fields(*problem, opt, p, X) : 0;
+      },
       [&]() -> PetscErrorCode {
         PetscLogDouble now;
         PetscCall(PetscTime(&now));

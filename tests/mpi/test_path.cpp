@@ -281,6 +281,45 @@ TEST_CASE("the least force between states is located to minimum_du, traced and a
   }
 }
 
+TEST_CASE("a checkpoint resumes into a run that records more targets, appended after its own") {
+  // A newer app may add a state to record; an older checkpoint then resumes with the new
+  // target unrecorded, and the path records it where it crosses it.
+  SpringsOnWall sys(3);
+  cgc::PathOptions opt = springs_path(0.02, 0.05);
+  auto no_point = [](const cgc::PathPoint&) { return PetscErrorCode(0); };
+  auto no_state = [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); };
+  cgc::PathOptions first_part = opt;
+  first_part.max_steps = 5;
+  cgc::PathCheckpoint cp;
+  {
+    cgc::PathFollower part(sys, first_part);
+    REQUIRE(part.setup() == 0);
+    REQUIRE(part.run(no_point, no_state) == 0);
+    REQUIRE(part.checkpoint(&cp) == 0);
+  }
+  REQUIRE(cp.recorded.empty());
+  using T = cgc::RecordTarget;
+  opt.record = {T{T::Quantity::u, 1.0, T::Branch::any, "u = 1"}};
+  cgc::PathFollower rest(sys, opt);
+  REQUIRE(rest.setup() == 0);
+  REQUIRE(rest.resume(cp) == 0);
+  int recorded = 0;
+  REQUIRE(rest.run(no_point, [&](const T&, const cgc::PathPoint& p, Vec) {
+    CHECK(p.u == Approx(1.0).margin(opt.record_tol));
+    return ++recorded, PetscErrorCode(0);
+  }) == 0);
+  CHECK(rest.completed());
+  CHECK(recorded == 1);
+  // The other way round, a checkpoint with a target this run does not have, is refused.
+  cgc::PathCheckpoint more = cp;
+  more.recorded = {false, false};
+  cgc::PathFollower other(sys, opt);
+  REQUIRE(other.setup() == 0);
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  CHECK(other.resume(more) != 0);
+  PetscPopErrorHandler();
+}
+
 TEST_CASE("a stop signal ends the path after the state it is on, on every rank") {
   // Rank 0 alone is signalled while the third state is accepted; both ranks stop there (else
   // the other would wait in a collective operation), and the run ends as one that did not
