@@ -6,8 +6,9 @@ bench/results/indent_convergence.md: per gamma_W and mesh the force at u = 0.5 R
 attractive force before contact, the pull-off force and where it is, how many least forces the
 path located between its states (PathOptions::minimum_du; "-": a run before they were), whether
 the run completed, and its cost. Differences are taken against the finest mesh of the same
-gamma_W that reached the turn (P at 0.5 R0) or completed the unloading (pull-off), marked
-"ref", so they estimate the discretisation error of the coarser ones.
+gamma_W that reached the turn (P at 0.5 R0) or completed the unloading (pull-off; only where
+both runs located their minima), marked "ref", so they estimate the discretisation error of the
+coarser ones.
 
 Usage: bench/indent_convergence.py [--results results/indent] [--out bench/results/indent_convergence.md]
 """
@@ -58,7 +59,9 @@ def main():
                 dP = doff = None
                 if ref_P is not None and s is not ref_P and P is not None:
                     dP = (P - ref_P["P_at_u_max_over_ER02"]) / abs(ref_P["P_at_u_max_over_ER02"])
-                if ref_off is not None and s is not ref_off and off is not None:
+                # (a pull-off that one of the two runs took from its states alone is not compared)
+                located = "minima_located" in s and ref_off is not None and "minima_located" in ref_off
+                if ref_off is not None and s is not ref_off and off is not None and located:
                     doff = (off - ref_off["pulloff_over_ER02"]) / abs(ref_off["pulloff_over_ER02"])
                 u_off = s.get("least_force_on_unloading_u_over_R0") if off is not None else None
                 f.write(f"| {g:g} | {name} ({s['elements_per_R0']}) | {s['dofs']} | {'yes' if s.get('completed') == 'yes' else 'no'} | "
