@@ -16,9 +16,10 @@ namespace {
 
 // The file: this magic, the scene's length (uint64) and text, the body's length in doubles
 // (uint64) and the body: the run's scalars, the states, the jumps, the record flags, the
-// located minima, and the free dofs as (x, y, z, component, value, tangent). Format 1 (before
-// the minima were located) is read as a run without minima.
-constexpr char magic[] = "cgc checkpoint 2", magic_v1[] = "cgc checkpoint 1";
+// located minima, the softening, and the free dofs as (x, y, z, component, value,
+// tangent). Older formats are read as runs without what they lack: format 1 without minima,
+// formats 1 and 2 without the softening.
+constexpr char magic[] = "cgc checkpoint 3", magic_v2[] = "cgc checkpoint 2", magic_v1[] = "cgc checkpoint 1";
 constexpr size_t magic_size = sizeof magic - 1;
 constexpr int point_record = 9, jump_record = 7, dof_record = 6;  // doubles each
 
@@ -42,6 +43,7 @@ std::vector<double> encode_run(const SavedRun& r) {
   b.push_back(static_cast<double>(c.recorded.size()));
   for (bool done : c.recorded) b.push_back(done);
   put_points(c.minima);
+  put(&b, {c.softness, c.softness_before});
   return b;
 }
 
@@ -99,6 +101,8 @@ void decode_run(Cursor& in, int format, SavedRun* r) {
   for (size_t i = 0; i < c.recorded.size(); ++i) c.recorded[i] = in.next() != 0;
   c.minima.clear();
   if (format >= 2) decode_points(in, &c.minima);
+  c.softness = c.softness_before = 0;
+  if (format >= 3) c.softness = in.next(), c.softness_before = in.next();
 }
 
 // A dof's key: its node's reference position and its component. The positions come from the
@@ -227,7 +231,8 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   // Every rank has the same bytes: the checks below fail alike on all of them.
   uint64_t scene_size = 0, body_size = 0;
   const bool has_magic = bytes.size() >= magic_size + 8;
-  const int format = !has_magic ? 0 : bytes.compare(0, magic_size, magic) == 0 ? 2
+  const int format = !has_magic ? 0 : bytes.compare(0, magic_size, magic) == 0 ? 3
+                     : bytes.compare(0, magic_size, magic_v2) == 0             ? 2
                      : bytes.compare(0, magic_size, magic_v1) == 0             ? 1
                                                                                 : 0;
   PetscCheck(format > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a cgc checkpoint", file.c_str());

@@ -201,14 +201,16 @@ PetscErrorCode PathFollower::get_u(Vec X, double* u) const {
   PetscFunctionReturn(0);
 }
 
+// Every rank gets and restores the array, though only the last one holds u: restoring it
+// discards the vector's cached norms on each rank, which a VecNorm after it would otherwise
+// return on the other ranks without joining the last one's reduction (a VecCopy carries the
+// cached norms over).
 PetscErrorCode PathFollower::set_u(Vec X, double u) const {
+  PetscScalar* x;
   PetscFunctionBeginUser;
-  if (rank_ == last_) {
-    PetscScalar* x;
-    PetscCall(VecGetArray(X, &x));
-    x[n_local_] = u;
-    PetscCall(VecRestoreArray(X, &x));
-  }
+  PetscCall(VecGetArray(X, &x));
+  if (rank_ == last_) x[n_local_] = u;
+  PetscCall(VecRestoreArray(X, &x));
   PetscFunctionReturn(0);
 }
 
@@ -654,6 +656,7 @@ PetscErrorCode PathFollower::determinant_sign(KSP ksp, double* sign) {
     PetscReal mantissa;
     PetscCall(MatMumpsGetRinfog(F, 12, &mantissa));
     *sign = mantissa > 0 ? 1.0 : mantissa < 0 ? -1.0 : 0.0;
+
   } else {
     PetscCall(MatMumpsSetIcntl(F, 33, 1));
   }
@@ -1005,6 +1008,7 @@ PetscErrorCode PathFollower::checkpoint(PathCheckpoint* cp) const {
   cp->orientation = orientation_;
   cp->step = step_;
   cp->tangent = tangent_known_;
+  cp->softness = softness_, cp->softness_before = softness_before_;
   PetscCall(split_state(Xk_, n_local_, &cp->x));
   PetscCall(split_state(T_, n_local_, &cp->t));
   PetscCall(get_u(Xk_, &cp->u));
@@ -1034,6 +1038,7 @@ PetscErrorCode PathFollower::resume(const PathCheckpoint& cp) {
   orientation_ = cp.orientation;
   step_ = cp.step;
   tangent_known_ = cp.tangent;
+  softness_ = cp.softness, softness_before_ = cp.softness_before;
   PetscCall(join_state(cp.x, cp.u, n_local_, rank_ == last_, Xk_));
   PetscCall(join_state(cp.t, cp.t_u, n_local_, rank_ == last_, T_));
   if (opt_.following == PathOptions::Following::jump) PetscCall(relaxation_damping());

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "cgc/path.hpp"
 
@@ -21,8 +22,11 @@ namespace {
 // allows, which is short while a contact front zips in node by node and long while the state
 // creeps past the limit point or settles. The relaxation is over once a step moves the surface
 // by less than `settled` times the whole relaxation so far and Newton without damping then
-// converges to a stable state.
-constexpr double tau_first = 16.0, tau_last = 1e8, settled = 1e-2, grow = 1.5, cut = 0.5;
+// converges to a stable state. It starts from the last state's tangent prediction at u (past
+// the limit point along the soft mode, where the motion would otherwise creep out of it) and
+// at a tau near the longest full step of the indent scene's first relaxations (their first
+// shortened steps came at tau 180-2000; from 16 the first ten pseudo-steps were growing tau).
+constexpr double tau_first = 512.0, tau_last = 1e8, settled = 1e-2, grow = 1.5, cut = 0.5;
 constexpr int max_pseudo_steps = 2000;
 }  // namespace
 
@@ -187,6 +191,44 @@ PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate&
   PetscFunctionReturn(0);
 }
 
+// Approaching a limit point at u_f along a branch, the stiffness K (u held) becomes singular:
+// its eigenvalue of least magnitude lambda ~ sqrt|u_f - u|, so lambda^2 falls linearly to 0 at
+// u_f, and the last two states on one branch (and in one direction) extrapolate to it. lambda
+// from one inverse iteration from the tangent (itself K^-1 times the load of u, dominated by
+// the soft mode near u_f): lambda ~ |T| / |K^-1 T|, one more solve on the state's factorisation.
+PetscErrorCode PathFollower::track_softening(bool smooth) {
+  PetscFunctionBeginUser;
+  const size_t n = path_.size();
+  const bool same_branch = n >= 2 && !path_[n - 1].landed && path_[n - 1].retracting == path_[n - 2].retracting;
+  softness_before_ = same_branch ? softness_ : 0;
+  softness_ = 0;
+  if (smooth) {
+    KSP ksp;
+    KSPConvergedReason reason;
+    PetscReal t, w;
+    PetscCall(PetscLogStagePush(stage_tangent_));
+    PetscCall(SNESGetKSP(snes_, &ksp));
+    PetscCall(VecCopy(T_, D_));
+    PetscCall(set_u(D_, 0.0));
+    PetscCall(KSPSolve(ksp, D_, D2_));
+    PetscCall(KSPGetConvergedReason(ksp, &reason));
+    PetscCall(VecNorm(D_, NORM_2, &t));
+    PetscCall(VecNorm(D2_, NORM_2, &w));
+    if (reason > 0 && w > 0 && std::isfinite(w)) softness_ = (t / w) * (t / w);
+    PetscCall(PetscLogStagePop());
+  }
+  PetscFunctionReturn(0);
+}
+
+// Distance in u from the last state to the limit point ahead that the softening predicts
+// (infinite where lambda^2 does not fall). An estimate: a step to just short of it is repeated
+// shorter where it fails.
+double PathFollower::limit_point_distance() const {
+  const size_t n = path_.size();
+  if (n < 2 || softness_ <= 0 || softness_before_ <= softness_) return std::numeric_limits<double>::infinity();
+  return std::abs(path_[n - 1].u - path_[n - 2].u) * softness_ / (softness_before_ - softness_);
+}
+
 // The damping of the relaxations: the stiffness diagonal at the system's initial guess at
 // u_started_ (the bodies nearly apart) on the contact surface dofs, zero elsewhere: the
 // instabilities are at the surface, and the bulk, undamped, follows it quasi-statically at
@@ -283,12 +325,16 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
       if (suspect) PetscCall(PetscInfo(snes_, "step to u %g: correction %g, predicted %g\n", u, correction, predicted));
     }
     if ((!ok || suspect) && !shortest) {
-      du = std::max(0.5 * step, opt_.jump_du);
+      // Repeated shorter: half as long, or to just short of the limit point ahead if that is
+      // nearer, so that the next step from there, of jump_du, passes it.
+      du = std::max(opt_.jump_du, std::min(0.5 * step, limit_point_distance() - 0.5 * opt_.jump_du));
+      PetscCall(PetscInfo(snes_, "step to u %g failed; limit point predicted %g ahead (softening); next step %g\n", u,
+                          limit_point_distance(), du));
       continue;
     }
     if (!ok || snapped) {
-      if (!ok) {  // no stable state within jump_du: u passed a limit point
-        PetscCall(relax(u, Xk_, &c, &ok));
+      if (!ok) {  // no stable state within jump_du: u passed a limit point; from the prediction
+        PetscCall(relax(u, Xpred_, &c, &ok));
         if (!ok) {
           if (diagnosis_.empty())  // (else a stop signal ended the relaxation)
             diagnosis_ = "no stable state found at u = " + std::to_string(u) + " after the limit point at u = " +
@@ -320,6 +366,7 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
       du = next_step(step, c.its, opt_.jump_du);
     }
     PetscCall(border_solve(T_, &smooth));  // dX/du at the new state
+    PetscCall(track_softening(smooth));
     PetscCall(locate_minimum());
     if (turn_reached(path_.back())) {
       retracting_ = true;

@@ -136,6 +136,7 @@ struct PathCheckpoint {
   double orientation = 0;      // sign of det[J; t^T] along the traced path (0: not known)
   double step = 0;             // the next step: ds (trace) or du (jump)
   bool tangent = false;        // jump: t holds dX/du (trace: t is always the oriented tangent)
+  double softness = 0, softness_before = 0;  // jump: lambda_min(K)^2 at the last two states (0: unknown)
   std::vector<double> x, t;
   double u = 0, t_u = 0;
 };
@@ -236,6 +237,8 @@ private:
   PetscErrorCode keep_on_surface(Vec d) const;
   PetscErrorCode stable_state(bool* stable);
   PetscErrorCode record_jump(const PathPoint& from, const Candidate& to);
+  PetscErrorCode track_softening(bool smooth);
+  double limit_point_distance() const;
   bool turn_reached(const PathPoint& p) const;
   PetscErrorCode stop_by_signal(bool* stop);  // sets the diagnosis (cgc/interrupt.hpp)
   bool crosses_limit(const Candidate& c) const;
@@ -276,6 +279,10 @@ private:
   double last_ds_ = 0;  // weighted length of the last accepted step
   double step_ = 0;     // the next step: ds (trace) or du (jump)
   bool tangent_known_ = false;  // jump: T_ holds dX/du at the last state
+  // jump: the squared least eigenvalue of the stiffness at the last state and at the one before
+  // it on the same branch (0: unknown), which extrapolate to the limit point ahead
+  // (track_softening, limit_point_distance).
+  double softness_ = 0, softness_before_ = 0;
   bool resumed_ = false;        // run() goes on from a checkpoint (resume)
   double u_target_ = 0;
   PetscInt control_ = -1;  // the entry of X held fixed in a local-parametrisation step
