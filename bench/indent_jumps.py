@@ -5,10 +5,10 @@ Runs apps/indent with -gamma_w 2.17 -path jump on the first --states states (the
 the tip at once, then one jump per ring of the contact front: six jumps by u = 0.2 R0 on the
 coarse mesh) with -log_view, and reports from curve.csv the Newton iterations and seconds of
 the jumps against the ordinary states, and from -log_view the time in the path's stages (cgc
-path step, cgc jump relax, cgc tangent) and the events inside the relaxations. Writes
-bench/results/indent_jumps.md.
+path step, cgc jump relax, cgc tangent) with their Newton iterations, factorisations and linear
+solves, and the events inside the relaxations. Writes bench/results/indent_jumps.md (--output).
 
-Usage: bench/indent_jumps.py [--build build] [--ranks 2] [--mesh coarse] [--states 60]
+Usage: bench/indent_jumps.py [--build build] [--ranks 2] [--mesh coarse] [--states 60] [--output FILE]
 """
 import argparse
 import csv
@@ -32,17 +32,19 @@ def stage_times(text):
     return times
 
 
-def relax_events(text):
-    """Per-event count and time inside the 'cgc jump relax' stage of -log_view."""
-    events, inside = {}, False
+def stage_events(text):
+    """Per stage of -log_view, each event's count and time: {stage: {event: (count, seconds)}}."""
+    stages, stage = {}, None
     for line in text.splitlines():
-        if line.startswith("--- Event Stage"):
-            inside = "cgc jump relax" in line
-        elif inside:
+        m = re.match(r"--- Event Stage \d+: (.+)", line)
+        if m:
+            stage = m.group(1).strip()
+            stages.setdefault(stage, {})  # (the object table repeats the stage headers)
+        elif stage:
             fields = line.split()
             if fields and fields[0] in EVENTS:
-                events[fields[0]] = (int(fields[1]), float(fields[3]))
-    return events
+                stages[stage][fields[0]] = (int(fields[1]), float(fields[3]))
+    return stages
 
 
 def main():
@@ -51,6 +53,7 @@ def main():
     ap.add_argument("--ranks", type=int, default=2)
     ap.add_argument("--mesh", default="coarse")
     ap.add_argument("--states", type=int, default=60)
+    ap.add_argument("--output", default=os.path.join(HERE, "results", "indent_jumps.md"))
     args = ap.parse_args()
     out = f"/tmp/cgc-indent-jumps-{os.getpid()}"
     cmd = [os.path.join(args.build, "apps", "indent"), "-gamma_w", "2.17", "-path", "jump", "-mesh", args.mesh,
@@ -69,7 +72,8 @@ def main():
         return sum(float(r[key]) for r in rs)
 
     stages = stage_times(text)
-    events = relax_events(text)
+    per_stage = stage_events(text)
+    events = per_stage.get("cgc jump relax", {})
     load = os.getloadavg()[0]
     lines = [
         "# Jumps of the indent scene followed as the experiment (gamma_W = 2.17)",
@@ -94,17 +98,24 @@ def main():
     for r in jumps:
         lines.append(f"| {float(r['u_over_R0']):.4f} | {float(r['P_over_ER02']):+.4e} | {r['newton_its']} | "
                      f"{float(r['seconds']):.1f} |")
-    lines += ["", "PETSc log stages (-log_view, seconds, rank 0):", "", "| stage | seconds |", "|---|---|"]
+    lines += ["", "PETSc log stages (-log_view, rank 0): seconds, Newton iterations (Jacobian evaluations),",
+              "LU factorisations, linear solves:", "",
+              "| stage | seconds | Newton iterations | factorisations | linear solves |", "|---|---|---|---|---|"]
+    totals = [0.0, 0, 0, 0]
     for s in STAGES:
         if s in stages:
-            lines.append(f"| {s} | {stages[s]:.1f} |")
+            ev = per_stage.get(s, {})
+            row = [stages[s]] + [ev.get(e, (0, 0))[0] for e in ("SNESJacobianEval", "MatLUFactorNum", "KSPSolve")]
+            totals = [t + r for t, r in zip(totals, row)]
+            lines.append(f"| {s} | {row[0]:.1f} | {row[1]} | {row[2]} | {row[3]} |")
+    lines.append(f"| all | {totals[0]:.1f} | {totals[1]} | {totals[2]} | {totals[3]} |")
     lines += ["", "Inside the relaxations (stage cgc jump relax): count and seconds of each event:", "",
               "| event | count | seconds |", "|---|---|---|"]
     for e in EVENTS:
         if e in events:
             lines.append(f"| {e} | {events[e][0]} | {events[e][1]:.1f} |")
-    os.makedirs(os.path.join(HERE, "results"), exist_ok=True)
-    path = os.path.join(HERE, "results", "indent_jumps.md")
+    path = args.output
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

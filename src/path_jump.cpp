@@ -313,13 +313,18 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
     // d in u it stays below step / 2d, under 1/2 as the step converged). Such steps are repeated
     // shorter; at jump_du a correction three times the prediction is recorded as a jump.
     // Corrections below a tenth of jump_du (surface RMS, r0) are no jumps.
-    bool snapped = false, suspect = false;
-    if (ok && smooth) {
-      double correction, predicted;
+    double correction = 0, predicted = 0;
+    auto measure_correction = [&]() -> PetscErrorCode {
+      PetscFunctionBeginUser;
       PetscCall(VecWAXPY(Dw_, -1.0, Xpred_, X_));
       PetscCall(weighted_norm(Dw_, &correction));
       PetscCall(VecWAXPY(Dw_, -1.0, Xk_, Xpred_));
       PetscCall(weighted_norm(Dw_, &predicted));
+      PetscFunctionReturn(0);
+    };
+    bool snapped = false, suspect = false;
+    if (ok && smooth) {
+      PetscCall(measure_correction());
       suspect = correction > predicted && correction > 0.1 * opt_.jump_du;
       snapped = suspect && shortest && correction > 3 * predicted;
       if (suspect) PetscCall(PetscInfo(snes_, "step to u %g: correction %g, predicted %g\n", u, correction, predicted));
@@ -332,17 +337,27 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
                           limit_point_distance(), du));
       continue;
     }
-    if (!ok || snapped) {
-      if (!ok) {  // no stable state within jump_du: u passed a limit point; from the prediction
-        PetscCall(relax(u, Xpred_, &c, &ok));
-        if (!ok) {
-          if (diagnosis_.empty())  // (else a stop signal ended the relaxation)
-            diagnosis_ = "no stable state found at u = " + std::to_string(u) + " after the limit point at u = " +
-                         std::to_string(p.u);
-          PetscCall(VecCopy(Xk_, X_));
-          break;
-        }
+    if (!ok) {  // no stable state within jump_du: u passed a limit point; from the prediction
+      PetscCall(relax(u, Xpred_, &c, &ok));
+      if (!ok) {
+        if (diagnosis_.empty())  // (else a stop signal ended the relaxation)
+          diagnosis_ = "no stable state found at u = " + std::to_string(u) + " after the limit point at u = " +
+                       std::to_string(p.u);
+        PetscCall(VecCopy(Xk_, X_));
+        break;
       }
+      // A relaxation that stays on the branch it left (Newton had stalled short of a limit
+      // point just ahead: the coarse 2.17 film once landed 2 % of P away, on the state the
+      // previous code reached by a static step) is no jump; the test is the snap's.
+      snapped = true;
+      if (smooth) {
+        PetscCall(measure_correction());
+        snapped = correction > 3 * predicted;
+        PetscCall(PetscInfo(snes_, "relaxed at u %g: correction %g, predicted %g: %s\n", u, correction, predicted,
+                            snapped ? "a jump" : "the same branch"));
+      }
+    }
+    if (snapped) {
       PetscCall(record_jump(p, c));
       PetscCall(accept(c, on_point));
       du = std::abs(opt_.du_first);
