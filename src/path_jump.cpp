@@ -332,9 +332,9 @@ PetscErrorCode PathFollower::run_jumps(const PointCallback& on_point, const Stat
     if ((!ok || suspect) && !shortest) {
       // Repeated shorter: half as long, or to just short of the limit point ahead if that is
       // nearer, so that the next step from there, of jump_du, passes it.
-      du = std::max(opt_.jump_du, std::min(0.5 * step, limit_point_distance() - 0.5 * opt_.jump_du));
-      PetscCall(PetscInfo(snes_, "step to u %g failed; limit point predicted %g ahead (softening); next step %g\n", u,
-                          limit_point_distance(), du));
+      const double ahead = limit_point_distance();
+      du = std::max(opt_.jump_du, std::min(0.5 * step, ahead - 0.5 * opt_.jump_du));
+      PetscCall(PetscInfo(snes_, "step to u %g failed; limit point predicted %g ahead; next step %g\n", u, ahead, du));
       continue;
     }
     if (!ok) {  // no stable state within jump_du: u passed a limit point; from the prediction
