@@ -592,17 +592,25 @@ PetscErrorCode PathFollower::raw_tangent(Candidate* c) {
 // GMRES on a kept one): dR = 0 along t and the constraint row fixes c.t = 1, so t is the path's
 // tangent (dX/du under displacement control). False in *ok if the solve fails.
 PetscErrorCode PathFollower::border_solve(Vec t, bool* ok) {
+  PetscFunctionBeginUser;
+  PetscCall(VecZeroEntries(D_));
+  PetscCall(set_u(D_, 1.0));
+  PetscCall(bordered_solve(D_, t, ok));
+  PetscFunctionReturn(0);
+}
+
+// x = A^-1 b with the last bordered Jacobian's solver (stage cgc tangent); ok: it converged to
+// a finite x.
+PetscErrorCode PathFollower::bordered_solve(Vec b, Vec x, bool* ok) {
   KSP ksp;
   KSPConvergedReason reason;
   PetscReal norm;
   PetscFunctionBeginUser;
   PetscCall(PetscLogStagePush(stage_tangent_));
   PetscCall(SNESGetKSP(snes_, &ksp));
-  PetscCall(VecZeroEntries(D_));
-  PetscCall(set_u(D_, 1.0));
-  PetscCall(KSPSolve(ksp, D_, t));
+  PetscCall(KSPSolve(ksp, b, x));
   PetscCall(KSPGetConvergedReason(ksp, &reason));
-  PetscCall(VecNorm(t, NORM_2, &norm));
+  PetscCall(VecNorm(x, NORM_2, &norm));
   *ok = reason > 0 && std::isfinite(norm);
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
@@ -656,7 +664,6 @@ PetscErrorCode PathFollower::determinant_sign(KSP ksp, double* sign) {
     PetscReal mantissa;
     PetscCall(MatMumpsGetRinfog(F, 12, &mantissa));
     *sign = mantissa > 0 ? 1.0 : mantissa < 0 ? -1.0 : 0.0;
-
   } else {
     PetscCall(MatMumpsSetIcntl(F, 33, 1));
   }

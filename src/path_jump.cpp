@@ -203,19 +203,14 @@ PetscErrorCode PathFollower::track_softening(bool smooth) {
   softness_before_ = same_branch ? softness_ : 0;
   softness_ = 0;
   if (smooth) {
-    KSP ksp;
-    KSPConvergedReason reason;
+    bool solved;
     PetscReal t, w;
-    PetscCall(PetscLogStagePush(stage_tangent_));
-    PetscCall(SNESGetKSP(snes_, &ksp));
     PetscCall(VecCopy(T_, D_));
     PetscCall(set_u(D_, 0.0));
-    PetscCall(KSPSolve(ksp, D_, D2_));
-    PetscCall(KSPGetConvergedReason(ksp, &reason));
+    PetscCall(bordered_solve(D_, D2_, &solved));
     PetscCall(VecNorm(D_, NORM_2, &t));
     PetscCall(VecNorm(D2_, NORM_2, &w));
-    if (reason > 0 && w > 0 && std::isfinite(w)) softness_ = (t / w) * (t / w);
-    PetscCall(PetscLogStagePop());
+    if (solved && w > 0) softness_ = (t / w) * (t / w);
   }
   PetscFunctionReturn(0);
 }

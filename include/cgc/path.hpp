@@ -211,6 +211,7 @@ private:
   PetscErrorCode deformation(Vec d, Vec out) const;
   PetscErrorCode metric_dot(Vec a, Vec b, double* out) const;
   PetscErrorCode border_solve(Vec t, bool* ok);
+  PetscErrorCode bordered_solve(Vec b, Vec x, bool* ok);
   PetscErrorCode raw_tangent(Candidate* c);
   PetscErrorCode orient_tangent(const Candidate& c);
   PetscErrorCode try_step(double ds, Candidate* c, bool* ok);
