@@ -18,10 +18,12 @@ namespace {
 // (uint64) and the body: the run's scalars, the states, the jumps, the record flags, the
 // located minima, the softening, and the free dofs as (x, y, z, component, value,
 // tangent). Older formats are read as runs without what they lack: format 1 without minima,
-// formats 1 and 2 without the softening.
-constexpr char magic[] = "cgc checkpoint 3", magic_v2[] = "cgc checkpoint 2", magic_v1[] = "cgc checkpoint 1";
+// formats 1 and 2 without the softening, formats 1 to 3 without the jumps' force at the limit
+// point.
+constexpr char magic[] = "cgc checkpoint 4";
+constexpr const char* older_magic[] = {"cgc checkpoint 1", "cgc checkpoint 2", "cgc checkpoint 3"};
 constexpr size_t magic_size = sizeof magic - 1;
-constexpr int point_record = 9, jump_record = 7, dof_record = 6;  // doubles each
+constexpr int point_record = 9, jump_record = 8, dof_record = 6;  // doubles each (jumps: 7 before format 4)
 
 void put(std::vector<double>* b, std::initializer_list<double> values) { b->insert(b->end(), values); }
 
@@ -39,7 +41,7 @@ std::vector<double> encode_run(const SavedRun& r) {
   put_points(c.path);
   b.push_back(static_cast<double>(c.jumps.size()));
   for (const Jump& j : c.jumps)
-    put(&b, {j.kind == "pull-off" ? 1.0 : 0.0, j.u, j.P_from, j.a_from, j.P_to, j.a_to, double(j.landed)});
+    put(&b, {j.kind == "pull-off" ? 1.0 : 0.0, j.u, j.P_from, j.a_from, j.P_to, j.a_to, double(j.landed), j.P_limit});
   b.push_back(static_cast<double>(c.recorded.size()));
   for (bool done : c.recorded) b.push_back(done);
   put_points(c.minima);
@@ -91,11 +93,12 @@ void decode_run(Cursor& in, int format, SavedRun* r) {
   c.u = in.next();
   c.t_u = in.next();
   decode_points(in, &c.path);
-  c.jumps.resize(in.count(jump_record));
+  c.jumps.resize(in.count(format >= 4 ? jump_record : jump_record - 1));
   for (Jump& j : c.jumps) {
     j.kind = in.next() != 0 ? "pull-off" : "jump-in";
     j.u = in.next(), j.P_from = in.next(), j.a_from = in.next(), j.P_to = in.next(), j.a_to = in.next();
     j.landed = in.next() != 0;
+    if (format >= 4) j.P_limit = in.next();
   }
   c.recorded.resize(in.count(1));
   for (size_t i = 0; i < c.recorded.size(); ++i) c.recorded[i] = in.next() != 0;
@@ -231,10 +234,9 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   // Every rank has the same bytes: the checks below fail alike on all of them.
   uint64_t scene_size = 0, body_size = 0;
   const bool has_magic = bytes.size() >= magic_size + 8;
-  const int format = !has_magic ? 0 : bytes.compare(0, magic_size, magic) == 0 ? 3
-                     : bytes.compare(0, magic_size, magic_v2) == 0             ? 2
-                     : bytes.compare(0, magic_size, magic_v1) == 0             ? 1
-                                                                                : 0;
+  int format = has_magic && bytes.compare(0, magic_size, magic) == 0 ? 4 : 0;
+  for (int k = 0; k < 3 && has_magic && format == 0; ++k)
+    if (bytes.compare(0, magic_size, older_magic[k]) == 0) format = k + 1;
   PetscCheck(format > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a cgc checkpoint", file.c_str());
   std::memcpy(&scene_size, &bytes[magic_size], 8);
   const size_t body_at = magic_size + 8 + scene_size + 8;

@@ -184,6 +184,11 @@ PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate&
   j.P_to = to.obs.P;
   j.a_to = to.obs.a;
   j.landed = true;
+  if (!path_.empty()) {  // (from the last state; none at the start)
+    j.P_limit = limit_point_force();
+    PetscCall(PetscInfo(snes_, "jump at u %g: limit point predicted %g ahead, P there %g (last state %g)\n", j.u,
+                        limit_point_distance(), j.P_limit, j.P_from));
+  }
   jumps_.push_back(j);
   landing_ = true;
   if (opt_.progress)
@@ -222,6 +227,19 @@ double PathFollower::limit_point_distance() const {
   const size_t n = path_.size();
   if (n < 2 || softness_ <= 0 || softness_before_ <= softness_) return std::numeric_limits<double>::infinity();
   return std::abs(path_[n - 1].u - path_[n - 2].u) * softness_ / (softness_before_ - softness_);
+}
+
+// P at the limit point ahead of the last state. Along the branch near a limit point both
+// lambda and P change linearly with the arc length while u changes quadratically (its square
+// root), so P is linear in lambda and the last two states extrapolate it to lambda = 0 to
+// second order in their distance from the limit point; the last state's own P is off by the
+// first. NaN where the limit point they predict is not within reach of the step that found
+// no state (then the jump is not the limit point whose softening they measured).
+double PathFollower::limit_point_force() const {
+  const size_t n = path_.size();
+  if (!(limit_point_distance() <= 2 * opt_.jump_du)) return std::numeric_limits<double>::quiet_NaN();
+  const double l1 = std::sqrt(softness_before_), l2 = std::sqrt(softness_);
+  return path_[n - 1].P - l2 * (path_[n - 2].P - path_[n - 1].P) / (l1 - l2);
 }
 
 // The damping of the relaxations: the stiffness diagonal at the system's initial guess at

@@ -52,7 +52,7 @@ MaugisComparison compare_with_maugis(const std::vector<PathPoint>& path, const s
   }
   for (const Jump& j : jumps) {
     if (j.kind == "pull-off" && !c.has_pulloff_displacement) {
-      c.pulloff_displacement = j.P_from;
+      c.pulloff_displacement = std::isfinite(j.P_limit) ? j.P_limit : j.P_from;  // at the limit point if known
       c.has_pulloff_displacement = true;
     }
     if (j.kind == "jump-in" && !c.has_jumpin) {

@@ -66,16 +66,23 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
     least(p);
   }
   for (const cgc::PathPoint& p : path.minima()) its += p.newton_its, least(p);
+  // ... and at the limit points the jumps left from (a pull-off at a limit point: P falls to it).
+  for (const cgc::Jump& j : path.jumps()) {
+    cgc::PathPoint limit;
+    limit.u = j.u, limit.P = j.P_limit, limit.retracting = j.kind == "pull-off";
+    if (std::isfinite(j.P_limit)) least(limit);
+  }
   if (path.completed()) P_pulloff = P_least_unloading;
   // Not reached (the path stopped before the turn): null rather than the nearest state's force;
   // likewise no pull-off without the whole unloading (the least force so far is beside it).
   if (best > o.path.record_tol) P_max_travel = NAN;
   // The experiment's jumps: the jump-in (the first; at the start when the film jumps to the tip
   // at once), the snaps of the contact front, the pull-off.
-  std::vector<double> jump_u, jump_from, jump_to;
+  std::vector<double> jump_u, jump_from, jump_limit, jump_to;
   long loading_jumps = 0;
   for (const cgc::Jump& j : path.jumps()) {
     jump_u.push_back(j.u / R0), jump_from.push_back(j.P_from / F), jump_to.push_back(j.P_to / F);
+    jump_limit.push_back(j.P_limit / F);
     loading_jumps += j.kind == "jump-in";
   }
   const bool jumps_at_once = path.u_started() < 0 ||
@@ -100,6 +107,7 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
       .set("jumps_on_unloading", static_cast<long>(jump_u.size()) - loading_jumps)
       .set("jump_u_over_R0", jump_u)
       .set("jump_P_from_over_ER02", jump_from)
+      .set("jump_P_limit_over_ER02", jump_limit)  // null: not extrapolated
       .set("jump_P_to_over_ER02", jump_to)
       .set("completed", std::string(path.completed() ? "yes" : "no: " + path.diagnosis()))
       .set("wall_seconds", wall)

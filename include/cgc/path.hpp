@@ -26,6 +26,7 @@
 #include <petscsnes.h>
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -111,10 +112,13 @@ struct PathPoint {
 };
 
 // A jump of the displacement-controlled experiment: at the limit point u the state leaves
-// (P_from, a_from) for the stable state at the same u (P_to, a_to).
+// (P_from, a_from) for the stable state at the same u (P_to, a_to). P_limit: P at the limit
+// point itself, extrapolated from the states before it along their softening (Following::jump;
+// NaN where the last two states do not extrapolate to a limit point within reach).
 struct Jump {
   std::string kind;  // "jump-in" (approach) or "pull-off" (retraction)
   double u = 0, P_from = 0, a_from = 0, P_to = 0, a_to = 0;
+  double P_limit = std::numeric_limits<double>::quiet_NaN();
   bool landed = false;  // false if the traced path never came back to u on a stable branch
 };
 
@@ -240,6 +244,7 @@ private:
   PetscErrorCode record_jump(const PathPoint& from, const Candidate& to);
   PetscErrorCode track_softening(bool smooth);
   double limit_point_distance() const;
+  double limit_point_force() const;
   bool turn_reached(const PathPoint& p) const;
   PetscErrorCode stop_by_signal(bool* stop);  // sets the diagnosis (cgc/interrupt.hpp)
   bool crosses_limit(const Candidate& c) const;

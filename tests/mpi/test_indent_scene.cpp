@@ -209,6 +209,9 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
     saved.scene = scene;
     saved.wall_seconds = 12.5;
     REQUIRE(path.checkpoint(&saved.path) == 0);
+    // A jump, as an experiment's run would have saved (a traced run derives its own from its
+    // states), to see every field of it come back.
+    saved.path.jumps.push_back(cgc::Jump{"pull-off", 0.5, -0.25, 2.0, -0.125, 0.0, -0.375, true});
     REQUIRE(cgc::write_checkpoint(file, *problem, saved) == 0);
   }
   auto serial = indent_problem(PETSC_COMM_SELF, o14);
@@ -220,6 +223,10 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
   CHECK(saved.wall_seconds == 12.5);
   CHECK(saved.runs == 1);
   REQUIRE(saved.path.path.size() == 10);
+  REQUIRE(saved.path.jumps.size() == 1);
+  const cgc::Jump& j = saved.path.jumps[0];
+  CHECK((j.kind == "pull-off" && j.u == 0.5 && j.P_from == -0.25 && j.a_from == 2.0 && j.P_to == -0.125 &&
+         j.a_to == 0.0 && j.P_limit == -0.375 && j.landed));
   cgc::PathFollower rest(*serial, cgc::indent_path_options(o14));
   REQUIRE(rest.setup() == 0);
   REQUIRE(rest.resume(saved.path) == 0);

@@ -235,6 +235,33 @@ TEST_CASE("path followed as the experiment: stable states, jumps at the limit po
   CHECK(jumps[0].u > u_of_height(z_in) - opt.jump_du);
   CHECK(jumps[1].u >= u_of_height(z_off));
   CHECK(jumps[1].u < u_of_height(z_off) + opt.jump_du);
+  // P at the limit point: the last two states extrapolate it along their softening lambda, here
+  // k - T'(z) for every mass (the stiffness is diagonal), computed by the follower by inverse
+  // iteration from the tangent.
+  cgc::InteractionLaw law;
+  for (size_t i = 0; i < 2; ++i) {
+    const cgc::Jump& j = jumps[i];
+    const auto& pts = path.path();
+    const auto last = std::find_if(pts.begin(), pts.end(), [&](const cgc::PathPoint& p) { return p.u == j.u; });
+    REQUIRE(last != pts.end());
+    REQUIRE(last != pts.begin());
+    const cgc::PathPoint &p1 = *(last - 1), &p2 = *last;
+    const double l1 = k - cgc::surface_traction(law, p1.a).derivative;
+    const double l2 = k - cgc::surface_traction(law, p2.a).derivative;
+    const double P_f = cgc::surface_traction(law, i == 0 ? z_in : z_off).value;
+    CAPTURE(i, p1.u, p2.u, j.P_from - P_f, j.P_limit - P_f);
+    // Against the same extrapolation with the exact lambda of the states' heights. The
+    // follower's lambda is that of the Jacobian at Newton's last iterate, a correction away from
+    // the state, where lambda itself is small: measured 7e-6 and 1.2e-6 apart, against the last
+    // state's errors of 1.9e-3 and 4.9e-4 (a tenth of which is the margin).
+    const double P_exact_lambda = p2.P - l2 * (p1.P - p2.P) / (l1 - l2);
+    CHECK(j.P_limit == Approx(P_exact_lambda).margin(0.1 * std::abs(j.P_from - P_f)));
+    // The extrapolation's error is of second order in the states' distance from the limit
+    // point, the last state's own of first (P ~ sqrt of the distance in u): measured 1.2e-5
+    // against 1.9e-3 at the jump-in (the states 1.8e-5 and 1.2e-4 in u from it), 9.5e-5
+    // against 4.9e-4 at the pull-off (7.0e-5 and 3.9e-4).
+    CHECK(std::abs(j.P_limit - P_f) < 0.25 * std::abs(j.P_from - P_f));
+  }
   // The landings: in contact after the jump-in, far away after the pull-off.
   CHECK(jumps[0].a_to < z_off);
   CHECK(jumps[1].a_to > z_in);

@@ -170,6 +170,22 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   const auto model = cgc::sphere_maugis(o);
   const double Pc = std::abs(model.load_control_pulloff().P);
   CHECK(jj.back().P_from == Approx(tj.back().P_from).margin(0.01 * Pc));
+  // Extrapolated to the limit point along the softening of the last two states (Jump::P_limit),
+  // the force at each jump is nearer the traced one, which is located to 1e-5 r0 (short of the
+  // limit point by some 3e-4 |P_c| on the same square root). Not as much nearer as on a single
+  // fold (test_path.cpp): the rings' limit points lie close together here, so lambda^2 is linear
+  // in u over less than the states' spacing. Measured: each 0.04-0.29 % of |P_c| from the traced
+  // force against the last states' 0.21-0.65 %, summed 0.44 times theirs.
+  double from_off = 0, limit_off = 0;
+  for (const auto& j : jj) {
+    const auto t = std::find_if(tj.begin(), tj.end(), [&](const cgc::Jump& t) { return t.kind == j.kind && std::abs(t.u - j.u) < du; });
+    REQUIRE(t != tj.end());
+    CAPTURE(j.kind, j.u, j.P_from, j.P_limit, t->P_from);
+    REQUIRE(std::isfinite(j.P_limit));
+    CHECK(std::abs(j.P_limit - t->P_from) <= std::abs(j.P_from - t->P_from) + 5e-4 * Pc);
+    from_off += std::abs(j.P_from - t->P_from), limit_off += std::abs(j.P_limit - t->P_from);
+  }
+  CHECK(limit_off < 0.6 * from_off);
   // The least P is where dP/du = 0, sampled by states up to ds_max = 0.25 r0 apart there: a
   // sampled minimum misses the true one by up to |P''| (ds_max / 2)^2 / 2, a few 0.1 % of |P_c|
   // at the curvature of this part (the two measured 0.16 % apart).
