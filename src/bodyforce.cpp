@@ -1,38 +1,15 @@
 #include "cgc/bodyforce.hpp"
 
 #include <cmath>
-#include <memory>
 #include <stdexcept>
-#include <string>
 
-#include <gsl/gsl_integration.h>
+#include "cgc/quadrature.hpp"
 
 namespace cgc {
 
 namespace {
 
 constexpr double two_pi = 6.28318530717958647693;
-
-struct GaussRule {
-  std::array<double, max_body_gauss> x{}, w{};
-};
-
-// Gauss-Legendre rules on [-1, 1] from GSL's fixed-order tables, built once.
-const GaussRule& gauss_rule(int n) {
-  static const std::array<GaussRule, max_body_gauss> rules = [] {
-    std::array<GaussRule, max_body_gauss> r;
-    for (int k = 1; k <= max_body_gauss; ++k) {
-      const std::unique_ptr<gsl_integration_glfixed_table, void (*)(gsl_integration_glfixed_table*)>
-          table(gsl_integration_glfixed_table_alloc(k), gsl_integration_glfixed_table_free);
-      for (int i = 0; i < k; ++i) gsl_integration_glfixed_point(-1, 1, i, &r[k - 1].x[i], &r[k - 1].w[i], table.get());
-    }
-    return r;
-  }();
-  if (n < 1 || n > max_body_gauss)
-    throw std::invalid_argument("body_contact: n_gauss must be in [1, " + std::to_string(max_body_gauss) +
-                                "], got " + std::to_string(n));
-  return rules[n - 1];
-}
 
 // A quadrature point of the cell: shape functions, embedded position and, once it is known to be
 // inside the cut-off, the weighted current volume dv and its derivatives d dv / d x_b (column b).
@@ -139,7 +116,7 @@ Eigen::Matrix<double, Cell::dim, Cell::dim> reduced(const Mat3& m) {
 // Visits the n^dim Gauss points, direction 0 fastest (consecutive points are neighbours).
 template <class Cell, class Visit>
 void for_each_point(int n_gauss, Visit&& visit) {
-  const GaussRule& g = gauss_rule(n_gauss);
+  const GaussRule& g = gauss_legendre(n_gauss, max_body_gauss, "body_contact");
   int total = 1;
   for (int d = 0; d < Cell::dim; ++d) total *= n_gauss;
   CellPoint<Cell> p;

@@ -2,57 +2,14 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <string>
+
+#include "cgc/quadrature.hpp"
 
 namespace cgc {
 
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-
-struct GaussRule {
-  std::array<double, max_contact_gauss> x{}, w{};
-};
-
-// (P_n(z), P_n'(z)) by the three-term recurrence.
-std::pair<double, double> legendre(int n, double z) {
-  double p0 = 1, p1 = z;
-  for (int k = 2; k <= n; ++k) {
-    const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-    p0 = p1;
-    p1 = p2;
-  }
-  return {p1, n * (z * p1 - p0) / (z * z - 1)};
-}
-
-// Gauss-Legendre nodes: the roots of P_n by Newton from the usual cosine guesses.
-GaussRule make_gauss_rule(int n) {
-  GaussRule g;
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(pi * (i + 0.75) / (n + 0.5));
-    for (int it = 0; it < 100; ++it) {
-      const auto [p, dp] = legendre(n, z);
-      z -= p / dp;
-      if (std::abs(p / dp) < 1e-16) break;
-    }
-    const double dp = legendre(n, z).second;
-    g.x[i] = -z;
-    g.w[i] = 2 / ((1 - z * z) * dp * dp);
-  }
-  return g;
-}
-
-const GaussRule& gauss_rule(int n) {
-  static const std::array<GaussRule, max_contact_gauss> rules = [] {
-    std::array<GaussRule, max_contact_gauss> r;
-    for (int k = 1; k <= max_contact_gauss; ++k) r[k - 1] = make_gauss_rule(k);
-    return r;
-  }();
-  if (n < 1 || n > max_contact_gauss)
-    throw std::invalid_argument("face_contact: n_gauss must be in [1, " +
-                                std::to_string(max_contact_gauss) + "], got " + std::to_string(n));
-  return rules[n - 1];
-}
 
 Mat3 skew(const Vec3& v) {
   Mat3 m;
@@ -112,7 +69,7 @@ FacePoint<AxisymEdge> face_point(const AxisymEdge::Nodes& xe, double xi) {
 
 template <class Face, class Visit>
 void for_each_point(const typename Face::Nodes& xe, int n_gauss, Visit&& visit) {
-  const GaussRule& g = gauss_rule(n_gauss);
+  const GaussRule& g = gauss_legendre(n_gauss, max_contact_gauss, "face_contact");
   if constexpr (Face::dim == 3) {
     for (int i = 0; i < n_gauss; ++i)
       for (int j = 0; j < n_gauss; ++j) visit(face_point(xe, g.x[i], g.x[j]), g.w[i] * g.w[j]);
