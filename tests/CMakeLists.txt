@@ -27,3 +27,20 @@ add_test(NAME "install: downstream find_package(cgc)"
            -DDOWNSTREAM_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/downstream
            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream
            -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
+
+# Bad input is refused with a message naming the parameter and a non-zero exit, before any result.
+function(cgc_refusal_test app name message)
+  add_test(NAME "cli: ${app} refuses ${name}"
+           COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:${app}> "-DARGS=${ARGN}" "-DMESSAGE=${message}"
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/${app}_${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_refusal.cmake)
+endfunction()
+cgc_refusal_test(indent negative_gamma_w "-gamma_w (E/w0) must be > 0" "-gamma_w|-1")
+cgc_refusal_test(indent incompressible_nu "-nu must be in (-1, 0.5)" "-nu|0.5")
+cgc_refusal_test(indent unknown_option "unknown option -bogus" "-bogus|1")
+cgc_refusal_test(indent one_element_mesh "-mesh must be coarse, fine or a number" "-mesh|1")
+cgc_refusal_test(sphere negative_gamma_w "-gamma_w (E/w0) must be > 0" "-gamma_w|-1")
+cgc_refusal_test(sphere incompressible_nu1 "-nu1" "-nu1|0.5")
+cgc_refusal_test(sphere unknown_option "unknown option -bogus" "-bogus|1")
+cgc_refusal_test(sphere mesh_not_resolving_r0 "-h (element size at contact) must be <= 2 r0" "-h|3")
+cgc_refusal_test(sphere quadrature_not_resolving_r0 "-h / -quadrature (contact point spacing) must be <= 0.5 r0" "-h|2|-quadrature|1")
+cgc_refusal_test(maugis negative_lambda "-lambda must be > 0" "-lambda|-1")

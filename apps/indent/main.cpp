@@ -53,24 +53,26 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
   const double R0 = o.R0(), F = o.E * R0 * R0;
   double P_max_travel = NAN, P_attract = 0, P_pulloff = NAN, P_least_unloading = NAN, best = 1e300;
   double u_least_unloading = NAN;
+  const char* least_unloading_at = "none";
   long its = 0;
-  // The least forces: over the states, and the minima located between them (a minimum between
-  // states is what the experiment sees, wherever the states fell).
-  auto least = [&](const cgc::PathPoint& p) {
+  // The least forces: over the states, the minima located between them (a minimum between
+  // states is what the experiment sees, wherever the states fell), and the limit points the
+  // jumps left from (a pull-off at a limit point, where P falls to it).
+  auto least = [&](const cgc::PathPoint& p, const char* at) {
     if (!p.retracting && p.u <= o.gap * R0 + o.path.record_tol) P_attract = std::min(P_attract, p.P);
-    if (p.retracting && !(p.P >= P_least_unloading)) P_least_unloading = p.P, u_least_unloading = p.u;  // (NaN: none)
+    if (p.retracting && !(p.P >= P_least_unloading))  // (NaN: none yet)
+      P_least_unloading = p.P, u_least_unloading = p.u, least_unloading_at = at;
   };
   for (const cgc::PathPoint& p : path.path()) {
     its += p.newton_its;
     if (!p.retracting && std::abs(p.u - o.u_max * R0) < best) best = std::abs(p.u - o.u_max * R0), P_max_travel = p.P;
-    least(p);
+    least(p, "a state");
   }
-  for (const cgc::PathPoint& p : path.minima()) its += p.newton_its, least(p);
-  // ... and at the limit points the jumps left from (a pull-off at a limit point: P falls to it).
+  for (const cgc::PathPoint& p : path.minima()) its += p.newton_its, least(p, "a minimum located between states");
   for (const cgc::Jump& j : path.jumps()) {
     cgc::PathPoint limit;
     limit.u = j.u, limit.P = j.P_limit, limit.retracting = j.kind == "pull-off";
-    if (std::isfinite(j.P_limit)) least(limit);
+    if (std::isfinite(j.P_limit)) least(limit, "a limit point (extrapolated from the states before it)");
   }
   if (path.completed()) P_pulloff = P_least_unloading;
   // Not reached (the path stopped before the turn): null rather than the nearest state's force;
@@ -99,6 +101,7 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
       .set("pulloff_over_ER02", P_pulloff / F)
       .set("least_force_on_unloading_over_ER02", P_least_unloading / F)  // so far, if stopped
       .set("least_force_on_unloading_u_over_R0", u_least_unloading / R0)
+      .set("least_force_on_unloading_at", std::string(least_unloading_at))
       .set("minima_located", static_cast<long>(path.minima().size()))
       .set("path_start_u_over_R0", path.u_started() / R0)
       .set("jumps_to_the_tip_at_the_initial_gap", std::string(jumps_at_once ? "yes" : "no"))

@@ -28,11 +28,13 @@ static PetscErrorCode run() {
   PetscCall(cgc::make_problem(comm, mesh, cgc::partitioner_from_name(opt.partitioner), cgc::sphere_problem_spec(opt), &problem));
 
   const cgc::maugis::Model model = cgc::sphere_maugis(opt);
-  cgc::SphereReport report(comm, opt, model);
-  PetscCall(report.open());
   cgc::PathFollower path(*problem, cgc::sphere_path_options(opt, model));
   PetscCall(path.setup());
-  PetscCall(cgc::reject_unknown_options(comm));
+  PetscCall(cgc::reject_unknown_options(comm));  // (after the solvers have read theirs)
+  // Opened once the options are accepted: a mistyped one leaves an earlier run's results as
+  // they were.
+  cgc::SphereReport report(comm, opt, model);
+  PetscCall(report.open());
 
   PetscCall(path.run([&](const cgc::PathPoint& p) { return report.point(p); },
                      [&](const cgc::RecordTarget& t, const cgc::PathPoint& p, Vec x) {
