@@ -3,8 +3,9 @@
 
 Reads results/indent/gw<G>_<mesh>/summary.json for every case present and writes
 bench/results/indent_convergence.md: per gamma_W and mesh the force at u = 0.5 R0, the most
-attractive force before contact, the pull-off force and where it is, how many least forces the
-path located between its states (PathOptions::minimum_du; "-": a run before they were), whether
+attractive force before contact, the pull-off force, where it is and what it is (a state, a
+minimum located between states, or a limit point extrapolated from the states before it: "limit
+pt."; runs before that extrapolation have "-"), how many least forces the path located between its states (PathOptions::minimum_du; "-": a run before they were), whether
 the run completed, and its cost. Differences are taken against the finest mesh of the same
 gamma_W that reached the turn (P at 0.5 R0) or completed the unloading (pull-off; only where
 both runs located their minima), marked "ref", so they estimate the discretisation error of the
@@ -26,6 +27,13 @@ def fmt(x, spec=".4g"):
     return "-" if x is None else format(x, spec)
 
 
+def pulloff_source(s):
+    at = s.get("least_force_on_unloading_at")
+    if at is None:
+        return "-"
+    return {"a state": "state", "a minimum located between states": "minimum"}.get(at, "limit pt." if "limit" in at else at)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--results", default=os.path.join(ROOT, "results", "indent"))
@@ -43,8 +51,8 @@ def main():
                 "Forces for the whole indenter in E R0^2; differences against the finest mesh of the same "
                 "gamma_W that reached the turn (P) or completed (pull-off).\n\n")
         f.write("| gamma_W | mesh (el./R0) | dofs | completed | P(0.5 R0) | diff | most attractive before contact | "
-                "pull-off | at u/R0 | diff | minima located | states | Newton its | wall s | peak MB (rank 0) |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+                "pull-off | at u/R0 | is | diff | minima located | states | Newton its | wall s | peak MB (rank 0) |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for g in sorted(runs, reverse=True):
             cases = sorted(runs[g], key=lambda c: c[1]["elements_per_R0"])
             # P(0.5 R0) against the finest mesh that reached the turn; the pull-off against the
@@ -66,7 +74,7 @@ def main():
                 u_off = s.get("least_force_on_unloading_u_over_R0") if off is not None else None
                 f.write(f"| {g:g} | {name} ({s['elements_per_R0']}) | {s['dofs']} | {'yes' if s.get('completed') == 'yes' else 'no'} | "
                         f"{fmt(P)} | {fmt(dP, '+.2%') if dP is not None else ('ref' if s is ref_P else '-')} | "
-                        f"{fmt(s.get('most_attractive_before_contact_over_ER02'))} | {fmt(off)} | {fmt(u_off, '.4f')} | "
+                        f"{fmt(s.get('most_attractive_before_contact_over_ER02'))} | {fmt(off)} | {fmt(u_off, '.4f')} | {pulloff_source(s) if off is not None else '-'} | "
                         f"{fmt(doff, '+.2%') if doff is not None else ('ref' if s is ref_off else '-')} | "
                         f"{s.get('minima_located', '-')} | {s.get('steps')} | {s.get('newton_iterations')} | "
                         f"{fmt(s.get('wall_seconds'), '.0f')} | {fmt(s.get('peak_memory_MB_rank0'), '.0f')} |\n")
