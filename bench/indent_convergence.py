@@ -29,8 +29,9 @@ def fmt(x, spec=".4g"):
 
 def pulloff_source(s):
     at = s.get("least_force_on_unloading_at")
-    if at is None:
-        return "-"
+    if at is None:  # (a run before the summary said; its limit points, if it has them, tell)
+        off = s.get("least_force_on_unloading_over_ER02")
+        return "limit pt." if off is not None and off in s.get("jump_P_limit_over_ER02", []) else "-"
     return {"a state": "state", "a minimum located between states": "minimum"}.get(at, "limit pt." if "limit" in at else at)
 
 
