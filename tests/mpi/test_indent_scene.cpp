@@ -178,6 +178,7 @@ TEST_CASE("coarse indent, strong adhesion followed as the experiment: the film j
   CHECK(jumps.front().kind == "jump-in");
   CHECK(jumps.front().u == 0);
   CHECK(jumps.front().a_to > 0);
+  CHECK(std::isnan(jumps.front().P_limit));  // no states before it to extrapolate from
   for (const auto& j : jumps) {
     CAPTURE(j.u, j.P_from, j.P_to);
     CHECK(j.P_to < j.P_from);
