@@ -184,11 +184,9 @@ PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate&
   j.P_to = to.obs.P;
   j.a_to = to.obs.a;
   j.landed = true;
-  if (!path_.empty()) {  // (from the last state; none at the start)
-    j.P_limit = limit_point_force();
-    PetscCall(PetscInfo(snes_, "jump at u %g: limit point predicted %g ahead, P there %g (last state %g)\n", j.u,
-                        limit_point_distance(), j.P_limit, j.P_from));
-  }
+  j.P_limit = limit_point_force();  // (NaN at the start: no states before it)
+  PetscCall(PetscInfo(snes_, "jump at u %g: limit point predicted %g ahead, P there %g (last state %g)\n", j.u,
+                      limit_point_distance(), j.P_limit, j.P_from));
   jumps_.push_back(j);
   landing_ = true;
   if (opt_.progress)

@@ -156,9 +156,13 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   const auto& jj = jumped.jumps;
   REQUIRE(jj.size() >= 2);
   const double du = o.path.jump_du;  // jumps are located to jump_du; the traced ones to 1e-5 r0
+  // The traced path's limit point that a jump is at (tj.end(): none).
+  auto traced_twin = [&](const cgc::Jump& j) {
+    return std::find_if(tj.begin(), tj.end(), [&](const cgc::Jump& t) { return t.kind == j.kind && std::abs(t.u - j.u) < du; });
+  };
   for (const auto& j : jj) {
     CAPTURE(j.kind, j.u, j.P_from);
-    CHECK(std::any_of(tj.begin(), tj.end(), [&](const cgc::Jump& t) { return t.kind == j.kind && std::abs(t.u - j.u) < du; }));
+    CHECK(traced_twin(j) != tj.end());
   }
   CHECK(jj.front().kind == "jump-in");
   CHECK(jj.front().u == Approx(tj.front().u).margin(du));
@@ -178,7 +182,7 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   // force against the last states' 0.21-0.65 %, summed 0.44 times theirs.
   double from_off = 0, limit_off = 0;
   for (const auto& j : jj) {
-    const auto t = std::find_if(tj.begin(), tj.end(), [&](const cgc::Jump& t) { return t.kind == j.kind && std::abs(t.u - j.u) < du; });
+    const auto t = traced_twin(j);
     REQUIRE(t != tj.end());
     CAPTURE(j.kind, j.u, j.P_from, j.P_limit, t->P_from);
     REQUIRE(std::isfinite(j.P_limit));
