@@ -2,54 +2,19 @@
 // neighbour surface, and the depth quadrature error of a flat layer against its closed form, to
 // choose the Gauss rule. Times are medians over repetitions of a batch (plain <chrono>).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 #include "cgc/bodyforce.hpp"
+#include "kernel_bench.hpp"
 
 using namespace cgc;
+using namespace cgc::bench;
 
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-
-class NullSink : public BodyCouplingSink<HexCell> {
-public:
-  void add(const BodyCouplingBlock<HexCell>& b) override { sum += b.block(0, 0); }
-  double sum = 0;
-};
-
-template <class F>
-double median_seconds(int reps, F&& batch) {
-  std::vector<double> t;
-  for (int r = 0; r < reps; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    batch();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
-
-// n x n quads over [0, L]^2, wavy height, normal +z.
-NeighbourSurface wavy_surface(int n, double L) {
-  std::vector<double> coords;
-  std::vector<int> conn, ids;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const double x = L * i / n, y = L * j / n;
-      coords.insert(coords.end(), {x, y, 0.5 * std::sin(0.3 * x) * std::cos(0.2 * y)});
-      ids.push_back(static_cast<int>(ids.size()));
-    }
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int n0 = j * (n + 1) + i;
-      conn.insert(conn.end(), {n0, n0 + 1, n0 + n + 2, n0 + n + 1});
-    }
-  return NeighbourSurface(SurfaceKind::quad3d, coords, conn, ids);
-}
 
 // A slightly distorted cube of side a with its lowest corner at o + (0, 0, gap).
 HexCell::Nodes cube(const Vec3& o, double a, double gap) {
@@ -65,7 +30,7 @@ void bench_kernel() {
   law.taper = 1.0;
   const HalfSpace plane(Vec3::Zero(), Vec3(0, 0, 1));
   const NeighbourSurface s = wavy_surface(64, 64.0);  // 4096 elements of size r0
-  NullSink sink;
+  NullSink<HexCell::ndof, QuadFace> sink;
   std::printf("# BF cell kernel: hexahedron of side 1 r0 at gap ~0.8 r0 (all points inside the 5 r0 cut-off)\n");
   std::printf("n_gauss  points  rigid_force[1/s]  rigid_force+tangent[1/s]  neighbour_force[1/s]  neighbour_force+tangent+coupling[1/s]\n");
   for (int n : {2, 4, 6, 8}) {

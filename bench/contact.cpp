@@ -2,15 +2,16 @@
 // the quadrature error of the face integral against its closed form, to choose the default rule.
 // Times are medians over repetitions of a batch (plain <chrono>).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <vector>
 
 #include "cgc/contact.hpp"
+#include "kernel_bench.hpp"
 
 using namespace cgc;
+using namespace cgc::bench;
 
 namespace {
 
@@ -27,42 +28,6 @@ public:
   }
 };
 
-class NullSink : public CouplingSink<QuadFace> {
-public:
-  void add(const CouplingBlock<QuadFace>& b) override { sum += b.block(0, 0); }
-  double sum = 0;
-};
-
-template <class F>
-double median_seconds(int reps, F&& batch) {
-  std::vector<double> t;
-  for (int r = 0; r < reps; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    batch();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
-
-// n x n quads over [0, L]^2, wavy height, normal +z.
-NeighbourSurface wavy_surface(int n, double L) {
-  std::vector<double> coords;
-  std::vector<int> conn, ids;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const double x = L * i / n, y = L * j / n;
-      coords.insert(coords.end(), {x, y, 0.5 * std::sin(0.3 * x) * std::cos(0.2 * y)});
-      ids.push_back(static_cast<int>(ids.size()));
-    }
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int n0 = j * (n + 1) + i;
-      conn.insert(conn.end(), {n0, n0 + 1, n0 + n + 2, n0 + n + 1});
-    }
-  return NeighbourSurface(SurfaceKind::quad3d, coords, conn, ids);
-}
-
 QuadFace::Nodes face_down(const Vec3& o, double a, double gap) {
   QuadFace::Nodes x;
   x.col(0) = o + Vec3(0, 0, gap);
@@ -78,7 +43,7 @@ void bench_kernel() {
   law.taper = 1.0;
   const HalfSpace plane;
   const NeighbourSurface s = wavy_surface(64, 64.0);  // 4096 elements of size r0
-  NullSink sink;
+  NullSink<QuadFace::ndof, QuadFace> sink;
   std::printf("# face kernel: 3D quad face of side 1 r0 at gap ~0.8 r0, cut-off 5 r0\n");
   std::printf("n_gauss  rigid_force[1/s]  rigid_force+tangent[1/s]  neighbour_force[1/s]  neighbour_force+tangent+coupling[1/s]\n");
   for (int n : {2, 4, 6, 8, 12}) {

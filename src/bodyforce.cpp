@@ -165,37 +165,6 @@ void add_coupling(const CellPoint<Cell>& p, const SurfaceProjection& s, const La
   for (int a = 0; a < Cell::nodes; ++a) block.template middleRows<Cell::dim>(Cell::dim * a) -= p.N(a) * G;
 }
 
-// Coupling blocks of one cell, merged per neighbour element in a fixed-capacity buffer that
-// spills to the sink when full (no heap allocation per quadrature point).
-template <class Cell>
-class CouplingBuffer {
-public:
-  explicit CouplingBuffer(BodyCouplingSink<Cell>* sink) : sink_(sink) {}
-
-  Eigen::Matrix<double, Cell::ndof, Cell::Face::ndof>& block(const SurfaceProjection& s) {
-    for (int i = 0; i < size_; ++i)
-      if (blocks_[i].element == s.element) return blocks_[i].block;
-    if (size_ == capacity) flush();
-    BodyCouplingBlock<Cell>& b = blocks_[size_++];
-    b.element = s.element;
-    for (int a = 0; a < Cell::Face::nodes; ++a) b.node_ids[a] = s.node_ids[a];
-    b.block.setZero();
-    return b.block;
-  }
-
-  void flush() {
-    for (int i = 0; i < size_; ++i) sink_->add(blocks_[i]);
-    size_ = 0;
-  }
-
-private:
-  // A cell of about r0 over a surface meshed at about r0 projects onto a few elements.
-  static constexpr int capacity = 8;
-  std::array<BodyCouplingBlock<Cell>, capacity> blocks_;
-  int size_ = 0;
-  BodyCouplingSink<Cell>* sink_;
-};
-
 // Centre (embedded) and half-diagonal of the nodes' bounding box, which holds the whole cell.
 template <class Cell>
 std::pair<Vec3, double> bounding_ball(const typename Cell::Nodes& x) {
@@ -230,13 +199,13 @@ BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const InteractionL
 template <class Cell>
 BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const InteractionLaw& law,
                                const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
-                               BodyCouplingSink<Cell>* coupling) {
+                               CellCouplingSink<Cell>* coupling) {
   if (neighbour.kind() != Cell::Face::neighbour_kind)
     throw std::invalid_argument("body_contact: the neighbour surface kind must match the cell "
                                 "(quad3d for HexCell, axisymmetric for AxisymCell)");
   BodyContact<Cell> out;
   const bool lin = linearise == Linearise::yes;
-  CouplingBuffer<Cell> buffer(coupling);
+  CouplingBuffer<Cell::ndof, typename Cell::Face> buffer(coupling);
   const bool cut = std::isfinite(law.cutoff);
   int hint = -1;  // neighbouring quadrature points mostly project onto the same element
   for_each_point<Cell>(n_gauss, [&](CellPoint<Cell>& p) {
@@ -276,10 +245,10 @@ template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Node
                                                           const RigidObstacle&, int, Linearise);
 template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const InteractionLaw&,
                                                     const NeighbourSurface&, int, Linearise,
-                                                    BodyCouplingSink<HexCell>*);
+                                                    CellCouplingSink<HexCell>*);
 template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&, const InteractionLaw&,
                                                           const NeighbourSurface&, int, Linearise,
-                                                          BodyCouplingSink<AxisymCell>*);
+                                                          CellCouplingSink<AxisymCell>*);
 template bool cell_within<HexCell>(const HexCell::Nodes&, const RigidObstacle&, double);
 template bool cell_within<AxisymCell>(const AxisymCell::Nodes&, const RigidObstacle&, double);
 template bool cell_within<HexCell>(const HexCell::Nodes&, const NeighbourSurface&, double);

@@ -116,36 +116,6 @@ void add_coupling(const FacePoint<Face>& p, double w, const SurfaceProjection& s
   block.noalias() += w * p.dx.transpose() * dg;
 }
 
-// Coupling blocks of one face, merged per neighbour element in a fixed-capacity buffer that
-// spills to the sink when full (no heap allocation per quadrature point).
-template <class Face>
-class CouplingBuffer {
-public:
-  explicit CouplingBuffer(CouplingSink<Face>* sink) : sink_(sink) {}
-
-  Eigen::Matrix<double, Face::ndof, Face::ndof>& block(const SurfaceProjection& s) {
-    for (int i = 0; i < size_; ++i)
-      if (blocks_[i].element == s.element) return blocks_[i].block;
-    if (size_ == capacity) flush();
-    CouplingBlock<Face>& b = blocks_[size_++];
-    b.element = s.element;
-    for (int a = 0; a < Face::nodes; ++a) b.node_ids[a] = s.node_ids[a];
-    b.block.setZero();
-    return b.block;
-  }
-
-  void flush() {
-    for (int i = 0; i < size_; ++i) sink_->add(blocks_[i]);
-    size_ = 0;
-  }
-
-private:
-  static constexpr int capacity = 8;
-  std::array<CouplingBlock<Face>, capacity> blocks_;
-  int size_ = 0;
-  CouplingSink<Face>* sink_;
-};
-
 }  // namespace
 
 template <class Face>
@@ -166,12 +136,12 @@ FaceContact<Face> face_contact(const typename Face::Nodes& x, const InteractionL
 template <class Face>
 FaceContact<Face> face_contact(const typename Face::Nodes& x, const InteractionLaw& law,
                                const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
-                               CouplingSink<Face>* coupling, PointSink* points) {
+                               FaceCouplingSink<Face>* coupling, PointSink* points) {
   if (neighbour.kind() != Face::neighbour_kind)
     throw std::invalid_argument("face_contact: the neighbour surface kind must match the face "
                                 "(quad3d for QuadFace, axisymmetric for AxisymEdge)");
   FaceContact<Face> out;
-  CouplingBuffer<Face> buffer(coupling);
+  CouplingBuffer<Face::ndof, Face> buffer(coupling);
   const bool cut = std::isfinite(law.cutoff);
   int hint = -1;  // neighbouring quadrature points mostly project onto the same element
   for_each_point<Face>(x, n_gauss, [&](const FacePoint<Face>& p, double w) {
@@ -196,9 +166,9 @@ template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Node
                                                           const RigidObstacle&, int, Linearise, PointSink*);
 template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const InteractionLaw&,
                                                       const NeighbourSurface&, int, Linearise,
-                                                      CouplingSink<QuadFace>*, PointSink*);
+                                                      FaceCouplingSink<QuadFace>*, PointSink*);
 template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const InteractionLaw&,
                                                           const NeighbourSurface&, int, Linearise,
-                                                          CouplingSink<AxisymEdge>*, PointSink*);
+                                                          FaceCouplingSink<AxisymEdge>*, PointSink*);
 
 }  // namespace cgc

@@ -493,13 +493,13 @@ PetscErrorCode add_block(Mat J, const std::array<PetscInt, N>& rows, const std::
 
 // Receives the neighbour couplings of one face (SF) or cell (BF) and adds them to J: rows the
 // element's dofs, columns the dofs of the neighbour surface element's nodes.
-template <class Sink, class Block, int NR, class Face>
-class CouplingToMatrix : public Sink {
+template <int NR, class Face>
+class CouplingToMatrix : public CouplingSink<NR, Face> {
 public:
   CouplingToMatrix(Mat J, const std::array<PetscInt, NR>& rows, const std::vector<PetscInt>& dof_global,
                    const std::vector<double>& dof_drive, PetscInt col_u)
       : J_(J), rows_(rows), dof_global_(dof_global), dof_drive_(dof_drive), col_u_(col_u) {}
-  void add(const Block& b) override {
+  void add(const CouplingBlock<NR, Face>& b) override {
     std::array<PetscInt, Face::ndof> cols;
     Eigen::Matrix<double, Face::ndof, 1> drive;
     for (int a = 0; a < Face::nodes; ++a)
@@ -520,7 +520,7 @@ private:
 };
 
 template <class FaceT>
-using FaceCoupling = CouplingToMatrix<CouplingSink<FaceT>, CouplingBlock<FaceT>, FaceT::ndof, FaceT>;
+using FaceCoupling = CouplingToMatrix<FaceT::ndof, FaceT>;
 
 }  // namespace
 
@@ -637,7 +637,7 @@ struct CellOf<3> {
 };
 
 template <class CellT>
-using CellCoupling = CouplingToMatrix<BodyCouplingSink<CellT>, BodyCouplingBlock<CellT>, CellT::ndof, typename CellT::Face>;
+using CellCoupling = CouplingToMatrix<CellT::ndof, typename CellT::Face>;
 }  // namespace
 
 // The BF contact term (E3, E5): every cell of a contact body within the law's cut-off of its

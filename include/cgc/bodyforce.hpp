@@ -56,22 +56,11 @@ struct BodyContact {
   int active_points = 0;    // quadrature points inside the law's cut-off
 };
 
-// d f_b / d y for the nodes of one neighbour element: rows the cell's dofs, columns the neighbour
-// element's node dofs (node-major as in surface.hpp). The same element can be reported more than
-// once for one cell: the receiver adds the blocks.
+// d f_b / d y for the nodes of one neighbour element (coupling.hpp): rows the cell's dofs.
 template <class Cell>
-struct BodyCouplingBlock {
-  int element = -1;                             // element index in the NeighbourSurface
-  std::array<int, Cell::Face::nodes> node_ids;  // global ids of its nodes
-  Eigen::Matrix<double, Cell::ndof, Cell::Face::ndof> block;
-};
-
+using CellCouplingBlock = CouplingBlock<Cell::ndof, typename Cell::Face>;
 template <class Cell>
-class BodyCouplingSink {
-public:
-  virtual ~BodyCouplingSink() = default;
-  virtual void add(const BodyCouplingBlock<Cell>& block) = 0;
-};
+using CellCouplingSink = CouplingSink<Cell::ndof, typename Cell::Face>;
 
 // Body force on cell x from a rigid obstacle (its derivatives in the obstacle's position are not
 // part of the tangent). n_gauss in [1, max_body_gauss] per direction; throws otherwise.
@@ -84,7 +73,7 @@ BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const InteractionL
 template <class Cell>
 BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const InteractionLaw& law,
                                const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
-                               BodyCouplingSink<Cell>* coupling = nullptr);
+                               CellCouplingSink<Cell>* coupling = nullptr);
 
 // Cheap conservative test whether any point of cell x may lie within `distance` of the obstacle
 // or surface (signed distance r < distance): false only if none does. One closest-point query at
@@ -101,10 +90,10 @@ extern template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCel
                                                                  const RigidObstacle&, int, Linearise);
 extern template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const InteractionLaw&,
                                                            const NeighbourSurface&, int, Linearise,
-                                                           BodyCouplingSink<HexCell>*);
+                                                           CellCouplingSink<HexCell>*);
 extern template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&, const InteractionLaw&,
                                                                  const NeighbourSurface&, int, Linearise,
-                                                                 BodyCouplingSink<AxisymCell>*);
+                                                                 CellCouplingSink<AxisymCell>*);
 extern template bool cell_within<HexCell>(const HexCell::Nodes&, const RigidObstacle&, double);
 extern template bool cell_within<AxisymCell>(const AxisymCell::Nodes&, const RigidObstacle&, double);
 extern template bool cell_within<HexCell>(const HexCell::Nodes&, const NeighbourSurface&, double);

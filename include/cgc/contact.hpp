@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 
+#include "cgc/coupling.hpp"
 #include "cgc/law.hpp"
 #include "cgc/obstacle.hpp"
 #include "cgc/surface.hpp"
@@ -66,21 +67,11 @@ public:
   virtual void add(const ContactPoint& point) = 0;
 };
 
-// d f_c / d y for the nodes of one neighbour element. The same element can be reported more than
-// once for one face: the receiver adds the blocks.
+// d f_c / d y for the nodes of one neighbour element (coupling.hpp): rows the face's dofs.
 template <class Face>
-struct CouplingBlock {
-  int element = -1;                       // element index in the NeighbourSurface
-  std::array<int, Face::nodes> node_ids;  // global ids of its nodes
-  Eigen::Matrix<double, Face::ndof, Face::ndof> block;  // rows: face dofs; cols: its node dofs
-};
-
+using FaceCouplingBlock = CouplingBlock<Face::ndof, Face>;
 template <class Face>
-class CouplingSink {
-public:
-  virtual ~CouplingSink() = default;
-  virtual void add(const CouplingBlock<Face>& block) = 0;
-};
+using FaceCouplingSink = CouplingSink<Face::ndof, Face>;
 
 // Contact of face x against a rigid obstacle (its derivatives in the obstacle's position are not
 // part of the tangent). n_gauss in [1, max_contact_gauss] per direction; throws otherwise.
@@ -94,7 +85,7 @@ FaceContact<Face> face_contact(const typename Face::Nodes& x, const InteractionL
 template <class Face>
 FaceContact<Face> face_contact(const typename Face::Nodes& x, const InteractionLaw& law,
                                const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
-                               CouplingSink<Face>* coupling = nullptr, PointSink* points = nullptr);
+                               FaceCouplingSink<Face>* coupling = nullptr, PointSink* points = nullptr);
 
 extern template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const InteractionLaw&,
                                                              const RigidObstacle&, int, Linearise, PointSink*);
@@ -102,9 +93,9 @@ extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdg
                                                                  const RigidObstacle&, int, Linearise, PointSink*);
 extern template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const InteractionLaw&,
                                                              const NeighbourSurface&, int, Linearise,
-                                                             CouplingSink<QuadFace>*, PointSink*);
+                                                             FaceCouplingSink<QuadFace>*, PointSink*);
 extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const InteractionLaw&,
                                                                  const NeighbourSurface&, int, Linearise,
-                                                                 CouplingSink<AxisymEdge>*, PointSink*);
+                                                                 FaceCouplingSink<AxisymEdge>*, PointSink*);
 
 }  // namespace cgc

@@ -11,54 +11,17 @@
 #include <vector>
 
 #include "cgc/bodyforce.hpp"
+#include "interaction_fixtures.hpp"
 
 using namespace cgc;
+using namespace cgc::fixtures;
 
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
-
-class TestHalfSpace : public RigidObstacle {
-public:
-  explicit TestHalfSpace(const Vec3& n) : normal(n.normalized()) {}
-  Closest closest(const Vec3& x) const override {
-    Closest c;
-    c.r = (x - position).dot(normal);
-    c.n_p = c.dr_dx = normal;
-    c.dn_dx.setZero();
-    return c;
-  }
-  Vec3 normal;
-};
-
-class TestSphere : public RigidObstacle {
-public:
-  explicit TestSphere(double R) : radius(R) {}
-  Closest closest(const Vec3& x) const override {
-    const Vec3 d = x - position;
-    const double rho = d.norm();
-    Closest c;
-    c.r = rho - radius;
-    c.n_p = c.dr_dx = d / rho;
-    c.dn_dx = (Mat3::Identity() - c.n_p * c.n_p.transpose()) / rho;
-    return c;
-  }
-  double radius;
-};
 
 // (E3) B = pi w0/r0 [(1/5) s^10 - s^4], s = r0/r, with r0 = 1. Its primitive is -T, T the traction
 // (E4) pi w0 [(1/45) s^9 - (1/3) s^3]; the primitive of r B is pi w0 [-(1/40) s^8 + (1/2) s^2].
 double traction(double w0, double r) { return pi * w0 * (std::pow(r, -9) / 45 - std::pow(r, -3) / 3); }
 double first_moment_primitive(double w0, double r) { return pi * w0 * (-std::pow(r, -8) / 40 + std::pow(r, -2) / 2); }
-
-InteractionLaw law_with(double w0, double cutoff = std::numeric_limits<double>::infinity(), double taper = 0) {
-  InteractionLaw law;
-  law.w0 = w0;
-  law.cutoff = cutoff;
-  law.taper = taper;
-  law.validate();
-  return law;
-}
 
 // The box [x0, x0 + a] x [y0, y0 + b] x [z0, z1] in the VTK node order.
 HexCell::Nodes box(double a, double b, double z0, double z1, double x0 = 0, double y0 = 0) {
@@ -75,65 +38,10 @@ AxisymCell::Nodes ring(double r1, double r2, double z0, double z1) {
   return x;
 }
 
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
-double rel_error(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& fd) {
-  return max_abs(analytic - fd) / std::max(max_abs(analytic), max_abs(fd));
-}
-
-// Central FD step and tolerance for forces of O(1) geometry: truncation ~ h^2 |f'''| / |f'| ~ 1e-10
-// (the law varies on the scale r0 = 1, steepest near r = 0.6 r0 where it brings factors of
-// ~ (1/0.6)^2 per derivative), roundoff ~ eps |f| / (h |f'|) ~ 1e-10; 1e-6 leaves margin for both.
-constexpr double fd_h = 1e-6;
-constexpr double fd_tol = 1e-6;
-
-template <class Cell, class Eval>
-Eigen::MatrixXd fd_tangent(const typename Cell::Nodes& x, Eval eval) {
-  Eigen::MatrixXd K(Cell::ndof, Cell::ndof);
-  for (int a = 0; a < Cell::nodes; ++a)
-    for (int c = 0; c < Cell::dim; ++c) {
-      typename Cell::Nodes xp = x, xm = x;
-      xp(c, a) += fd_h;
-      xm(c, a) -= fd_h;
-      K.col(Cell::dim * a + c) = (eval(xp).force - eval(xm).force) / (2 * fd_h);
-    }
-  return K;
-}
-
-// Coupling blocks collected into a dense matrix over all neighbour dofs (node index by global id).
-template <class Cell>
-class DenseCoupling : public BodyCouplingSink<Cell> {
-public:
-  static constexpr int d = Cell::Face::dim;
-  DenseCoupling(int n_nodes, std::map<int, int> index)
-      : C(Eigen::MatrixXd::Zero(Cell::ndof, d * n_nodes)), index_(std::move(index)) {}
-  void add(const BodyCouplingBlock<Cell>& b) override {
-    elements.push_back(b.element);
-    for (int a = 0; a < Cell::Face::nodes; ++a)
-      C.middleCols(d * index_.at(b.node_ids[a]), d) += b.block.middleCols(d * a, d);
-  }
-  Eigen::MatrixXd C;
-  std::vector<int> elements;
-
-private:
-  std::map<int, int> index_;
-};
-
+// d f_b / d y by FD, against every node of s.
 template <class Cell>
 Eigen::MatrixXd fd_coupling(NeighbourSurface& s, const typename Cell::Nodes& x, const InteractionLaw& law, int n) {
-  const std::vector<double> base = s.coordinates();
-  Eigen::MatrixXd C(Cell::ndof, base.size());
-  for (std::size_t k = 0; k < base.size(); ++k) {
-    std::vector<double> cp = base, cm = base;
-    cp[k] += fd_h;
-    cm[k] -= fd_h;
-    s.update(cp);
-    const auto fp = body_contact<Cell>(x, law, s, n, Linearise::no).force;
-    s.update(cm);
-    const auto fm = body_contact<Cell>(x, law, s, n, Linearise::no).force;
-    C.col(k) = (fp - fm) / (2 * fd_h);
-  }
-  s.update(base);
-  return C;
+  return fd_neighbour_coupling(s, [&] { return body_contact<Cell>(x, law, s, n, Linearise::no).force; });
 }
 
 // Quad grid nx x ny over [0, lx] x [0, ly] at height(x, y), outward normal about +z.
@@ -344,7 +252,7 @@ TEST_CASE("bodyforce: tangent and coupling blocks match central FD against a def
     HexCell::Nodes x = box(1.3, 1.2, 0.8, 1.6, 0.8, 0.9);
     for (int a = 0; a < 8; ++a) x.col(a) += Vec3(u(rng), u(rng), u(rng));
     const auto eval = [&](const HexCell::Nodes& y) { return body_contact<HexCell>(y, law, s, 5, Linearise::no); };
-    DenseCoupling<HexCell> sink(s.n_nodes(), mesh.index);
+    DenseCoupling<HexCell::ndof, QuadFace> sink(s.n_nodes(), mesh.index);
     const auto c = body_contact<HexCell>(x, law, s, 5, Linearise::yes, &sink);
     CHECK(c.active_points > 0);
     CHECK(rel_error(c.tangent, fd_tangent<HexCell>(x, eval)) < fd_tol);
@@ -353,20 +261,12 @@ TEST_CASE("bodyforce: tangent and coupling blocks match central FD against a def
     CHECK(std::unique(sink.elements.begin(), sink.elements.end()) - sink.elements.begin() >= 3);
   }
   SECTION("axisymmetric quadrilateral over a bent polyline") {
-    std::vector<double> coords;
-    std::vector<int> conn, ids;
     std::map<int, int> index;
-    for (int i = 0; i <= 5; ++i) {  // walked towards smaller r: body below
-      coords.insert(coords.end(), {3.0 - 0.6 * i, 0.3 * u(rng)});
-      index[40 + i] = i;
-      ids.push_back(40 + i);
-      if (i < 5) conn.insert(conn.end(), {i, i + 1});
-    }
-    NeighbourSurface s(SurfaceKind::axisymmetric, coords, conn, ids);
+    NeighbourSurface s = bent_polyline([&] { return u(rng); }, &index);
     AxisymCell::Nodes x = ring(0.4, 2.5, 0.8, 1.7);
     for (int a = 0; a < 4; ++a) x.col(a) += Eigen::Vector2d(u(rng), u(rng));
     const auto eval = [&](const AxisymCell::Nodes& y) { return body_contact<AxisymCell>(y, law, s, 8, Linearise::no); };
-    DenseCoupling<AxisymCell> sink(s.n_nodes(), index);
+    DenseCoupling<AxisymCell::ndof, AxisymEdge> sink(s.n_nodes(), index);
     const auto c = body_contact<AxisymCell>(x, law, s, 8, Linearise::yes, &sink);
     CHECK(c.active_points > 0);
     CHECK(rel_error(c.tangent, fd_tangent<AxisymCell>(x, eval)) < fd_tol);

@@ -3,47 +3,19 @@
 // action and reaction between two deformable faces.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
 #include <vector>
 
 #include "cgc/contact.hpp"
+#include "interaction_fixtures.hpp"
 
 using namespace cgc;
+using namespace cgc::fixtures;
 
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
-
-// The obstacles of these tests (the library's own live in obstacle.cpp, written elsewhere).
-class TestHalfSpace : public RigidObstacle {
-public:
-  explicit TestHalfSpace(const Vec3& n) : normal(n.normalized()) {}
-  Closest closest(const Vec3& x) const override {
-    Closest c;
-    c.r = (x - position).dot(normal);
-    c.n_p = c.dr_dx = normal;
-    c.dn_dx.setZero();
-    return c;
-  }
-  Vec3 normal;
-};
-
-class TestSphere : public RigidObstacle {
-public:
-  explicit TestSphere(double R) : radius(R) {}
-  Closest closest(const Vec3& x) const override {
-    const Vec3 d = x - position;
-    const double rho = d.norm();
-    Closest c;
-    c.r = rho - radius;
-    c.n_p = c.dr_dx = d / rho;
-    c.dn_dx = (Mat3::Identity() - c.n_p * c.n_p.transpose()) / rho;
-    return c;
-  }
-  double radius;
-};
 
 // (E4) derived here from the law's statement: T = pi w0 [(1/45) s^9 - (1/3) s^3], s = r0/r, and its
 // primitive in r, int T dr = pi w0 r0 [-(1/360) s^8 + (1/6) s^2].
@@ -54,15 +26,6 @@ double traction(double w0, double r0, double r) {
 double traction_primitive(double w0, double r0, double r) {
   const double s = r0 / r;
   return pi * w0 * r0 * (-std::pow(s, 8) / 360 + s * s / 6);
-}
-
-InteractionLaw law_with(double w0, double cutoff = std::numeric_limits<double>::infinity(), double taper = 0) {
-  InteractionLaw law;
-  law.w0 = w0;
-  law.cutoff = cutoff;
-  law.taper = taper;
-  law.validate();
-  return law;
 }
 
 // A rectangle [0, a] x [0, b] at height z with outward normal -z (facing down): nodes
@@ -76,64 +39,10 @@ QuadFace::Nodes flat_face_down(double a, double b, double z) {
   return x;
 }
 
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
-double rel_error(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& fd) {
-  return max_abs(analytic - fd) / std::max(max_abs(analytic), max_abs(fd));
-}
-
-// Central FD step and tolerance for forces of O(1) geometry: truncation ~ h^2 |f'''| / |f'| ~ 1e-10
-// (the law varies on the scale r0 = 1), roundoff ~ eps |f| / (h |f'|) ~ 1e-9 when the tangent is
-// much smaller than the force over a unit length; 1e-6 leaves margin for both.
-constexpr double fd_h = 1e-6;
-constexpr double fd_tol = 1e-6;
-
-// FD of the face force in the face's own dofs.
-template <class Face, class Eval>
-Eigen::MatrixXd fd_tangent(const typename Face::Nodes& x, Eval eval) {
-  Eigen::MatrixXd K(Face::ndof, Face::ndof);
-  for (int a = 0; a < Face::nodes; ++a)
-    for (int c = 0; c < Face::dim; ++c) {
-      typename Face::Nodes xp = x, xm = x;
-      xp(c, a) += fd_h;
-      xm(c, a) -= fd_h;
-      K.col(Face::dim * a + c) = (eval(xp).force - eval(xm).force) / (2 * fd_h);
-    }
-  return K;
-}
-
-// Collects coupling blocks into a dense matrix over all neighbour dofs (node index by global id).
-template <class Face>
-class DenseCoupling : public CouplingSink<Face> {
-public:
-  DenseCoupling(int n_nodes, std::map<int, int> index) : C(Eigen::MatrixXd::Zero(Face::ndof, Face::dim * n_nodes)), index_(std::move(index)) {}
-  void add(const CouplingBlock<Face>& b) override {
-    elements.push_back(b.element);
-    for (int a = 0; a < Face::nodes; ++a)
-      C.middleCols(Face::dim * index_.at(b.node_ids[a]), Face::dim) += b.block.middleCols(Face::dim * a, Face::dim);
-  }
-  Eigen::MatrixXd C;
-  std::vector<int> elements;
-
-private:
-  std::map<int, int> index_;
-};
-
+// d f_c / d y by FD, against every node of s.
 template <class Face>
 Eigen::MatrixXd fd_coupling(NeighbourSurface& s, const typename Face::Nodes& x, const InteractionLaw& law, int n) {
-  const std::vector<double> base = s.coordinates();
-  Eigen::MatrixXd C(Face::ndof, base.size());
-  for (std::size_t k = 0; k < base.size(); ++k) {
-    std::vector<double> cp = base, cm = base;
-    cp[k] += fd_h;
-    cm[k] -= fd_h;
-    s.update(cp);
-    const auto fp = face_contact<Face>(x, law, s, n, Linearise::no).force;
-    s.update(cm);
-    const auto fm = face_contact<Face>(x, law, s, n, Linearise::no).force;
-    C.col(k) = (fp - fm) / (2 * fd_h);
-  }
-  s.update(base);
-  return C;
+  return fd_neighbour_coupling(s, [&] { return face_contact<Face>(x, law, s, n, Linearise::no).force; });
 }
 
 // Quad grid nx x ny over [x0, x0 + lx] x [0, ly] at height z(x, y); normal +z (up) or -z (down).
@@ -330,7 +239,7 @@ TEST_CASE("contact: tangent and coupling blocks match central FD against a defor
     QuadFace::Nodes x = flat_face_down(2.0, 1.8, 0.0);
     for (int a = 0; a < 4; ++a) x.col(a) += Vec3(0.5 + u(rng), 0.6 + u(rng), 0.9 + 2 * u(rng));
     const auto eval = [&](const QuadFace::Nodes& y) { return face_contact<QuadFace>(y, law, s, 6, Linearise::no); };
-    DenseCoupling<QuadFace> sink(s.n_nodes(), mesh.index);
+    DenseCoupling<QuadFace::ndof, QuadFace> sink(s.n_nodes(), mesh.index);
     const auto c = face_contact<QuadFace>(x, law, s, 6, Linearise::yes, &sink);
     CHECK(rel_error(c.tangent, fd_tangent<QuadFace>(x, eval)) < fd_tol);
     CHECK(rel_error(sink.C, fd_coupling<QuadFace>(s, x, law, 6)) < fd_tol);
@@ -338,20 +247,12 @@ TEST_CASE("contact: tangent and coupling blocks match central FD against a defor
     CHECK(std::unique(sink.elements.begin(), sink.elements.end()) - sink.elements.begin() >= 3);
   }
   SECTION("axisymmetric edge over a bent polyline") {
-    std::vector<double> coords;
-    std::vector<int> conn, ids;
     std::map<int, int> index;
-    for (int i = 0; i <= 5; ++i) {  // walked towards smaller r: body below
-      coords.insert(coords.end(), {3.0 - 0.6 * i, 0.3 * u(rng)});
-      index[40 + i] = i;
-      ids.push_back(40 + i);
-      if (i < 5) conn.insert(conn.end(), {i, i + 1});
-    }
-    NeighbourSurface s(SurfaceKind::axisymmetric, coords, conn, ids);
+    NeighbourSurface s = bent_polyline([&] { return u(rng); }, &index);
     AxisymEdge::Nodes x;
     x << 0.4 + u(rng), 2.5 + u(rng), 0.9 + u(rng), 1.1 + u(rng);
     const auto eval = [&](const AxisymEdge::Nodes& y) { return face_contact<AxisymEdge>(y, law, s, 8, Linearise::no); };
-    DenseCoupling<AxisymEdge> sink(s.n_nodes(), index);
+    DenseCoupling<AxisymEdge::ndof, AxisymEdge> sink(s.n_nodes(), index);
     const auto c = face_contact<AxisymEdge>(x, law, s, 8, Linearise::yes, &sink);
     CHECK(rel_error(c.tangent, fd_tangent<AxisymEdge>(x, eval)) < fd_tol);
     CHECK(rel_error(sink.C, fd_coupling<AxisymEdge>(s, x, law, 8)) < fd_tol);

@@ -1,0 +1,53 @@
+#pragma once
+// What the kernel benchmarks (contact.cpp, bodyforce.cpp) share: a coupling sink that only keeps
+// the blocks from being optimised away, the median timing of a batch, and the neighbour surface
+// they search.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "cgc/coupling.hpp"
+#include "cgc/surface.hpp"
+
+namespace cgc::bench {
+
+template <int Rows, class Face>
+class NullSink : public CouplingSink<Rows, Face> {
+public:
+  void add(const CouplingBlock<Rows, Face>& b) override { sum += b.block(0, 0); }
+  double sum = 0;
+};
+
+// Median wall time of `reps` runs of batch() (plain <chrono>: the machine is shared and noisy).
+template <class F>
+double median_seconds(int reps, F&& batch) {
+  std::vector<double> t;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    batch();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// n x n quads over [0, L]^2, wavy height, normal +z.
+inline NeighbourSurface wavy_surface(int n, double L) {
+  std::vector<double> coords;
+  std::vector<int> conn, ids;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double x = L * i / n, y = L * j / n;
+      coords.insert(coords.end(), {x, y, 0.5 * std::sin(0.3 * x) * std::cos(0.2 * y)});
+      ids.push_back(static_cast<int>(ids.size()));
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int n0 = j * (n + 1) + i;
+      conn.insert(conn.end(), {n0, n0 + 1, n0 + n + 2, n0 + n + 1});
+    }
+  return NeighbourSurface(SurfaceKind::quad3d, coords, conn, ids);
+}
+
+}  // namespace cgc::bench
