@@ -142,4 +142,42 @@ Closest VickersPyramid::inside(const Vec3& y) const {
   return from_plane(normals_[nearest].dot(y), normals_[nearest]);
 }
 
+Cone::Cone(const Vec3& tip, double half_angle) {
+  require(half_angle > 0 && half_angle < 90,
+          "Cone: half_angle must be in (0, 90) degrees, got " + std::to_string(half_angle));
+  position = tip;
+  sin_ = std::sin(half_angle * degree);
+  cos_ = std::cos(half_angle * degree);
+}
+
+double Cone::equal_area_half_angle(double pyramid_half_angle) {
+  return std::atan(2 * std::tan(pyramid_half_angle * degree) / std::sqrt(pi)) / degree;
+}
+
+Closest Cone::closest(const Vec3& x) const {
+  const Vec3 y = x - position;
+  const double rho = std::hypot(y(0), y(1));
+  Closest c;
+  if (rho * sin_ + y(2) * cos_ <= 0) {  // behind the tip: the tip is the closest point
+    const double d = y.norm();
+    require(d > 0, "Cone::closest: x must differ from the tip, where n_p is undefined");
+    c.r = d;
+    c.n_p = c.dr_dx = y / d;
+    c.dn_dx = (Mat3::Identity() - c.n_p * c.n_p.transpose()) / d;
+    return c;
+  }
+  // The generator's outward normal cos e_rho - sin e_z; it turns with the azimuth of x only,
+  // at the rate cos / rho. On the axis (inside, above the tip) e_rho is any direction: take e_x
+  // there and no turning (a point of a body there has gone through the cone's tip).
+  const Vec3 e_rho = rho > 0 ? Vec3(y(0) / rho, y(1) / rho, 0) : Vec3(1, 0, 0);
+  c.r = rho * cos_ - y(2) * sin_;
+  c.n_p = c.dr_dx = cos_ * e_rho - sin_ * Vec3::UnitZ();
+  c.dn_dx.setZero();
+  if (rho > 0) {
+    const Vec3 e_phi(-e_rho(1), e_rho(0), 0);
+    c.dn_dx = (cos_ / rho) * e_phi * e_phi.transpose();
+  }
+  return c;
+}
+
 }  // namespace cgc

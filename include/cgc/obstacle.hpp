@@ -77,4 +77,23 @@ private:
   std::array<Vec3, 4> edges_;
 };
 
+// A rigid circular cone: tip at `position`, axis +z, the solid above the tip, its surface at
+// `half_angle` from the axis. Seen in the meridian plane of x (distance rho from the axis), the
+// closest point is the tip where x lies behind it (its projection on the generator falls before
+// the tip), else the foot on the generator; inside, r < 0 is the distance to the generator. The
+// axisymmetric stand-in for the pyramid (indent scene, -indenter cone).
+class Cone final : public RigidObstacle {
+public:
+  // half_angle in degrees, in (0, 90); throws otherwise.
+  Cone(const Vec3& tip, double half_angle);
+  Closest closest(const Vec3& x) const override;
+  // The half-angle of the cone with the same cross-section area at every depth as a four-sided
+  // pyramid of face half-angle `pyramid_half_angle` (degrees): pi tan^2 = 4 tan^2 (Vickers
+  // 68 -> 70.3 degrees).
+  static double equal_area_half_angle(double pyramid_half_angle);
+
+private:
+  double sin_, cos_;
+};
+
 }  // namespace cgc

@@ -405,3 +405,62 @@ TEST_CASE("obstacle: pyramid symmetry under quarter turns and mirror planes", "[
     check_close(q.dn_dx, Q * c.dn_dx * Q.transpose(), 1e-14, 1 / std::abs(c.r));
   }
 }
+
+// The cone seen independently: its surface points are tip + t (sin a e(phi) + cos a e_z), t >= 0.
+Vec3 cone_point(double a, double t, double phi) {
+  return t * Vec3(std::sin(a) * std::cos(phi), std::sin(a) * std::sin(phi), std::cos(a));
+}
+
+TEST_CASE("obstacle: cone distance against sampling of its surface, derivatives against FD", "[obstacle]") {
+  const double half_angle = GENERATE(30.0, 70.3);
+  const int seed = GENERATE(range(0, 20));
+  auto rng = rng_for(seed);
+  const double a = half_angle * degree;
+  const cgc::Cone body(tip, half_angle);
+  const Vec3 y(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+  CAPTURE(half_angle, seed, y.transpose());
+  const Closest c = body.closest(tip + y);
+  // The foot x_p = y - r n_p lies on the surface: at angle a from the axis (or at the tip).
+  const Vec3 foot = y - c.r * c.n_p;
+  const double rho_f = std::hypot(foot(0), foot(1));
+  CHECK(std::abs(rho_f * std::cos(a) - foot(2) * std::sin(a)) <= 1e-14);
+  CHECK(foot(2) >= -1e-14);
+  // Outside, r is the least distance to the surface: against a grid of 400 x 400 surface points
+  // up to t = 2 (|x_p| <= |y| <= sqrt 3) the least sampled distance is at least |r| (up to
+  // roundoff) and exceeds it by at most one grid cell's diagonal. Inside, the depth below the
+  // generator of the point's own meridian.
+  if (c.r > 0) {
+    double best = std::numeric_limits<double>::infinity();
+    const int n = 400;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j < n; ++j) best = std::min(best, (y - cone_point(a, 2.0 * i / n, 2 * pi * j / n)).norm());
+    const double cell = std::hypot(2.0 / n, 2 * pi * 2.0 * std::sin(a) / n);
+    CHECK(c.r <= best + 1e-14);
+    CHECK(best - c.r <= cell);
+  } else {
+    const double rho = std::hypot(y(0), y(1));
+    CHECK(c.r == Approx(rho * std::cos(a) - y(2) * std::sin(a)).margin(1e-15));
+  }
+  // Derivatives away from the axis (n_p turns with lever rho) and from the tip (lever |y|):
+  // the FD stencil keeps a margin there (see check_derivatives).
+  const double t = std::hypot(y(0), y(1)) * std::sin(a) + y(2) * std::cos(a);
+  if (std::hypot(y(0), y(1)) > 0.02 && y.norm() > 0.02 && std::abs(t) > 10 * fd_step) check_derivatives(body, tip + y);
+}
+
+TEST_CASE("obstacle: cone closed forms and the equal-area half-angle", "[obstacle]") {
+  const cgc::Cone body(tip, 60.0);
+  // Below the tip on the axis: the tip is closest, at the distance below it.
+  const Closest below = body.closest(tip - Vec3(0, 0, 0.4));
+  CHECK(below.r == Approx(0.4).epsilon(1e-15));
+  CHECK((below.n_p - Vec3(0, 0, -1)).norm() <= 1e-15);
+  // On the generator's normal from a face point: r and n_p exactly.
+  const Vec3 n(std::cos(60 * degree), 0, -std::sin(60 * degree));
+  const Closest out = body.closest(tip + cone_point(60 * degree, 0.5, 0) + 0.3 * n);
+  CHECK(out.r == Approx(0.3).epsilon(1e-14));
+  CHECK((out.n_p - n).norm() <= 1e-15);
+  // pi tan^2(a) = 4 tan^2(68 deg): the Vickers equivalent cone, 70.30 degrees.
+  const double a = cgc::Cone::equal_area_half_angle(68.0);
+  CHECK(pi * std::pow(std::tan(a * degree), 2) == Approx(4 * std::pow(std::tan(68 * degree), 2)).epsilon(1e-14));
+  CHECK(a == Approx(70.30).margin(0.005));
+  CHECK_THROWS_WITH(cgc::Cone(tip, 90.0), Catch::Contains("half_angle"));
+}
