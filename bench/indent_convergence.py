@@ -12,6 +12,7 @@ both runs located their minima), marked "ref", so they estimate the discretisati
 coarser ones.
 
 Usage: bench/indent_convergence.py [--results results/indent] [--out bench/results/indent_convergence.md]
+                                   [--title TEXT] [--command "what made the runs"]
 """
 import argparse
 import glob
@@ -39,6 +40,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--results", default=os.path.join(ROOT, "results", "indent"))
     ap.add_argument("--out", default=os.path.join(HERE, "results", "indent_convergence.md"))
+    ap.add_argument("--title", default="Indent scene: mesh convergence per gamma_W")
+    ap.add_argument("--command", default="`bash bench/indent_study.sh` (2 ranks)")
     args = ap.parse_args()
     runs = {}
     for path in glob.glob(os.path.join(args.results, "gw*_*", "summary.json")):
@@ -47,8 +50,8 @@ def main():
             s = json.load(f)
         runs.setdefault(float(m.group(1)), []).append((m.group(2), s))
     with open(args.out, "w") as f:
-        f.write("# Indent scene: mesh convergence per gamma_W\n\n")
-        f.write("Runs: `bash bench/indent_study.sh` (2 ranks); table: `bench/indent_convergence.py`. "
+        f.write(f"# {args.title}\n\n")
+        f.write(f"Runs: {args.command}; table: `bench/indent_convergence.py`. "
                 "Forces for the whole indenter in E R0^2; differences against the finest mesh of the same "
                 "gamma_W that reached the turn (P) or completed (pull-off).\n\n")
         f.write("| gamma_W | mesh (el./R0) | dofs | completed | P(0.5 R0) | diff | most attractive before contact | "

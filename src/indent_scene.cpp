@@ -39,10 +39,12 @@ void IndentSceneOptions::validate() const {
 }
 
 PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
-  char mesh[32] = "coarse", kin[32] = "finite", part[32] = "metis", dir[PETSC_MAX_PATH_LEN];
+  char mesh[32] = "coarse", indenter[32] = "pyramid", kin[32] = "finite", part[32] = "metis", dir[PETSC_MAX_PATH_LEN];
   PetscFunctionBeginUser;
   PetscCall(PetscStrncpy(dir, o->output_dir.c_str(), sizeof dir));
   PetscOptionsBegin(comm, nullptr, "Indent scene (MODEL.md 4); lengths in r0 or R0 as stated, moduli in E", "");
+  PetscCall(PetscOptionsString("-indenter", "pyramid (Vickers, quarter model, 3D) or cone (its equal-area cone, axisymmetric)",
+                               "", indenter, indenter, sizeof indenter, nullptr));
   PetscCall(PetscOptionsReal("-gamma_l", "film thickness R0/r0, [5, 1e4]", "", o->gamma_L, &o->gamma_L, nullptr));
   PetscCall(PetscOptionsReal("-gamma_w", "adhesion strength E/w0, > 0 (cases 1000, 10, 2.17)", "", o->gamma_W, &o->gamma_W, nullptr));
   PetscCall(PetscOptionsReal("-E", "film Young's modulus, > 0", "", o->E, &o->E, nullptr));
@@ -75,6 +77,9 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
                "-mesh must be coarse, fine or a number of elements along R0 in [2, 200], got %s", mesh);
     o->mesh.elements_per_R0 = static_cast<int>(n);
   }
+  PetscCheck(std::string(indenter) == "pyramid" || std::string(indenter) == "cone", comm, PETSC_ERR_USER_INPUT,
+             "-indenter must be pyramid or cone, got %s", indenter);
+  o->indenter = std::string(indenter) == "cone" ? IndentSceneOptions::Indenter::cone : IndentSceneOptions::Indenter::pyramid;
   PetscCheck(std::string(kin) == "finite" || std::string(kin) == "small", comm, PETSC_ERR_USER_INPUT,
              "-kinematics must be finite or small, got %s", kin);
   o->kinematics = std::string(kin) == "small" ? Kinematics::small : Kinematics::finite;
@@ -88,6 +93,7 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
 CellMesh indent_mesh(const IndentSceneOptions& o) {
   IndentMeshOptions m = o.mesh;
   m.R0 = o.R0();
+  m.axisymmetric = o.indenter == IndentSceneOptions::Indenter::cone;
   return indent_scene_mesh(m);
 }
 
@@ -98,11 +104,17 @@ ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
   spec.law = scene_law(o.w0(), o.cutoff);
   spec.law.attraction = o.attraction;
   spec.contact_gauss = o.quadrature;
-  auto pyramid = std::make_shared<VickersPyramid>(Vec3(0, 0, o.gap * o.R0()), VickersPyramid::vickers_half_angle, o.azimuth);
-  spec.contacts = {ContactSpec{film_body, 0, pyramid}};
+  const Vec3 tip(0, 0, o.gap * o.R0());  // (axisymmetric: points meet it embedded as (r, 0, z))
   spec.load_body = film_body;
-  // P > 0 when the indenter pushes the film down; the quarter model carries a quarter of it.
-  spec.load_direction = Vec3(0, 0, -4);
+  if (o.indenter == IndentSceneOptions::Indenter::cone) {
+    const double half_angle = Cone::equal_area_half_angle(VickersPyramid::vickers_half_angle);
+    spec.contacts = {ContactSpec{film_body, 0, std::make_shared<Cone>(tip, half_angle)}};
+    spec.load_direction = Vec3(0, 0, -1);  // P > 0 when the indenter pushes the film down
+  } else {
+    auto pyramid = std::make_shared<VickersPyramid>(tip, VickersPyramid::vickers_half_angle, o.azimuth);
+    spec.contacts = {ContactSpec{film_body, 0, pyramid}};
+    spec.load_direction = Vec3(0, 0, -4);  // ... of which the quarter model carries a quarter
+  }
   return spec;
 }
 
@@ -134,7 +146,8 @@ std::string indent_scene_name(const IndentSceneOptions& o) {
                 static_cast<int>(m.grade_depth), o.gap, o.u_max, o.u_end, o.quadrature,
                 o.kinematics == Kinematics::small ? "small" : "finite", o.cutoff, static_cast<int>(o.attraction),
                 o.azimuth, o.path.following == PathOptions::Following::jump ? "jump" : "trace");
-  return line;
+  // (The pyramid's name is the one earlier checkpoints carry.)
+  return o.indenter == IndentSceneOptions::Indenter::cone ? std::string(line) + " indenter cone" : line;
 }
 
 }  // namespace cgc

@@ -223,11 +223,42 @@ void IndentMeshOptions::validate() const {
   need(growth >= 1 && growth <= 2, "indent mesh: growth must be in [1, 2]");
 }
 
+namespace {
+// The film's section in (r, z): quads counterclockwise, top edges walked towards the axis (the
+// film below them, outward normal +z), the substrate side driven up by u.
+CellMesh axisymmetric_film(const std::vector<double>& rs, const std::vector<double>& ds) {
+  const int nr = static_cast<int>(rs.size()), nz = static_cast<int>(ds.size());
+  CellMesh m;
+  m.dim = 2;
+  auto id = [&](int i, int k) { return k * nr + i; };
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nr; ++i) m.coords.insert(m.coords.end(), {rs[i], -ds[nz - 1 - k]});
+  for (int k = 0; k + 1 < nz; ++k)
+    for (int i = 0; i + 1 < nr; ++i) {
+      m.cells.insert(m.cells.end(), {id(i, k), id(i + 1, k), id(i + 1, k + 1), id(i, k + 1)});
+      m.cell_body.push_back(film_body);
+    }
+  for (int i = 0; i + 1 < nr; ++i) {
+    m.contact_faces.insert(m.contact_faces.end(), {id(i + 1, nz - 1), id(i, nz - 1)});
+    m.face_body.push_back(film_body);
+  }
+  m.constraints.assign(m.num_nodes(), {Constraint::free, Constraint::free, Constraint::free});
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nr; ++i) {
+      auto& c = m.constraints[id(i, k)];
+      if (i == 0) c[0] = Constraint::fixed;  // the axis
+      if (k == 0) c = {Constraint::fixed, Constraint::driven_plus, Constraint::free};
+    }
+  return m;
+}
+}  // namespace
+
 CellMesh indent_scene_mesh(const IndentMeshOptions& o) {
   o.validate();
   const double h = o.R0 / o.elements_per_R0;
   const std::vector<double> xs = graded_nodes(o.width * o.R0, h, o.fine_extent * o.R0, o.growth);
   const std::vector<double> ds = graded_nodes(o.R0, h, o.grade_depth ? 0.3 * o.R0 : o.R0, o.growth);
+  if (o.axisymmetric) return axisymmetric_film(xs, ds);
   const int nx = static_cast<int>(xs.size()), nz = static_cast<int>(ds.size());
   CellMesh m;
   m.dim = 3;

@@ -38,6 +38,7 @@ cgc_refusal_test(indent negative_gamma_w "-gamma_w (E/w0) must be > 0" "-gamma_w
 cgc_refusal_test(indent incompressible_nu "-nu must be in (-1, 0.5)" "-nu|0.5")
 cgc_refusal_test(indent unknown_option "unknown option -bogus" "-bogus|1")
 cgc_refusal_test(indent one_element_mesh "-mesh must be coarse, fine or a number" "-mesh|1")
+cgc_refusal_test(indent unknown_indenter "-indenter must be pyramid or cone" "-indenter|sphere")
 cgc_refusal_test(sphere negative_gamma_w "-gamma_w (E/w0) must be > 0" "-gamma_w|-1")
 cgc_refusal_test(sphere incompressible_nu1 "-nu1" "-nu1|0.5")
 cgc_refusal_test(sphere unknown_option "unknown option -bogus" "-bogus|1")

@@ -33,14 +33,17 @@ static PetscErrorCode write_fields(cgc::Problem& problem, const cgc::IndentScene
   PetscCall(VecGetLocalSize(problem.template_vector(), &n));
   PetscCall(VecGetArrayRead(X, &a));
   PetscCall(VecCreateMPIWithArray(comm, 1, n, PETSC_DECIDE, a, &x));
-  const cgc::Vec3 tip(0, 0, o.gap * o.R0());
+  // The tip in the mesh's coordinates: (x, y, z), or (r, z) for the cone's round film.
+  const bool round = o.indenter == cgc::IndentSceneOptions::Indenter::cone;
+  const cgc::Vec3 tip = round ? cgc::Vec3(0, o.gap * o.R0(), 0) : cgc::Vec3(0, 0, o.gap * o.R0());
+  const size_t D = round ? 2 : 3;
   cgc::FieldMesh mesh;
   PetscCall(problem.field_mesh(x, p.u, &mesh, &tip));
   PetscCall(VecDestroy(&x));
   PetscCall(VecRestoreArrayRead(X, &a));
-  if (rank == 0) {
-    for (size_t i = 2; i < mesh.coords.size(); i += 3) mesh.coords[i] -= p.u;
-    for (size_t i = 2; i < mesh.point_fields[0].values.size(); i += 3) mesh.point_fields[0].values[i] -= p.u;
+  if (rank == 0) {  // z, the last coordinate, into the indenter's frame
+    for (size_t i = D - 1; i < mesh.coords.size(); i += D) mesh.coords[i] -= p.u;
+    for (size_t i = D - 1; i < mesh.point_fields[0].values.size(); i += D) mesh.point_fields[0].values[i] -= p.u;
   }
   PetscCall(cgc::guard(comm, [&] {
     if (rank == 0) cgc::write_xdmf(o.output_dir + "/fields", {{p.u / o.R0(), mesh}});

@@ -1,6 +1,8 @@
 #pragma once
 // The indent scene (MODEL.md §4): a rigid Vickers pyramid pressed into a Neo-Hookean film bonded
 // to a rigid substrate, quarter model with symmetry planes. Reduced units: r0 = 1, E = 1.
+// `-indenter cone`: the pyramid's equal-area cone on a round film, axisymmetric: a 2D stand-in,
+// hundreds of times cheaper per element size, for mesh studies the 3D model cannot afford.
 // In the assembled problem the pyramid stays put and the substrate rises by u: the same relative
 // motion as the indenter's travel u (displacements differ by the rigid translation u e_z).
 #include <petscsys.h>
@@ -16,6 +18,8 @@
 namespace cgc {
 
 struct IndentSceneOptions {
+  enum class Indenter { pyramid, cone };
+  Indenter indenter = Indenter::pyramid;
   double gamma_L = 25.0;     // R0 / r0, the film thickness
   double gamma_W = 1000.0;   // E / w0 (reference cases 1000, 10, 2.17)
   double E = 1.0, nu = 0.499;

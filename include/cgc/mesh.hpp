@@ -62,7 +62,8 @@ CellMesh sphere_scene_mesh(const SphereMeshOptions& opt);
 // of thickness R0 whose top z = 0 faces the indenter; symmetry planes x = 0 and y = 0. The
 // substrate side z = -R0 is driven up by u (u_z = +u, u_x = u_y = 0): in the indenter's frame
 // that is the indenter's travel u. Elements have size h = R0 / elements_per_R0 under the
-// indenter (within fine_extent R0 of the axis), graded to the far sides.
+// indenter (within fine_extent R0 of the axis), graded to the far sides. `axisymmetric`: the
+// (r, z) section [0, 3 R0] x [-R0, 0] of a round film instead (for a cone), u_r = 0 on the axis.
 struct IndentMeshOptions {
   double R0 = 25.0;             // film thickness (gamma_L r0)
   int elements_per_R0 = 10;     // "coarse" 10, "fine" 25
@@ -70,6 +71,7 @@ struct IndentMeshOptions {
   double width = 3.0;           // in R0
   double growth = 1.2;
   bool grade_depth = false;     // uniform through the thickness unless set
+  bool axisymmetric = false;
 
   void validate() const;
 };
