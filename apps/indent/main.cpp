@@ -97,7 +97,8 @@ static cgc::Json summarise(const cgc::IndentSceneOptions& o, const cgc::PathFoll
   PetscMPIInt size;
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
   cgc::Json s;
-  s.set("gamma_w", o.gamma_W)
+  s.set("indenter", std::string(o.indenter == cgc::IndentSceneOptions::Indenter::cone ? "cone (axisymmetric)" : "pyramid"))
+      .set("gamma_w", o.gamma_W)
       .set("elements_per_R0", static_cast<long>(o.mesh.elements_per_R0))
       .set("P_at_u_max_over_ER02", P_max_travel / F)
       .set("most_attractive_before_contact_over_ER02", P_attract / F)
