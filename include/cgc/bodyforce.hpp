@@ -56,9 +56,7 @@ struct BodyContact {
   int active_points = 0;    // quadrature points inside the law's cut-off
 };
 
-// d f_b / d y for the nodes of one neighbour element (coupling.hpp): rows the cell's dofs.
-template <class Cell>
-using CellCouplingBlock = CouplingBlock<Cell::ndof, typename Cell::Face>;
+// Receives d f_b / d y, one block per neighbour element (coupling.hpp): rows the cell's dofs.
 template <class Cell>
 using CellCouplingSink = CouplingSink<Cell::ndof, typename Cell::Face>;
 

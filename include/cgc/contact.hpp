@@ -67,9 +67,7 @@ public:
   virtual void add(const ContactPoint& point) = 0;
 };
 
-// d f_c / d y for the nodes of one neighbour element (coupling.hpp): rows the face's dofs.
-template <class Face>
-using FaceCouplingBlock = CouplingBlock<Face::ndof, Face>;
+// Receives d f_c / d y, one block per neighbour element (coupling.hpp): rows the face's dofs.
 template <class Face>
 using FaceCouplingSink = CouplingSink<Face::ndof, Face>;
 

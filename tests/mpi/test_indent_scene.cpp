@@ -270,12 +270,12 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
 }
 
 namespace {
-// The very coarse film under the equal-area cone, loaded for 25 states: the round film's (r, z)
-// section (the scene's -indenter cone), or the square quarter film of the 3D scene with the
-// cone in place of the pyramid.
-std::vector<cgc::PathPoint> cone_indent(MPI_Comm comm, bool axisymmetric, int elements = 4) {
-  cgc::IndentSceneOptions o = small_indent(25, elements);
-  if (elements > 4) o.quadrature = 7;
+// A coarse film (8 elements along R0; quadrature 7 resolves r0 there) under the equal-area
+// cone, loaded for 25 states: the round film's (r, z) section (the scene's -indenter cone), or
+// the square quarter film of the 3D scene with the cone in place of the pyramid.
+std::vector<cgc::PathPoint> cone_indent(MPI_Comm comm, bool axisymmetric) {
+  cgc::IndentSceneOptions o = small_indent(25, 8);
+  o.quadrature = 7;
   o.indenter = cgc::IndentSceneOptions::Indenter::cone;
   o.validate();
   cgc::IndentMeshOptions m = o.mesh;
@@ -295,11 +295,12 @@ TEST_CASE("coarse cone: the round film's section carries the load of the 3D quar
   // The same cone, the same element size (8 elements along R0) on the round film's (r, z)
   // section and on the 3D quarter film: the axisymmetric model (-indenter cone) must carry the
   // 3D film's load: sign, share of the quarter, ring measure and the cone's geometry alike.
-  const auto round = cone_indent(PETSC_COMM_WORLD, true, 8), square = cone_indent(PETSC_COMM_WORLD, false, 8);
+  const auto round = cone_indent(PETSC_COMM_WORLD, true), square = cone_indent(PETSC_COMM_WORLD, false);
   REQUIRE(round.size() == 25);
   const double R0 = 25.0, gap = 0.06 * R0, deep = 0.15 * R0;
   const double u_end = std::min(round.back().u, square.back().u);
   REQUIRE(u_end > deep + 1.0);
+  int apart = 0, in_contact = 0;
   for (const auto& p : round) {
     if (p.u > u_end || p.u < square.front().u) continue;
     const double P3 = load_at(square, p.u);
@@ -311,7 +312,15 @@ TEST_CASE("coarse cone: the round film's section carries the load of the 3D quar
     // 0.09 R0, 2.2 % at 0.15 R0, 1.2 % and 0.8 % at 0.18 and 0.21 R0). Asserted with a factor 2
     // where the difference has settled: before the tip is within 0.5 r0 of the film, and beyond
     // 0.15 R0 of travel.
-    if (p.u < gap - 0.5) CHECK(std::abs(p.P - P3) <= 0.02 * std::abs(P3));
-    if (p.u > deep) CHECK(std::abs(p.P - P3) <= 0.025 * P3);
+    if (p.u < gap - 0.5) {
+      ++apart;
+      CHECK(std::abs(p.P - P3) <= 0.02 * std::abs(P3));
+    }
+    if (p.u > deep) {
+      ++in_contact;
+      CHECK(std::abs(p.P - P3) <= 0.025 * P3);
+    }
   }
+  CHECK(apart >= 3);  // (states on both stretches were compared)
+  CHECK(in_contact >= 2);
 }
