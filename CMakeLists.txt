@@ -17,8 +17,8 @@ include(cmake/Dependencies.cmake)
 add_library(cgc_warnings INTERFACE)
 target_compile_options(cgc_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${CGC_WERROR}>:-Werror>)
 
-# One source per header; the glob keeps the list in one place (src/).
-file(GLOB CGC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+# One source per header, in layer folders (docs/architecture.md); the glob keeps the list in one place (src/).
+file(GLOB_RECURSE CGC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(cgc SHARED ${CGC_SOURCES})
 add_library(cgc::cgc ALIAS cgc)
 target_include_directories(cgc PUBLIC

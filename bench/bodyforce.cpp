@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <vector>
 
-#include "cgc/bodyforce.hpp"
+#include "cgc/element/bodyforce.hpp"
 #include "kernel_bench.hpp"
 
 using namespace cgc;
+using namespace cgc::model;
+using namespace cgc::element;
 using namespace cgc::bench;
 
 namespace {

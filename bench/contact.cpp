@@ -7,10 +7,12 @@
 #include <random>
 #include <vector>
 
-#include "cgc/contact.hpp"
+#include "cgc/element/contact.hpp"
 #include "kernel_bench.hpp"
 
 using namespace cgc;
+using namespace cgc::model;
+using namespace cgc::element;
 using namespace cgc::bench;
 
 namespace {

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "cgc/element.hpp"
+#include "cgc/element/q1p0.hpp"
 
 namespace {
 
@@ -32,9 +32,9 @@ int main(int argc, char** argv) {
   const int reps = argc > 2 ? std::atoi(argv[2]) : 7;
   std::mt19937 gen(1);
   std::uniform_real_distribution<double> u(-0.1, 0.1);
-  const cgc::NeoHookean mat{1.0, 0.499};
+  const cgc::model::NeoHookean mat{1.0, 0.499};
 
-  cgc::HexCoords X, x;
+  cgc::element::HexCoords X, x;
   const int s[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
                        {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
   for (int a = 0; a < 8; ++a)
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
       X(i, a) = 0.5 * s[a][i] + u(gen);
       x(i, a) = (1.0 + 0.2 * i) * X(i, a) + u(gen);
     }
-  cgc::AxisymCoords Xa, xa;
+  cgc::element::AxisymCoords Xa, xa;
   const int q[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
   for (int a = 0; a < 4; ++a) {
     Xa(0, a) = 1.5 + 0.5 * q[a][0] + u(gen);
@@ -52,23 +52,23 @@ int main(int argc, char** argv) {
   }
 
   double sink = 0;
-  cgc::HexVector f;
-  cgc::HexMatrix K;
+  cgc::element::HexVector f;
+  cgc::element::HexMatrix K;
   const double hex = median_rate(
       [&] {
         double e;
-        if (cgc::hex_q1p0(mat, cgc::Kinematics::finite, X, x, e, f, &K) != cgc::ElementStatus::ok)
+        if (cgc::element::hex_q1p0(mat, cgc::element::Kinematics::finite, X, x, e, f, &K) != cgc::element::ElementStatus::ok)
           std::abort();
         return e + K(5, 7);
       },
       n, reps, sink);
-  cgc::AxisymVector fa;
-  cgc::AxisymMatrix Ka;
+  cgc::element::AxisymVector fa;
+  cgc::element::AxisymMatrix Ka;
   const double axi = median_rate(
       [&] {
         double e;
-        if (cgc::axisym_q1p0(mat, cgc::Kinematics::finite, Xa, xa, e, fa, &Ka) !=
-            cgc::ElementStatus::ok)
+        if (cgc::element::axisym_q1p0(mat, cgc::element::Kinematics::finite, Xa, xa, e, fa, &Ka) !=
+            cgc::element::ElementStatus::ok)
           std::abort();
         return e + Ka(3, 5);
       },

@@ -7,10 +7,13 @@
 #include <cmath>
 #include <vector>
 
-#include "cgc/coupling.hpp"
-#include "cgc/surface.hpp"
+#include "cgc/element/coupling.hpp"
+#include "cgc/element/surface.hpp"
 
 namespace cgc::bench {
+
+using namespace cgc::model;
+using namespace cgc::element;
 
 template <int Rows, class Face>
 class NullSink : public CouplingSink<Rows, Face> {

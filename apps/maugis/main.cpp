@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "cgc/law.hpp"
-#include "cgc/maugis.hpp"
-#include "cgc/options.hpp"
+#include "cgc/model/law.hpp"
+#include "cgc/model/maugis.hpp"
+#include "cgc/core/options.hpp"
 
-namespace mg = cgc::maugis;
+namespace mg = cgc::model::maugis;
 
 static const char help[] =
     "Maugis-Dugdale oracle: curve P(delta), pull-offs, jump-in, pressures (MODEL.md section 3).\n"
@@ -105,12 +105,12 @@ static PetscErrorCode process_options(AppOptions* o) {
 // The scene's law and the Maugis model at a given lambda (sigma0 follows from it).
 struct Scene {
   AppOptions opt;
-  cgc::InteractionLaw law;
+  cgc::model::InteractionLaw law;
   mg::Model model;
   mg::Model implied;  // sigma0 = the law's maximum tension
 };
 
-static mg::Model make_model(const AppOptions& o, const cgc::InteractionLaw& law, std::optional<double> lambda) {
+static mg::Model make_model(const AppOptions& o, const cgc::model::InteractionLaw& law, std::optional<double> lambda) {
   mg::Parameters p;
   p.R = o.R;
   p.E1 = o.E1, p.nu1 = o.nu1, p.E2 = o.E2, p.nu2 = o.nu2;
@@ -121,7 +121,7 @@ static mg::Model make_model(const AppOptions& o, const cgc::InteractionLaw& law,
 }
 
 static Scene make_scene(const AppOptions& o) {
-  cgc::InteractionLaw law;
+  cgc::model::InteractionLaw law;
   law.r0 = o.r0;
   law.w0 = o.E1 / o.gamma_w;
   return {o, law, make_model(o, law, o.lambda), make_model(o, law, std::nullopt)};
@@ -136,7 +136,7 @@ static std::vector<mg::State> curve_states(const Scene& s) {
 }
 
 static PetscErrorCode write_curve(const Scene& s, const char* path) {
-  const double R = s.opt.R, gap = cgc::equilibrium_gap(s.law), F = s.opt.E1 * R * R;
+  const double R = s.opt.R, gap = cgc::model::equilibrium_gap(s.law), F = s.opt.E1 * R * R;
   std::vector<mg::State> curve;
   FILE* fp = NULL;
   PetscFunctionBeginUser;
@@ -184,7 +184,7 @@ static PetscErrorCode write_pressure(const Scene& s, const char* path) {
 
 static std::string json_state(const Scene& s, const mg::Model& m, const mg::State& st) {
   const mg::ContactState c = m.dimensional(st);
-  const double R = s.opt.R, gap = cgc::equilibrium_gap(s.law);
+  const double R = s.opt.R, gap = cgc::model::equilibrium_gap(s.law);
   char m_text[32] = "null", buf[1024];
   if (std::isfinite(st.m)) std::snprintf(m_text, sizeof(m_text), "%.12g", st.m);
   std::snprintf(buf, sizeof(buf),
@@ -224,7 +224,7 @@ static PetscErrorCode write_summary(const Scene& s, const char* path) {
                          "  \"scales\": {\"length\": %.12g, \"force\": %.12g, \"approach\": %.12g},\n  %s,\n"
                          "  \"implied\": {\"lambda\": %.12g, \"sigma0\": %.12g,\n  %s}\n}\n",
                          m.lambda(), s.implied.lambda(), m.dgamma(), m.sigma0(), s.implied.sigma0(), m.h0(), m.R(),
-                         m.E_star(), m.K(), s.law.r0, s.law.w0, cgc::equilibrium_gap(s.law), m.length_scale(),
+                         m.E_star(), m.K(), s.law.r0, s.law.w0, cgc::model::equilibrium_gap(s.law), m.length_scale(),
                          m.force_scale(), m.approach_scale(), used.c_str(), s.implied.lambda(), s.implied.sigma0(),
                          implied.c_str()));
   PetscCall(PetscFClose(PETSC_COMM_WORLD, fp));

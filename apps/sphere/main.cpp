@@ -3,11 +3,11 @@
 #include <petscsys.h>
 #include <petsctime.h>
 
-#include "cgc/interrupt.hpp"
-#include "cgc/options.hpp"
-#include "cgc/output.hpp"
-#include "cgc/sphere_report.hpp"
-#include "cgc/sphere_scene.hpp"
+#include "cgc/core/interrupt.hpp"
+#include "cgc/core/options.hpp"
+#include "cgc/io/output.hpp"
+#include "cgc/scene/sphere_report.hpp"
+#include "cgc/scene/sphere_scene.hpp"
 
 static const char help[] =
     "cgc sphere scene: adhesive contact of a sphere and a half-space against Maugis-Dugdale.\n"
@@ -18,26 +18,26 @@ static PetscErrorCode run() {
   MPI_Comm comm = PETSC_COMM_WORLD;
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&t0));
-  cgc::SphereSceneOptions opt;
-  PetscCall(cgc::read_sphere_options(comm, &opt));
-  PetscCall(cgc::make_directory(comm, opt.output_dir));
+  cgc::scene::SphereSceneOptions opt;
+  PetscCall(cgc::scene::read_sphere_options(comm, &opt));
+  PetscCall(cgc::io::make_directory(comm, opt.output_dir));
 
-  cgc::CellMesh mesh;
-  PetscCall(cgc::guard(comm, [&] { mesh = cgc::sphere_mesh(opt); }));
-  std::unique_ptr<cgc::Problem> problem;
-  PetscCall(cgc::make_problem(comm, mesh, cgc::partitioner_from_name(opt.partitioner), cgc::sphere_problem_spec(opt), &problem));
+  cgc::mesh::CellMesh mesh;
+  PetscCall(cgc::guard(comm, [&] { mesh = cgc::scene::sphere_mesh(opt); }));
+  std::unique_ptr<cgc::assembly::Problem> problem;
+  PetscCall(cgc::assembly::make_problem(comm, mesh, cgc::mesh::partitioner_from_name(opt.partitioner), cgc::scene::sphere_problem_spec(opt), &problem));
 
-  const cgc::maugis::Model model = cgc::sphere_maugis(opt);
-  cgc::PathFollower path(*problem, cgc::sphere_path_options(opt, model));
+  const cgc::model::maugis::Model model = cgc::scene::sphere_maugis(opt);
+  cgc::path::PathFollower path(*problem, cgc::scene::sphere_path_options(opt, model));
   PetscCall(path.setup());
   PetscCall(cgc::reject_unknown_options(comm));  // (after the solvers have read theirs)
   // Opened once the options are accepted: a mistyped one leaves an earlier run's results as
   // they were.
-  cgc::SphereReport report(comm, opt, model);
+  cgc::scene::SphereReport report(comm, opt, model);
   PetscCall(report.open());
 
-  PetscCall(path.run([&](const cgc::PathPoint& p) { return report.point(p); },
-                     [&](const cgc::RecordTarget& t, const cgc::PathPoint& p, Vec x) {
+  PetscCall(path.run([&](const cgc::path::PathPoint& p) { return report.point(p); },
+                     [&](const cgc::path::RecordTarget& t, const cgc::path::PathPoint& p, Vec x) {
                        return report.state(*problem, t, p, x);
                      }));
   PetscCall(PetscTime(&t1));

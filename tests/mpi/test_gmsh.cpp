@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "cgc/gmsh.hpp"
+#include "cgc/io/gmsh.hpp"
 
 namespace {
 
-using cgc::Constraint;
+using cgc::mesh::Constraint;
 
 const std::string mesh_dir = [] {
   const std::string here = __FILE__;
@@ -20,12 +20,12 @@ const std::string mesh_dir = [] {
 }();
 
 // The mapping written in the comment of two_bodies_2d.msh.
-cgc::GmshMapping two_bodies_mapping() {
-  return cgc::parse_gmsh_mapping("1:1,2:2", "11:1,12:2", "21:fixed/fixed,22:free/driven_minus,23:fixed/free");
+cgc::io::GmshMapping two_bodies_mapping() {
+  return cgc::io::parse_gmsh_mapping("1:1,2:2", "11:1,12:2", "21:fixed/fixed,22:free/driven_minus,23:fixed/free");
 }
 
-cgc::GmshMapping block_mapping() {
-  return cgc::parse_gmsh_mapping("1:1", "11:1", "21:fixed/fixed/driven_plus, 22:fixed, 23:free/fixed, 24:free/fixed");
+cgc::io::GmshMapping block_mapping() {
+  return cgc::io::parse_gmsh_mapping("1:1", "11:1", "21:fixed/fixed/driven_plus, 22:fixed, 23:free/fixed, 24:free/fixed");
 }
 
 PetscInt global_sum(PetscInt x) {
@@ -37,7 +37,7 @@ PetscInt global_sum(PetscInt x) {
 // Points of `label` = `value` that this rank owns, summed over the ranks.
 PetscInt owned_in_label(DM dm, const char* label, PetscInt value) {
   std::vector<char> owned;
-  cgc::owned_points(dm, &owned);
+  cgc::mesh::owned_points(dm, &owned);
   IS is;
   PetscInt n = 0, count = 0;
   const PetscInt* pts;
@@ -54,7 +54,7 @@ PetscInt owned_in_label(DM dm, const char* label, PetscInt value) {
 
 PetscInt owned_vertices(DM dm) {
   std::vector<char> owned;
-  cgc::owned_points(dm, &owned);
+  cgc::mesh::owned_points(dm, &owned);
   PetscInt vStart, vEnd, count = 0;
   DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd);
   for (PetscInt v = vStart; v < vEnd; ++v) count += owned[v];
@@ -115,7 +115,7 @@ double check_cells_and_measure(DM dm, int body) {
     REQUIRE(n == npc * dim);
     double x[24];
     for (int k = 0; k < npc; ++k)
-      for (int d = 0; d < dim; ++d) x[k * dim + d] = PetscRealPart(vals[cgc::closure_to_kernel(dim, k) * dim + d]);
+      for (int d = 0; d < dim; ++d) x[k * dim + d] = PetscRealPart(vals[cgc::mesh::closure_to_kernel(dim, k) * dim + d]);
     DMPlexVecRestoreClosure(cdm, cs, coords, c, &n, &vals);
     const double m = measure(dim, x);
     CAPTURE(c, dim);
@@ -142,39 +142,39 @@ std::string petsc_error(F&& f, PetscErrorCode* code) {
 }  // namespace
 
 TEST_CASE("gmsh mapping strings parse and bad entries name their option", "[gmsh]") {
-  const cgc::GmshMapping m = two_bodies_mapping();
+  const cgc::io::GmshMapping m = two_bodies_mapping();
   CHECK(m.body_of_volume_group == std::map<int, int>{{1, 1}, {2, 2}});
   CHECK(m.contact_of_surface_group == std::map<int, int>{{11, 1}, {12, 2}});
   REQUIRE(m.constraint_of_group.size() == 3);
   CHECK(m.constraint_of_group.at(22)[1] == Constraint::driven_minus);
   CHECK(m.constraint_of_group.at(23)[0] == Constraint::fixed);
   CHECK(m.constraint_of_group.at(23)[2] == Constraint::free);  // trailing components are free
-  CHECK(cgc::parse_gmsh_mapping("", " ", "").body_of_volume_group.empty());
+  CHECK(cgc::io::parse_gmsh_mapping("", " ", "").body_of_volume_group.empty());
 
   using Catch::Matchers::Contains;
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("1-1", "", ""), Contains("-gmsh_bodies") && Contains("'1-1'"));
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("0:1", "", ""), Contains("-gmsh_bodies"));
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("1:b", "", ""), Contains("-gmsh_bodies"));
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("1:1,1:2", "", ""), Contains("-gmsh_bodies") && Contains("repeats group 1"));
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("1:1,", "", ""), Contains("-gmsh_bodies"));
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("1:1", "11", ""), Contains("-gmsh_contact") && Contains("'11'"));
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("1:1", "11:1.5", ""), Contains("-gmsh_contact"));
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("", "", "21:fixed/fxed"), Contains("-gmsh_bc") && Contains("'fxed'"));
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("", "", "21:fixed/free/free/free"), Contains("-gmsh_bc"));
-  CHECK_THROWS_WITH(cgc::parse_gmsh_mapping("", "", "x:fixed"), Contains("-gmsh_bc"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("1-1", "", ""), Contains("-gmsh_bodies") && Contains("'1-1'"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("0:1", "", ""), Contains("-gmsh_bodies"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("1:b", "", ""), Contains("-gmsh_bodies"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("1:1,1:2", "", ""), Contains("-gmsh_bodies") && Contains("repeats group 1"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("1:1,", "", ""), Contains("-gmsh_bodies"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("1:1", "11", ""), Contains("-gmsh_contact") && Contains("'11'"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("1:1", "11:1.5", ""), Contains("-gmsh_contact"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("", "", "21:fixed/fxed"), Contains("-gmsh_bc") && Contains("'fxed'"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("", "", "21:fixed/free/free/free"), Contains("-gmsh_bc"));
+  CHECK_THROWS_WITH(cgc::io::parse_gmsh_mapping("", "", "x:fixed"), Contains("-gmsh_bc"));
 }
 
 TEST_CASE("gmsh options are read from the PETSc options database", "[gmsh]") {
   PetscOptionsInsertString(nullptr, "-gmsh_file a.msh -gmsh_bodies 1:1,2:2 -gmsh_contact 11:2 -gmsh_bc 21:free/fixed");
-  cgc::GmshOptions opt;
-  REQUIRE(cgc::read_gmsh_options(PETSC_COMM_WORLD, &opt) == 0);
+  cgc::io::GmshOptions opt;
+  REQUIRE(cgc::io::read_gmsh_options(PETSC_COMM_WORLD, &opt) == 0);
   CHECK(opt.file == "a.msh");
   CHECK(opt.map.body_of_volume_group.size() == 2);
   CHECK(opt.map.contact_of_surface_group.at(11) == 2);
   CHECK(opt.map.constraint_of_group.at(21)[1] == Constraint::fixed);
   PetscOptionsInsertString(nullptr, "-gmsh_bc 21:free/welded");
   PetscErrorCode code;
-  const std::string msg = petsc_error([&] { return cgc::read_gmsh_options(PETSC_COMM_WORLD, &opt); }, &code);
+  const std::string msg = petsc_error([&] { return cgc::io::read_gmsh_options(PETSC_COMM_WORLD, &opt); }, &code);
   CHECK(code == PETSC_ERR_USER_INPUT);
   CHECK_THAT(msg, Catch::Matchers::Contains("-gmsh_bc") && Catch::Matchers::Contains("welded"));
   for (const char* name : {"-gmsh_file", "-gmsh_bodies", "-gmsh_contact", "-gmsh_bc"}) PetscOptionsClearValue(nullptr, name);
@@ -182,10 +182,10 @@ TEST_CASE("gmsh options are read from the PETSc options database", "[gmsh]") {
 
 TEST_CASE("gmsh two-body 2D mesh keeps its groups across ranks, formats 2.2 and 4.1", "[gmsh]") {
   const std::string file = GENERATE(std::string("two_bodies_2d.msh"), std::string("two_bodies_2d_v22.msh"));
-  const auto part = GENERATE(cgc::Partitioner::metis, cgc::Partitioner::ptscotch);
+  const auto part = GENERATE(cgc::mesh::Partitioner::metis, cgc::mesh::Partitioner::ptscotch);
   CAPTURE(file, static_cast<int>(part));
   DM dm;
-  REQUIRE(cgc::create_plex_from_gmsh(PETSC_COMM_WORLD, mesh_dir + file, two_bodies_mapping(), part, &dm) == 0);
+  REQUIRE(cgc::io::create_plex_from_gmsh(PETSC_COMM_WORLD, mesh_dir + file, two_bodies_mapping(), part, &dm) == 0);
   PetscInt dim, cStart, cEnd;
   DMGetDimension(dm, &dim);
   DMPlexGetHeightStratum(dm, 0, &cStart, &cEnd);
@@ -214,9 +214,9 @@ TEST_CASE("gmsh two-body 2D mesh keeps its groups across ranks, formats 2.2 and 
 }
 
 TEST_CASE("gmsh 2x2x1 hexahedral block keeps its groups across ranks", "[gmsh]") {
-  const auto part = GENERATE(cgc::Partitioner::metis, cgc::Partitioner::ptscotch);
+  const auto part = GENERATE(cgc::mesh::Partitioner::metis, cgc::mesh::Partitioner::ptscotch);
   DM dm;
-  REQUIRE(cgc::create_plex_from_gmsh(PETSC_COMM_WORLD, mesh_dir + "block_3d.msh", block_mapping(), part, &dm) == 0);
+  REQUIRE(cgc::io::create_plex_from_gmsh(PETSC_COMM_WORLD, mesh_dir + "block_3d.msh", block_mapping(), part, &dm) == 0);
   PetscInt dim, cStart, cEnd;
   DMGetDimension(dm, &dim);
   DMPlexGetHeightStratum(dm, 0, &cStart, &cEnd);
@@ -239,8 +239,8 @@ TEST_CASE("gmsh 2x2x1 hexahedral block keeps its groups across ranks", "[gmsh]")
 }
 
 TEST_CASE("gmsh cell mesh: contact faces point out, constraints merge where groups meet", "[gmsh]") {
-  cgc::CellMesh m;
-  REQUIRE(cgc::read_gmsh_cell_mesh(mesh_dir + "two_bodies_2d.msh", two_bodies_mapping(), &m) == 0);
+  cgc::mesh::CellMesh m;
+  REQUIRE(cgc::io::read_gmsh_cell_mesh(mesh_dir + "two_bodies_2d.msh", two_bodies_mapping(), &m) == 0);
   REQUIRE(m.num_faces() == 5);
   auto X = [&](int n, int d) { return m.coords[n * m.dim + d]; };
   for (int f = 0; f < m.num_faces(); ++f) {
@@ -259,7 +259,7 @@ TEST_CASE("gmsh cell mesh: contact faces point out, constraints merge where grou
   CHECK(m.constraints[node_at(0, 1.5)] == C{Constraint::fixed, Constraint::driven_minus, Constraint::free});  // 22 and 23
   CHECK(m.constraints[node_at(3, 0)] == C{Constraint::free, Constraint::free, Constraint::free});             // 31 unmapped
 
-  REQUIRE(cgc::read_gmsh_cell_mesh(mesh_dir + "block_3d.msh", block_mapping(), &m) == 0);
+  REQUIRE(cgc::io::read_gmsh_cell_mesh(mesh_dir + "block_3d.msh", block_mapping(), &m) == 0);
   REQUIRE(m.num_faces() == 4);
   for (int f = 0; f < 4; ++f) {
     const int* v = &m.contact_faces[4 * f];
@@ -272,23 +272,23 @@ TEST_CASE("gmsh cell mesh: contact faces point out, constraints merge where grou
 
 TEST_CASE("gmsh files that break a rule fail with a message naming the file and the rule", "[gmsh]") {
   using Catch::Matchers::Contains;
-  cgc::CellMesh m;
+  cgc::mesh::CellMesh m;
   PetscErrorCode code;
-  auto read = [&](const std::string& file, const cgc::GmshMapping& map) {
-    return petsc_error([&] { return cgc::read_gmsh_cell_mesh(mesh_dir + file, map, &m); }, &code);
+  auto read = [&](const std::string& file, const cgc::io::GmshMapping& map) {
+    return petsc_error([&] { return cgc::io::read_gmsh_cell_mesh(mesh_dir + file, map, &m); }, &code);
   };
   const std::string two = "two_bodies_2d.msh";
-  CHECK_THAT(read("mixed_cells_2d.msh", cgc::parse_gmsh_mapping("1:1", "", "")),
+  CHECK_THAT(read("mixed_cells_2d.msh", cgc::io::parse_gmsh_mapping("1:1", "", "")),
              Contains("mixed_cells_2d.msh") && Contains("1 of its 2 cells are not quadrilaterals"));
   // the quad is in groups 1 and 2: format 2.2 lists it once per group
-  CHECK_THAT(read("duplicate_cell_2d.msh", cgc::parse_gmsh_mapping("1:1,2:1", "", "")), Contains("have the same vertices"));
-  CHECK_THAT(read("negative_r_2d.msh", cgc::parse_gmsh_mapping("1:1", "", "")), Contains("x = -1"));
-  CHECK_THAT(read(two, cgc::parse_gmsh_mapping("1:1", "", "")), Contains(two) && Contains("cell group 2 has no body"));
-  CHECK_THAT(read(two, cgc::parse_gmsh_mapping("1:1,2:2,3:3", "", "")), Contains("-gmsh_bodies names cell group 3"));
-  CHECK_THAT(read(two, cgc::parse_gmsh_mapping("1:1,2:2", "99:1", "")), Contains("-gmsh_contact names face group 99"));
-  CHECK_THAT(read(two, cgc::parse_gmsh_mapping("1:1,2:2", "", "21:fixed/fixed,23:driven_plus/free")),
+  CHECK_THAT(read("duplicate_cell_2d.msh", cgc::io::parse_gmsh_mapping("1:1,2:1", "", "")), Contains("have the same vertices"));
+  CHECK_THAT(read("negative_r_2d.msh", cgc::io::parse_gmsh_mapping("1:1", "", "")), Contains("x = -1"));
+  CHECK_THAT(read(two, cgc::io::parse_gmsh_mapping("1:1", "", "")), Contains(two) && Contains("cell group 2 has no body"));
+  CHECK_THAT(read(two, cgc::io::parse_gmsh_mapping("1:1,2:2,3:3", "", "")), Contains("-gmsh_bodies names cell group 3"));
+  CHECK_THAT(read(two, cgc::io::parse_gmsh_mapping("1:1,2:2", "99:1", "")), Contains("-gmsh_contact names face group 99"));
+  CHECK_THAT(read(two, cgc::io::parse_gmsh_mapping("1:1,2:2", "", "21:fixed/fixed,23:driven_plus/free")),
              Contains("component 0 of the vertex at (0, -2) is fixed by group 21 and driven_plus by group 23"));
-  CHECK_THAT(read(two, cgc::parse_gmsh_mapping("1:1,2:2", "", "21:fixed/fixed/fixed")), Contains("third component"));
+  CHECK_THAT(read(two, cgc::io::parse_gmsh_mapping("1:1,2:2", "", "21:fixed/fixed/fixed")), Contains("third component"));
   CHECK(code == PETSC_ERR_USER_INPUT);
 }
 
@@ -307,7 +307,7 @@ TEST_CASE("gmsh: a missing or unreadable file fails on every rank, naming the fi
     DM dm = nullptr;
     PetscErrorCode code;
     const std::string msg = petsc_error(
-        [&] { return cgc::create_plex_from_gmsh(PETSC_COMM_WORLD, file, two_bodies_mapping(), cgc::Partitioner::metis, &dm); },
+        [&] { return cgc::io::create_plex_from_gmsh(PETSC_COMM_WORLD, file, two_bodies_mapping(), cgc::mesh::Partitioner::metis, &dm); },
         &code);
     CAPTURE(file, msg);
     CHECK(code != 0);

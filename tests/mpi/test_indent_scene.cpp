@@ -6,15 +6,15 @@
 #include <iterator>
 #include <vector>
 
-#include "cgc/checkpoint.hpp"
-#include "cgc/indent_scene.hpp"
+#include "cgc/path/checkpoint.hpp"
+#include "cgc/scene/indent_scene.hpp"
 
 namespace {
 
 // A very coarse quarter film: `elements` through the thickness (quadrature 13 resolves r0 at 4),
 // weak adhesion, `states` states of loading.
-cgc::IndentSceneOptions small_indent(int states, int elements = 4) {
-  cgc::IndentSceneOptions o;
+cgc::scene::IndentSceneOptions small_indent(int states, int elements = 4) {
+  cgc::scene::IndentSceneOptions o;
   o.mesh.elements_per_R0 = elements;
   o.quadrature = 13;
   o.path.max_steps = states;
@@ -23,27 +23,27 @@ cgc::IndentSceneOptions small_indent(int states, int elements = 4) {
   return o;
 }
 
-std::unique_ptr<cgc::Problem> indent_problem(MPI_Comm comm, const cgc::IndentSceneOptions& o) {
+std::unique_ptr<cgc::assembly::Problem> indent_problem(MPI_Comm comm, const cgc::scene::IndentSceneOptions& o) {
   o.validate();
-  std::unique_ptr<cgc::Problem> problem;
-  REQUIRE(cgc::make_problem(comm, cgc::indent_mesh(o), cgc::Partitioner::metis, cgc::indent_problem_spec(o), &problem) == 0);
+  std::unique_ptr<cgc::assembly::Problem> problem;
+  REQUIRE(cgc::assembly::make_problem(comm, cgc::scene::indent_mesh(o), cgc::mesh::Partitioner::metis, cgc::scene::indent_problem_spec(o), &problem) == 0);
   return problem;
 }
 
-PetscErrorCode no_point(const cgc::PathPoint&) { return 0; }
-PetscErrorCode no_state(const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return 0; }
+PetscErrorCode no_point(const cgc::path::PathPoint&) { return 0; }
+PetscErrorCode no_state(const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return 0; }
 
 // 25 states of loading: enough to be in contact (the tip reaches the film at u = gap = 1.5 r0).
-std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double azimuth = 0,
-                                   bool attraction = true, std::vector<cgc::Jump>* jumps = nullptr,
-                                   std::vector<cgc::PathPoint>* minima = nullptr) {
-  cgc::IndentSceneOptions o = small_indent(25);
-  if (jumps) o.path.following = cgc::PathOptions::Following::jump;
+std::vector<cgc::path::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double azimuth = 0,
+                                   bool attraction = true, std::vector<cgc::path::Jump>* jumps = nullptr,
+                                   std::vector<cgc::path::PathPoint>* minima = nullptr) {
+  cgc::scene::IndentSceneOptions o = small_indent(25);
+  if (jumps) o.path.following = cgc::path::PathOptions::Following::jump;
   o.gamma_W = gamma_W;
   o.azimuth = azimuth;
   o.attraction = attraction ? PETSC_TRUE : PETSC_FALSE;
   auto problem = indent_problem(comm, o);
-  cgc::PathFollower path(*problem, cgc::indent_path_options(o));
+  cgc::path::PathFollower path(*problem, cgc::scene::indent_path_options(o));
   REQUIRE(path.setup() == 0);
   REQUIRE(path.run(no_point, no_state) == 0);
   if (jumps) *jumps = path.jumps();
@@ -53,7 +53,7 @@ std::vector<cgc::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, double 
 
 // P at travel u, interpolated linearly between the first two traced states around it (NaN if
 // the path does not reach u).
-double load_at(const std::vector<cgc::PathPoint>& path, double u) {
+double load_at(const std::vector<cgc::path::PathPoint>& path, double u) {
   for (size_t i = 1; i < path.size(); ++i)
     if ((path[i - 1].u - u) * (path[i].u - u) <= 0 && path[i].u != path[i - 1].u)
       return path[i - 1].P + (u - path[i - 1].u) / (path[i].u - path[i - 1].u) * (path[i].P - path[i - 1].P);
@@ -70,7 +70,7 @@ TEST_CASE("coarse indent: the 3D film solves into contact, 2 ranks equal 1 rank"
   std::vector<double> serial;
   int n = 0;
   if (rank == 0) {
-    std::vector<cgc::PathPoint> minima;
+    std::vector<cgc::path::PathPoint> minima;
     for (const auto& p : indent(PETSC_COMM_SELF, 1000, 0, true, nullptr, &minima)) serial.insert(serial.end(), {p.u, p.P});
     n = static_cast<int>(serial.size() / 2);
     for (const auto& p : minima) serial.insert(serial.end(), {p.u, p.P});
@@ -80,7 +80,7 @@ TEST_CASE("coarse indent: the 3D film solves into contact, 2 ranks equal 1 rank"
   MPI_Bcast(&m, 1, MPI_INT, 0, PETSC_COMM_WORLD);
   serial.resize(2 * (n + m));
   MPI_Bcast(serial.data(), 2 * (n + m), MPI_DOUBLE, 0, PETSC_COMM_WORLD);
-  std::vector<cgc::PathPoint> minima;
+  std::vector<cgc::path::PathPoint> minima;
   const auto pts = indent(PETSC_COMM_WORLD, 1000, 0, true, nullptr, &minima);
   REQUIRE(static_cast<int>(pts.size()) == n);
   REQUIRE(static_cast<int>(minima.size()) == m);
@@ -169,7 +169,7 @@ TEST_CASE("coarse indent, strong adhesion followed as the experiment: the film j
   // experiment (-path jump), the first state is where it lands, touching the tip and pulled
   // harder, reported as a jump at u = 0; every later jump on loading (a ring of the surface
   // snapping onto the faces) also lands more attracted; every state is stable.
-  std::vector<cgc::Jump> jumps;
+  std::vector<cgc::path::Jump> jumps;
   const auto pts = indent(PETSC_COMM_WORLD, 2.17, 0, true, &jumps);
   REQUIRE(pts.size() == 25);
   REQUIRE(!jumps.empty());
@@ -198,37 +198,37 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
   PetscMPIInt size;
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
   const std::string file = "indent_checkpoint_" + std::to_string(size) + ".bin";
-  const cgc::IndentSceneOptions o10 = small_indent(10), o14 = small_indent(14);
-  const std::string scene = cgc::indent_scene_name(o10);
-  CHECK(cgc::indent_scene_name(o14) == scene);  // max_steps does not make another scene
+  const cgc::scene::IndentSceneOptions o10 = small_indent(10), o14 = small_indent(14);
+  const std::string scene = cgc::scene::indent_scene_name(o10);
+  CHECK(cgc::scene::indent_scene_name(o14) == scene);  // max_steps does not make another scene
   {
     auto problem = indent_problem(PETSC_COMM_WORLD, o10);
-    cgc::PathFollower path(*problem, cgc::indent_path_options(o10));
+    cgc::path::PathFollower path(*problem, cgc::scene::indent_path_options(o10));
     REQUIRE(path.setup() == 0);
     REQUIRE(path.run(no_point, no_state) == 0);
-    cgc::SavedRun saved;
+    cgc::path::SavedRun saved;
     saved.scene = scene;
     saved.wall_seconds = 12.5;
     REQUIRE(path.checkpoint(&saved.path) == 0);
     // A jump, as an experiment's run would have saved (a traced run derives its own from its
     // states), to see every field of it come back.
-    saved.path.jumps.push_back(cgc::Jump{"pull-off", 0.5, -0.25, 2.0, -0.125, 0.0, -0.375, true});
-    REQUIRE(cgc::write_checkpoint(file, *problem, saved) == 0);
+    saved.path.jumps.push_back(cgc::path::Jump{"pull-off", 0.5, -0.25, 2.0, -0.125, 0.0, -0.375, true});
+    REQUIRE(cgc::path::write_checkpoint(file, *problem, saved) == 0);
   }
   auto serial = indent_problem(PETSC_COMM_SELF, o14);
-  cgc::PathFollower whole(*serial, cgc::indent_path_options(o14));
+  cgc::path::PathFollower whole(*serial, cgc::scene::indent_path_options(o14));
   REQUIRE(whole.setup() == 0);
   REQUIRE(whole.run(no_point, no_state) == 0);
-  cgc::SavedRun saved;
-  REQUIRE(cgc::read_checkpoint(file, scene, *serial, &saved) == 0);
+  cgc::path::SavedRun saved;
+  REQUIRE(cgc::path::read_checkpoint(file, scene, *serial, &saved) == 0);
   CHECK(saved.wall_seconds == 12.5);
   CHECK(saved.runs == 1);
   REQUIRE(saved.path.path.size() == 10);
   REQUIRE(saved.path.jumps.size() == 1);
-  const cgc::Jump& j = saved.path.jumps[0];
+  const cgc::path::Jump& j = saved.path.jumps[0];
   CHECK((j.kind == "pull-off" && j.u == 0.5 && j.P_from == -0.25 && j.a_from == 2.0 && j.P_to == -0.125 &&
          j.a_to == 0.0 && j.P_limit == -0.375 && j.landed));
-  cgc::PathFollower rest(*serial, cgc::indent_path_options(o14));
+  cgc::path::PathFollower rest(*serial, cgc::scene::indent_path_options(o14));
   REQUIRE(rest.setup() == 0);
   REQUIRE(rest.resume(saved.path) == 0);
   REQUIRE(rest.run(no_point, no_state) == 0);
@@ -245,18 +245,18 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
   }
   // Not read into another scene, another mesh, or from a file that is not there.
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
-  cgc::IndentSceneOptions other = o10;
+  cgc::scene::IndentSceneOptions other = o10;
   other.gamma_W = 10;
-  saved.scene = cgc::indent_scene_name(other);  // (the scene asked for may be the one read into)
-  CHECK(cgc::read_checkpoint(file, saved.scene, *serial, &saved) != 0);
+  saved.scene = cgc::scene::indent_scene_name(other);  // (the scene asked for may be the one read into)
+  CHECK(cgc::path::read_checkpoint(file, saved.scene, *serial, &saved) != 0);
   auto finer = indent_problem(PETSC_COMM_SELF, small_indent(10, 5));
-  CHECK(cgc::read_checkpoint(file, scene, *finer, &saved) != 0);
-  cgc::IndentSceneOptions wider = o10;  // the same number of nodes, other positions
+  CHECK(cgc::path::read_checkpoint(file, scene, *finer, &saved) != 0);
+  cgc::scene::IndentSceneOptions wider = o10;  // the same number of nodes, other positions
   wider.mesh.width *= 1.0001;
   auto moved = indent_problem(PETSC_COMM_SELF, wider);
   REQUIRE(moved->global_dofs() == serial->global_dofs());
-  CHECK(cgc::read_checkpoint(file, scene, *moved, &saved) != 0);
-  CHECK(cgc::read_checkpoint(file + ".missing", scene, *serial, &saved) != 0);
+  CHECK(cgc::path::read_checkpoint(file, scene, *moved, &saved) != 0);
+  CHECK(cgc::path::read_checkpoint(file + ".missing", scene, *serial, &saved) != 0);
   int rank;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   const std::string cut = file + ".cut" + std::to_string(rank);  // the first half of it
@@ -265,7 +265,7 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   }
-  CHECK(cgc::read_checkpoint(cut, scene, *serial, &saved) != 0);
+  CHECK(cgc::path::read_checkpoint(cut, scene, *serial, &saved) != 0);
   PetscPopErrorHandler();
 }
 
@@ -273,18 +273,18 @@ namespace {
 // A coarse film (8 elements along R0; quadrature 7 resolves r0 there) under the equal-area
 // cone, loaded for 25 states: the round film's (r, z) section (the scene's -indenter cone), or
 // the square quarter film of the 3D scene with the cone in place of the pyramid.
-std::vector<cgc::PathPoint> cone_indent(MPI_Comm comm, bool axisymmetric) {
-  cgc::IndentSceneOptions o = small_indent(25, 8);
+std::vector<cgc::path::PathPoint> cone_indent(MPI_Comm comm, bool axisymmetric) {
+  cgc::scene::IndentSceneOptions o = small_indent(25, 8);
   o.quadrature = 7;
-  o.indenter = cgc::IndentSceneOptions::Indenter::cone;
+  o.indenter = cgc::scene::IndentSceneOptions::Indenter::cone;
   o.validate();
-  cgc::IndentMeshOptions m = o.mesh;
+  cgc::scene::IndentMeshOptions m = o.mesh;
   m.axisymmetric = axisymmetric;
-  cgc::ProblemSpec spec = cgc::indent_problem_spec(o);
+  cgc::assembly::ProblemSpec spec = cgc::scene::indent_problem_spec(o);
   if (!axisymmetric) spec.load_direction = cgc::Vec3(0, 0, -4);  // the quarter's share
-  std::unique_ptr<cgc::Problem> problem;
-  REQUIRE(cgc::make_problem(comm, cgc::indent_scene_mesh(m), cgc::Partitioner::metis, spec, &problem) == 0);
-  cgc::PathFollower path(*problem, cgc::indent_path_options(o));
+  std::unique_ptr<cgc::assembly::Problem> problem;
+  REQUIRE(cgc::assembly::make_problem(comm, cgc::scene::indent_scene_mesh(m), cgc::mesh::Partitioner::metis, spec, &problem) == 0);
+  cgc::path::PathFollower path(*problem, cgc::scene::indent_path_options(o));
   REQUIRE(path.setup() == 0);
   REQUIRE(path.run(no_point, no_state) == 0);
   return path.path();

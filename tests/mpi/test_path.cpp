@@ -8,15 +8,15 @@
 #include <cmath>
 #include <csignal>
 
-#include "cgc/interrupt.hpp"
-#include "cgc/law.hpp"
-#include "cgc/path.hpp"
+#include "cgc/core/interrupt.hpp"
+#include "cgc/model/law.hpp"
+#include "cgc/path/follower.hpp"
 
 namespace {
 
 constexpr double H = 5.0, k = 0.5;
 
-class SpringsOnWall : public cgc::EquilibriumSystem {
+class SpringsOnWall : public cgc::assembly::EquilibriumSystem {
 public:
   explicit SpringsOnWall(PetscInt n_local, double stiffness = k) : k_(stiffness) {
     VecCreateMPI(PETSC_COMM_WORLD, n_local, PETSC_DETERMINE, &tmpl_);
@@ -27,7 +27,7 @@ public:
   Vec template_vector() const override { return tmpl_; }
   PetscErrorCode initial_guess(double u, Vec x) override { return VecSet(x, H - u); }
   PetscErrorCode residual(Vec x, double u, Vec r, bool* dom) override {
-    return each(x, r, [&](double z) { return k_ * (z - (H - u)) - cgc::surface_traction(law_, z).value; }, dom);
+    return each(x, r, [&](double z) { return k_ * (z - (H - u)) - cgc::model::surface_traction(law_, z).value; }, dom);
   }
   PetscErrorCode jacobian(Vec x, double, Mat J, PetscInt col_u, bool* dom) override {
     PetscInt lo, hi;
@@ -35,7 +35,7 @@ public:
     VecGetOwnershipRange(x, &lo, &hi);
     VecGetArrayRead(x, &z);
     for (PetscInt i = lo; i < hi; ++i) {
-      MatSetValue(J, i, i, k_ - cgc::surface_traction(law_, z[i - lo]).derivative, ADD_VALUES);
+      MatSetValue(J, i, i, k_ - cgc::model::surface_traction(law_, z[i - lo]).derivative, ADD_VALUES);
       MatSetValue(J, i, col_u, k_, ADD_VALUES);
       *dom = *dom || z[i - lo] <= 0;
     }
@@ -48,11 +48,11 @@ public:
   }
   PetscErrorCode metric_weights(Vec w) override { return VecSet(w, 1.0 / n_); }
   // P: the force on the wall (mean over masses); a: the mean height, to check equilibrium.
-  PetscErrorCode observe(Vec x, double, cgc::Observation* obs) override {
+  PetscErrorCode observe(Vec x, double, cgc::assembly::Observation* obs) override {
     PetscScalar sum;
     VecSum(x, &sum);
     obs->a = PetscRealPart(sum) / n_;
-    obs->P = cgc::surface_traction(law_, obs->a).value;
+    obs->P = cgc::model::surface_traction(law_, obs->a).value;
     return 0;
   }
 
@@ -73,7 +73,7 @@ private:
     VecRestoreArrayRead(x, &z);
     return 0;
   }
-  cgc::InteractionLaw law_;
+  cgc::model::InteractionLaw law_;
   double k_;
   Vec tmpl_ = nullptr;
   PetscInt n_ = 0;
@@ -82,8 +82,8 @@ private:
 // Heights where T'(z) = slope, found by bisection on either side of the maximum of T': with
 // slope k the limit points, with 0 the most attractive traction (below both).
 double limit_height(double lo, double hi, double slope = k) {
-  cgc::InteractionLaw law;
-  auto g = [&](double z) { return cgc::surface_traction(law, z).derivative - slope; };
+  cgc::model::InteractionLaw law;
+  auto g = [&](double z) { return cgc::model::surface_traction(law, z).derivative - slope; };
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
     (g(lo) * g(mid) <= 0 ? hi : lo) = mid;
@@ -92,14 +92,14 @@ double limit_height(double lo, double hi, double slope = k) {
 }
 
 double u_of_height(double z, double stiffness = k) {
-  cgc::InteractionLaw law;
-  return H - z + cgc::surface_traction(law, z).value / stiffness;
+  cgc::model::InteractionLaw law;
+  return H - z + cgc::model::surface_traction(law, z).value / stiffness;
 }
 
 // The springs' S-curve from u = 0 (apart) to the turn at 4.5 (in contact) and back to 0.2,
 // quietly; steps of du in u and at most ds_max along the path.
-cgc::PathOptions springs_path(double du, double ds_max) {
-  cgc::PathOptions opt;
+cgc::path::PathOptions springs_path(double du, double ds_max) {
+  cgc::path::PathOptions opt;
   opt.u_start = 0.0;
   opt.du_first = du;
   opt.ds_max = ds_max;
@@ -113,16 +113,16 @@ cgc::PathOptions springs_path(double du, double ds_max) {
 
 TEST_CASE("path follower traces an S-shaped path through both limit points") {
   SpringsOnWall sys(3);
-  cgc::PathOptions opt = springs_path(0.02, 0.02);
+  cgc::path::PathOptions opt = springs_path(0.02, 0.02);
   opt.limit_ds = 4e-4;
   // States to record: u = 2 on the unstable part (u decreases there), and height 0.74 in contact (below the pull-off height).
-  using T = cgc::RecordTarget;
+  using T = cgc::path::RecordTarget;
   opt.record = {T{T::Quantity::u, 2.0, T::Branch::unstable, "u"}, T{T::Quantity::a, 0.74, T::Branch::any, "a"}};
-  cgc::PathFollower path(sys, opt);
+  cgc::path::PathFollower path(sys, opt);
   REQUIRE(path.setup() == 0);
-  std::vector<std::pair<std::string, cgc::PathPoint>> recorded;
-  REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
-                   [&](const T& t, const cgc::PathPoint& p, Vec) {
+  std::vector<std::pair<std::string, cgc::path::PathPoint>> recorded;
+  REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; },
+                   [&](const T& t, const cgc::path::PathPoint& p, Vec) {
                      recorded.emplace_back(t.label, p);
                      return 0;
                    }) == 0);
@@ -142,7 +142,7 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
   // Every traced state is an equilibrium and consecutive states are close: the path is
   // continuous, no branch was skipped. SNES stops at a residual norm of 1e-8 (its default
   // atol here), a residual r moves z by r / (k - T') and u(z) by at most r / k = 2e-8.
-  cgc::InteractionLaw law;
+  cgc::model::InteractionLaw law;
   for (size_t i = 1; i < pts.size(); ++i) {
     CAPTURE(i, pts[i].u, pts[i].a);
     CHECK(std::abs(u_of_height(pts[i].a) - pts[i].u) < 3e-8);
@@ -151,7 +151,7 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
 
   // The limit points, at T'(z) = k on either side of the maximum of T' (at z = 2^(-1/6)).
   const double z_in = limit_height(0.891, 3.0), z_off = limit_height(0.766, 0.891);
-  const auto jumps = cgc::find_jumps(pts);
+  const auto jumps = cgc::path::find_jumps(pts);
   REQUIRE(jumps.size() == 2);  // jump-in on approach, pull-off on retraction
   CHECK(jumps[0].kind == "jump-in");
   CHECK(jumps[1].kind == "pull-off");
@@ -175,12 +175,12 @@ TEST_CASE("path follower turns at limit points that its steps jump over") {
   // determinant changes sign. The path must still trace the whole S: every state an
   // equilibrium, approach and retraction completed, both jumps found.
   SpringsOnWall sys(2);
-  cgc::PathOptions opt = springs_path(0.1, 0.2);
+  cgc::path::PathOptions opt = springs_path(0.1, 0.2);
   opt.limit_ds = 0.05;
-  cgc::PathFollower path(sys, opt);
+  cgc::path::PathFollower path(sys, opt);
   REQUIRE(path.setup() == 0);
-  REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
-                   [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return 0; }) == 0);
+  REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; },
+                   [](const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return 0; }) == 0);
   CAPTURE(path.diagnosis());
   REQUIRE(path.completed());
   const auto& pts = path.path();
@@ -188,7 +188,7 @@ TEST_CASE("path follower turns at limit points that its steps jump over") {
     CAPTURE(i, pts[i].u, pts[i].a);
     CHECK(std::abs(u_of_height(pts[i].a) - pts[i].u) < 3e-8);  // as above
   }
-  const auto jumps = cgc::find_jumps(pts);
+  const auto jumps = cgc::path::find_jumps(pts);
   REQUIRE(jumps.size() == 2);
   CHECK(jumps[0].kind == "jump-in");
   CHECK(jumps[1].kind == "pull-off");
@@ -198,17 +198,17 @@ TEST_CASE("path followed as the experiment: stable states, jumps at the limit po
   // Following::jump on the S-curve: only states on the stable branches, the jump-in and the
   // pull-off located to jump_du in u, and each landing on the other stable branch at that u.
   SpringsOnWall sys(3);
-  cgc::PathOptions opt = springs_path(0.02, 0.05);
-  opt.following = cgc::PathOptions::Following::jump;
+  cgc::path::PathOptions opt = springs_path(0.02, 0.05);
+  opt.following = cgc::path::PathOptions::Following::jump;
   opt.jump_du = 1e-4;
-  using T = cgc::RecordTarget;
+  using T = cgc::path::RecordTarget;
   // Height 0.65 on the contact branch: reached after the jump-in lands (at 0.66).
   opt.record = {T{T::Quantity::a, 0.65, T::Branch::any, "a"}};
-  cgc::PathFollower path(sys, opt);
+  cgc::path::PathFollower path(sys, opt);
   REQUIRE(path.setup() == 0);
   int recorded = 0;
-  REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
-                   [&](const T&, const cgc::PathPoint& p, Vec) {
+  REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; },
+                   [&](const T&, const cgc::path::PathPoint& p, Vec) {
                      CHECK(p.a == Approx(0.65).margin(opt.record_tol));
                      return ++recorded, 0;
                    }) == 0);
@@ -218,7 +218,7 @@ TEST_CASE("path followed as the experiment: stable states, jumps at the limit po
   const double z_in = limit_height(0.891, 3.0), z_off = limit_height(0.766, 0.891);
   // Every state an equilibrium (as in the first test) on a stable branch: above the jump-in
   // height or below the pull-off height, never between them.
-  for (const cgc::PathPoint& p : path.path()) {
+  for (const cgc::path::PathPoint& p : path.path()) {
     CAPTURE(p.u, p.a);
     CHECK(std::abs(u_of_height(p.a) - p.u) < 3e-8);
     CHECK((p.a >= z_in || p.a <= z_off));
@@ -238,17 +238,17 @@ TEST_CASE("path followed as the experiment: stable states, jumps at the limit po
   // P at the limit point: the last two states extrapolate it along their softening lambda, here
   // k - T'(z) for every mass (the stiffness is diagonal), computed by the follower by inverse
   // iteration from the tangent.
-  cgc::InteractionLaw law;
+  cgc::model::InteractionLaw law;
   for (size_t i = 0; i < 2; ++i) {
-    const cgc::Jump& j = jumps[i];
+    const cgc::path::Jump& j = jumps[i];
     const auto& pts = path.path();
-    const auto last = std::find_if(pts.begin(), pts.end(), [&](const cgc::PathPoint& p) { return p.u == j.u; });
+    const auto last = std::find_if(pts.begin(), pts.end(), [&](const cgc::path::PathPoint& p) { return p.u == j.u; });
     REQUIRE(last != pts.end());
     REQUIRE(last != pts.begin());
-    const cgc::PathPoint &p1 = *(last - 1), &p2 = *last;
-    const double l1 = k - cgc::surface_traction(law, p1.a).derivative;
-    const double l2 = k - cgc::surface_traction(law, p2.a).derivative;
-    const double P_f = cgc::surface_traction(law, i == 0 ? z_in : z_off).value;
+    const cgc::path::PathPoint &p1 = *(last - 1), &p2 = *last;
+    const double l1 = k - cgc::model::surface_traction(law, p1.a).derivative;
+    const double l2 = k - cgc::model::surface_traction(law, p2.a).derivative;
+    const double P_f = cgc::model::surface_traction(law, i == 0 ? z_in : z_off).value;
     CAPTURE(i, p1.u, p2.u, j.P_from - P_f, j.P_limit - P_f);
     // Against the same extrapolation with the exact lambda of the states' heights. The
     // follower's lambda is that of the Jacobian at Newton's last iterate, a correction away from
@@ -277,25 +277,25 @@ TEST_CASE("the least force between states is located to minimum_du, traced and a
   // |T''| (2e-6)^2 / 2 = 1.2e-10 (|T''| < 61 there), and z is z_m to 2e-6 plus Newton's 2e-8
   // (first test); the states, 0.02 or 0.005 apart, miss it by up to |T''| (0.01)^2 / 2 = 3e-3.
   const double z_m = limit_height(0.7, 0.766, 0.0);
-  cgc::InteractionLaw law;
-  const double P_m = cgc::surface_traction(law, z_m).value;
-  for (auto following : {cgc::PathOptions::Following::trace, cgc::PathOptions::Following::jump}) {
-    const bool trace = following == cgc::PathOptions::Following::trace;
+  cgc::model::InteractionLaw law;
+  const double P_m = cgc::model::surface_traction(law, z_m).value;
+  for (auto following : {cgc::path::PathOptions::Following::trace, cgc::path::PathOptions::Following::jump}) {
+    const bool trace = following == cgc::path::PathOptions::Following::trace;
     CAPTURE(trace);
     const double stiffness = trace ? k : 4 * k;
     SpringsOnWall sys(3, stiffness);
-    cgc::PathOptions opt = springs_path(0.02, trace ? 0.02 : 0.005);
+    cgc::path::PathOptions opt = springs_path(0.02, trace ? 0.02 : 0.005);
     opt.following = following;
     opt.limit_ds = std::min(opt.limit_ds, opt.ds_max);  // (traced paths only)
     opt.minimum_du = 1e-6;
-    cgc::PathFollower path(sys, opt);
+    cgc::path::PathFollower path(sys, opt);
     REQUIRE(path.setup() == 0);
-    REQUIRE(path.run([](const cgc::PathPoint&) { return 0; },
-                     [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return 0; }) == 0);
+    REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; },
+                     [](const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return 0; }) == 0);
     REQUIRE(path.completed());
     const auto& minima = path.minima();
     REQUIRE(minima.size() == (trace ? 2u : 1u));
-    for (const cgc::PathPoint& m : minima) {
+    for (const cgc::path::PathPoint& m : minima) {
       CAPTURE(m.u, m.a, m.P - P_m);
       CHECK(std::abs(m.P - P_m) < 2e-10);
       CHECK(std::abs(m.a - z_m) < 2.1e-6);
@@ -304,7 +304,7 @@ TEST_CASE("the least force between states is located to minimum_du, traced and a
     }
     CHECK(minima.back().retracting);
     // The states themselves stay above the located minimum.
-    for (const cgc::PathPoint& p : path.path()) CHECK(p.P >= minima.back().P);
+    for (const cgc::path::PathPoint& p : path.path()) CHECK(p.P >= minima.back().P);
   }
 }
 
@@ -312,35 +312,35 @@ TEST_CASE("a checkpoint resumes into a run that records more targets, appended a
   // A newer app may add a state to record; an older checkpoint then resumes with the new
   // target unrecorded, and the path records it where it crosses it.
   SpringsOnWall sys(3);
-  cgc::PathOptions opt = springs_path(0.02, 0.05);
-  auto no_point = [](const cgc::PathPoint&) { return PetscErrorCode(0); };
-  auto no_state = [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); };
-  cgc::PathOptions first_part = opt;
+  cgc::path::PathOptions opt = springs_path(0.02, 0.05);
+  auto no_point = [](const cgc::path::PathPoint&) { return PetscErrorCode(0); };
+  auto no_state = [](const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return PetscErrorCode(0); };
+  cgc::path::PathOptions first_part = opt;
   first_part.max_steps = 5;
-  cgc::PathCheckpoint cp;
+  cgc::path::PathCheckpoint cp;
   {
-    cgc::PathFollower part(sys, first_part);
+    cgc::path::PathFollower part(sys, first_part);
     REQUIRE(part.setup() == 0);
     REQUIRE(part.run(no_point, no_state) == 0);
     REQUIRE(part.checkpoint(&cp) == 0);
   }
   REQUIRE(cp.recorded.empty());
-  using T = cgc::RecordTarget;
+  using T = cgc::path::RecordTarget;
   opt.record = {T{T::Quantity::u, 1.0, T::Branch::any, "u = 1"}};
-  cgc::PathFollower rest(sys, opt);
+  cgc::path::PathFollower rest(sys, opt);
   REQUIRE(rest.setup() == 0);
   REQUIRE(rest.resume(cp) == 0);
   int recorded = 0;
-  REQUIRE(rest.run(no_point, [&](const T&, const cgc::PathPoint& p, Vec) {
+  REQUIRE(rest.run(no_point, [&](const T&, const cgc::path::PathPoint& p, Vec) {
     CHECK(p.u == Approx(1.0).margin(opt.record_tol));
     return ++recorded, PetscErrorCode(0);
   }) == 0);
   CHECK(rest.completed());
   CHECK(recorded == 1);
   // The other way round, a checkpoint with a target this run does not have, is refused.
-  cgc::PathCheckpoint more = cp;
+  cgc::path::PathCheckpoint more = cp;
   more.recorded = {false, false};
-  cgc::PathFollower other(sys, opt);
+  cgc::path::PathFollower other(sys, opt);
   REQUIRE(other.setup() == 0);
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
   CHECK(other.resume(more) != 0);
@@ -354,19 +354,19 @@ TEST_CASE("a stop signal ends the path after the state it is on, on every rank")
   int rank;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   cgc::catch_stop_signals();
-  for (auto following : {cgc::PathOptions::Following::trace, cgc::PathOptions::Following::jump}) {
+  for (auto following : {cgc::path::PathOptions::Following::trace, cgc::path::PathOptions::Following::jump}) {
     SpringsOnWall sys(3);
-    cgc::PathOptions opt = springs_path(0.02, 0.05);
+    cgc::path::PathOptions opt = springs_path(0.02, 0.05);
     opt.following = following;
-    cgc::PathFollower path(sys, opt);
+    cgc::path::PathFollower path(sys, opt);
     REQUIRE(path.setup() == 0);
     int points = 0;
     REQUIRE(path.run(
-                [&](const cgc::PathPoint&) {
+                [&](const cgc::path::PathPoint&) {
                   if (++points == 3 && rank == 0) std::raise(SIGUSR1);
                   return 0;
                 },
-                [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return 0; }) == 0);
+                [](const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return 0; }) == 0);
     cgc::forget_stop_request();
     CAPTURE(path.diagnosis());
     CHECK(!path.completed());
@@ -381,14 +381,14 @@ TEST_CASE("a path resumed from a checkpoint goes on as if it had not stopped") {
   // after the turn, traced and followed as the experiment. The same factorisations see the same
   // matrices, so the states agree to rounding (1e-12: a fresh matrix assembles its entries in
   // another order than one kept since the start).
-  for (auto following : {cgc::PathOptions::Following::trace, cgc::PathOptions::Following::jump}) {
-    cgc::PathOptions opt = springs_path(0.02, 0.05);
+  for (auto following : {cgc::path::PathOptions::Following::trace, cgc::path::PathOptions::Following::jump}) {
+    cgc::path::PathOptions opt = springs_path(0.02, 0.05);
     opt.following = following;
     opt.minimum_du = 1e-6;  // the located minima (traced: two) are part of the checkpoint too
-    auto no_point = [](const cgc::PathPoint&) { return PetscErrorCode(0); };
-    auto no_state = [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); };
+    auto no_point = [](const cgc::path::PathPoint&) { return PetscErrorCode(0); };
+    auto no_state = [](const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return PetscErrorCode(0); };
     SpringsOnWall sys(3);
-    cgc::PathFollower whole(sys, opt);
+    cgc::path::PathFollower whole(sys, opt);
     REQUIRE(whole.setup() == 0);
     REQUIRE(whole.run(no_point, no_state) == 0);
     REQUIRE(whole.completed());
@@ -396,18 +396,18 @@ TEST_CASE("a path resumed from a checkpoint goes on as if it had not stopped") {
     const int n = static_cast<int>(ref.size());
     for (int m : {3, n / 2, n - 4}) {
       CAPTURE(static_cast<int>(following), m, n);
-      cgc::PathOptions first_part = opt;
+      cgc::path::PathOptions first_part = opt;
       first_part.max_steps = m;
-      cgc::PathCheckpoint cp;
+      cgc::path::PathCheckpoint cp;
       {
-        cgc::PathFollower part(sys, first_part);
+        cgc::path::PathFollower part(sys, first_part);
         REQUIRE(part.setup() == 0);
         REQUIRE(part.run(no_point, no_state) == 0);
         REQUIRE(!part.completed());
         REQUIRE(part.checkpoint(&cp) == 0);
       }
       REQUIRE(cp.path.size() == static_cast<size_t>(m));
-      cgc::PathFollower rest(sys, opt);
+      cgc::path::PathFollower rest(sys, opt);
       REQUIRE(rest.setup() == 0);
       REQUIRE(rest.resume(cp) == 0);
       int settled = 0;
@@ -423,7 +423,7 @@ TEST_CASE("a path resumed from a checkpoint goes on as if it had not stopped") {
       }
       CHECK(rest.jumps().size() == whole.jumps().size());
       REQUIRE(rest.minima().size() == whole.minima().size());
-      if (following == cgc::PathOptions::Following::trace) REQUIRE(!rest.minima().empty());  // (previous test)
+      if (following == cgc::path::PathOptions::Following::trace) REQUIRE(!rest.minima().empty());  // (previous test)
       for (size_t i = 0; i < rest.minima().size(); ++i) CHECK(rest.minima()[i].P == Approx(whole.minima()[i].P).margin(1e-12));
     }
   }

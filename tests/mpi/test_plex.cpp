@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "cgc/plex.hpp"
+#include "cgc/mesh/plex.hpp"
 
 namespace {
 
@@ -32,14 +32,14 @@ PetscInt global_sum(PetscInt x) {
 }  // namespace
 
 TEST_CASE("sphere scene DMPlex keeps cells, faces and constraints across ranks") {
-  const auto part = GENERATE(cgc::Partitioner::metis, cgc::Partitioner::ptscotch);
-  cgc::SphereMeshOptions opt;
+  const auto part = GENERATE(cgc::mesh::Partitioner::metis, cgc::mesh::Partitioner::ptscotch);
+  cgc::scene::SphereMeshOptions opt;
   opt.h = 1.0;
-  const cgc::CellMesh mesh = cgc::sphere_scene_mesh(opt);  // every rank builds it; rank 0's is used
+  const cgc::mesh::CellMesh mesh = cgc::scene::sphere_scene_mesh(opt);  // every rank builds it; rank 0's is used
   DM dm;
-  REQUIRE(cgc::create_plex(PETSC_COMM_WORLD, mesh, part, &dm) == 0);
+  REQUIRE(cgc::mesh::create_plex(PETSC_COMM_WORLD, mesh, part, &dm) == 0);
   std::vector<char> owned;
-  REQUIRE(cgc::owned_points(dm, &owned) == 0);
+  REQUIRE(cgc::mesh::owned_points(dm, &owned) == 0);
   PetscMPIInt size;
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
 
@@ -52,14 +52,14 @@ TEST_CASE("sphere scene DMPlex keeps cells, faces and constraints across ranks")
   if (size > 1) CHECK(local_cells < 1.1 * mesh.num_cells() / size);
 
   int faces_sphere = 0, faces_block = 0, fixed_r = 0, driven_z = 0;
-  for (int f = 0; f < mesh.num_faces(); ++f) (mesh.face_body[f] == cgc::sphere_body ? faces_sphere : faces_block)++;
+  for (int f = 0; f < mesh.num_faces(); ++f) (mesh.face_body[f] == cgc::scene::sphere_body ? faces_sphere : faces_block)++;
   for (const auto& c : mesh.constraints) {
-    fixed_r += c[0] == cgc::Constraint::fixed;
-    driven_z += c[1] == cgc::Constraint::driven_minus;
+    fixed_r += c[0] == cgc::mesh::Constraint::fixed;
+    driven_z += c[1] == cgc::mesh::Constraint::driven_minus;
   }
-  CHECK(global_sum(owned_in_label(dm, "contact", cgc::sphere_body, owned)) == faces_sphere);
-  CHECK(global_sum(owned_in_label(dm, "contact", cgc::block_body, owned)) == faces_block);
-  CHECK(global_sum(owned_in_label(dm, "bc_0", static_cast<PetscInt>(cgc::Constraint::fixed), owned)) == fixed_r);
-  CHECK(global_sum(owned_in_label(dm, "bc_1", static_cast<PetscInt>(cgc::Constraint::driven_minus), owned)) == driven_z);
+  CHECK(global_sum(owned_in_label(dm, "contact", cgc::scene::sphere_body, owned)) == faces_sphere);
+  CHECK(global_sum(owned_in_label(dm, "contact", cgc::scene::block_body, owned)) == faces_block);
+  CHECK(global_sum(owned_in_label(dm, "bc_0", static_cast<PetscInt>(cgc::mesh::Constraint::fixed), owned)) == fixed_r);
+  CHECK(global_sum(owned_in_label(dm, "bc_1", static_cast<PetscInt>(cgc::mesh::Constraint::driven_minus), owned)) == driven_z);
   DMDestroy(&dm);
 }

@@ -6,14 +6,14 @@
 #include <cmath>
 #include <vector>
 
-#include "cgc/sphere_report.hpp"
-#include "cgc/sphere_scene.hpp"
+#include "cgc/scene/sphere_report.hpp"
+#include "cgc/scene/sphere_scene.hpp"
 
 namespace {
 
 // The coarse CI variant: rigid flat, small-strain bulk, 1 r0 elements at the contact.
-cgc::SphereSceneOptions coarse_scene(cgc::Kinematics kinematics = cgc::Kinematics::small) {
-  cgc::SphereSceneOptions o;
+cgc::scene::SphereSceneOptions coarse_scene(cgc::element::Kinematics kinematics = cgc::element::Kinematics::small) {
+  cgc::scene::SphereSceneOptions o;
   o.rigid_flat = true;
   o.kinematics = kinematics;
   o.mesh.h = 1.0;
@@ -29,24 +29,24 @@ cgc::SphereSceneOptions coarse_scene(cgc::Kinematics kinematics = cgc::Kinematic
 }
 
 struct Traced {
-  std::vector<cgc::PathPoint> path;
-  std::vector<cgc::Jump> jumps;
+  std::vector<cgc::path::PathPoint> path;
+  std::vector<cgc::path::Jump> jumps;
   std::vector<double> residual;  // equilibrium residual norm at every state
   bool completed = false;
 };
 
-Traced trace(MPI_Comm comm, const cgc::SphereSceneOptions& o) {
+Traced trace(MPI_Comm comm, const cgc::scene::SphereSceneOptions& o) {
   Traced t;
-  std::unique_ptr<cgc::Problem> owner;
-  REQUIRE(cgc::make_problem(comm, cgc::sphere_mesh(o), cgc::Partitioner::metis, cgc::sphere_problem_spec(o), &owner) == 0);
-  cgc::Problem& problem = *owner;
-  cgc::PathFollower path(problem, cgc::sphere_path_options(o, cgc::sphere_maugis(o)));
+  std::unique_ptr<cgc::assembly::Problem> owner;
+  REQUIRE(cgc::assembly::make_problem(comm, cgc::scene::sphere_mesh(o), cgc::mesh::Partitioner::metis, cgc::scene::sphere_problem_spec(o), &owner) == 0);
+  cgc::assembly::Problem& problem = *owner;
+  cgc::path::PathFollower path(problem, cgc::scene::sphere_path_options(o, cgc::scene::sphere_maugis(o)));
   REQUIRE(path.setup() == 0);
   Vec x, r;
   VecDuplicate(problem.template_vector(), &r);
   PetscInt n;
   VecGetLocalSize(r, &n);
-  auto on_point = [&](const cgc::PathPoint& p) {
+  auto on_point = [&](const cgc::path::PathPoint& p) {
     // Re-evaluate R(x, u) at the accepted state (the x part of the bordered state).
     const PetscScalar* a;
     bool dom = false;
@@ -60,7 +60,7 @@ Traced trace(MPI_Comm comm, const cgc::SphereSceneOptions& o) {
     t.residual.push_back(dom ? 1e300 : norm);
     return PetscErrorCode(0);
   };
-  REQUIRE(path.run(on_point, [](const cgc::RecordTarget&, const cgc::PathPoint&, Vec) { return PetscErrorCode(0); }) == 0);
+  REQUIRE(path.run(on_point, [](const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return PetscErrorCode(0); }) == 0);
   VecDestroy(&r);
   t.path = path.path();
   t.jumps = path.jumps();
@@ -71,7 +71,7 @@ Traced trace(MPI_Comm comm, const cgc::SphereSceneOptions& o) {
 }  // namespace
 
 TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in equilibrium") {
-  const cgc::SphereSceneOptions o = coarse_scene();
+  const cgc::scene::SphereSceneOptions o = coarse_scene();
   const Traced t = trace(PETSC_COMM_WORLD, o);
   REQUIRE(t.completed);
   const double R = o.R();
@@ -93,7 +93,7 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
   // branch: the first jump-in lands in contact, the last pull-off apart. (On this coarse mesh
   // the surface snaps ring by ring: small extra limit points can catch the retraction once
   // more before it separates.)
-  const auto jumps = cgc::find_jumps(t.path);
+  const auto jumps = cgc::path::find_jumps(t.path);
   REQUIRE(jumps.size() >= 2);
   for (const auto& j : jumps) {
     CAPTURE(j.kind, j.u, j.P_from, j.P_to, j.a_to);
@@ -112,8 +112,8 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
   // 2.5 % of |P_c| around the refined values, holds that and the run-to-run spread of the limit
   // points' sampling; a sign or factor error in the law, the contact force or E* moves them by
   // far more.
-  const auto c = cgc::compare_with_maugis(t.path, t.jumps, cgc::sphere_maugis(o), R);
-  const double Pc = cgc::sphere_maugis(o).load_control_pulloff().P;
+  const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, cgc::scene::sphere_maugis(o), R);
+  const double Pc = cgc::scene::sphere_maugis(o).load_control_pulloff().P;
   CHECK((c.pulloff_load - Pc) / std::abs(Pc) == Approx(-0.143).margin(0.025));
   CHECK(c.P_error_max == Approx(0.143).margin(0.025));
   CHECK(c.compared_states >= 5);
@@ -123,11 +123,11 @@ TEST_CASE("coarse sphere scene, finite strain: pull-off within its measured band
   // Finite strain, same coarse mesh: at h = 0.25 r0 the pull-off is 9.9 % stronger than Maugis'
   // (its kinematics account for 4 % of the 14 % above); this mesh measured 11.4 %. Band 2.5 % of
   // |P_c| as above.
-  const cgc::SphereSceneOptions o = coarse_scene(cgc::Kinematics::finite);
+  const cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
   const Traced t = trace(PETSC_COMM_WORLD, o);
   REQUIRE(t.completed);
-  const auto c = cgc::compare_with_maugis(t.path, t.jumps, cgc::sphere_maugis(o), o.R());
-  const double Pc = cgc::sphere_maugis(o).load_control_pulloff().P;
+  const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, cgc::scene::sphere_maugis(o), o.R());
+  const double Pc = cgc::scene::sphere_maugis(o).load_control_pulloff().P;
   CHECK((c.pulloff_load - Pc) / std::abs(Pc) == Approx(-0.099).margin(0.025));
   CHECK(c.has_jumpin);
   CHECK(c.has_pulloff_displacement);
@@ -139,9 +139,9 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   // same final separation and the same load-control pull-off (the least P, on a stable part).
   // Which of the small ring-by-ring snaps of this coarse mesh it meets in between depends on
   // where each jump lands, so the two need not meet the same ones.
-  cgc::SphereSceneOptions o = coarse_scene();
+  cgc::scene::SphereSceneOptions o = coarse_scene();
   const Traced traced = trace(PETSC_COMM_WORLD, o);
-  o.path.following = cgc::PathOptions::Following::jump;
+  o.path.following = cgc::path::PathOptions::Following::jump;
   const Traced jumped = trace(PETSC_COMM_WORLD, o);
   REQUIRE(traced.completed);
   REQUIRE(jumped.completed);
@@ -157,8 +157,8 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   REQUIRE(jj.size() >= 2);
   const double du = o.path.jump_du;  // jumps are located to jump_du; the traced ones to 1e-5 r0
   // The traced path's limit point that a jump is at (tj.end(): none).
-  auto traced_twin = [&](const cgc::Jump& j) {
-    return std::find_if(tj.begin(), tj.end(), [&](const cgc::Jump& t) { return t.kind == j.kind && std::abs(t.u - j.u) < du; });
+  auto traced_twin = [&](const cgc::path::Jump& j) {
+    return std::find_if(tj.begin(), tj.end(), [&](const cgc::path::Jump& t) { return t.kind == j.kind && std::abs(t.u - j.u) < du; });
   };
   for (const auto& j : jj) {
     CAPTURE(j.kind, j.u, j.P_from);
@@ -171,7 +171,7 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   CHECK(jj.back().u == Approx(tj.back().u).margin(du));
   // At a limit point P departs from its value like the square root of the distance in u, so
   // locating it to jump_du moves the force left there by about 0.5 % of |P_c| (measured).
-  const auto model = cgc::sphere_maugis(o);
+  const auto model = cgc::scene::sphere_maugis(o);
   const double Pc = std::abs(model.load_control_pulloff().P);
   CHECK(jj.back().P_from == Approx(tj.back().P_from).margin(0.01 * Pc));
   // Extrapolated to the limit point along the softening of the last two states (Jump::P_limit),
@@ -193,13 +193,13 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   // The least P is where dP/du = 0, sampled by states up to ds_max = 0.25 r0 apart there: a
   // sampled minimum misses the true one by up to |P''| (ds_max / 2)^2 / 2, a few 0.1 % of |P_c|
   // at the curvature of this part (the two measured 0.16 % apart).
-  const auto t = cgc::compare_with_maugis(traced.path, tj, model, o.R());
-  const auto j = cgc::compare_with_maugis(jumped.path, jj, model, o.R());
+  const auto t = cgc::scene::compare_with_maugis(traced.path, tj, model, o.R());
+  const auto j = cgc::scene::compare_with_maugis(jumped.path, jj, model, o.R());
   CHECK(j.pulloff_load == Approx(t.pulloff_load).margin(5e-3 * Pc));
 }
 
 TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
-  const cgc::SphereSceneOptions o = coarse_scene();
+  const cgc::scene::SphereSceneOptions o = coarse_scene();
   PetscMPIInt rank, size;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
@@ -235,8 +235,8 @@ TEST_CASE("coarse sphere scene: body-force and surface-force formulations agree 
   // exactly. Both runs use the same cut-off (20 r0): the remaining difference is the taper,
   // applied to B and to T separately (a tail beyond 18 r0), and the sampling of the minimum of
   // P by different paths. Measured: 0.13 %; tolerance 0.5 %.
-  auto run = [](cgc::Formulation f) {
-    cgc::SphereSceneOptions o = coarse_scene(cgc::Kinematics::finite);
+  auto run = [](cgc::assembly::Formulation f) {
+    cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
     o.gamma_W = 1155;
     o.lambda = 0.1;
     o.cutoff = 20;
@@ -252,7 +252,7 @@ TEST_CASE("coarse sphere scene: body-force and surface-force formulations agree 
     for (const auto& p : t.path) Pmin = std::min(Pmin, p.P);
     return Pmin;
   };
-  const double sf = run(cgc::Formulation::SF), bf = run(cgc::Formulation::BF);
+  const double sf = run(cgc::assembly::Formulation::SF), bf = run(cgc::assembly::Formulation::BF);
   CAPTURE(sf, bf);
   CHECK(bf == Approx(sf).epsilon(5e-3));
 }

@@ -10,14 +10,15 @@
 
 #include <Eigen/Dense>
 
-#include "cgc/coupling.hpp"
-#include "cgc/law.hpp"
-#include "cgc/obstacle.hpp"
-#include "cgc/surface.hpp"
+#include "cgc/element/coupling.hpp"
+#include "cgc/model/law.hpp"
+#include "cgc/model/obstacle.hpp"
+#include "cgc/element/surface.hpp"
 
 namespace cgc::fixtures {
 
-constexpr double pi = 3.14159265358979323846;
+using namespace cgc::model;
+using namespace cgc::element;
 
 class TestHalfSpace : public RigidObstacle {
 public:

@@ -10,10 +10,12 @@
 #include <random>
 #include <vector>
 
-#include "cgc/bodyforce.hpp"
+#include "cgc/element/bodyforce.hpp"
 #include "interaction_fixtures.hpp"
 
 using namespace cgc;
+using namespace cgc::model;
+using namespace cgc::element;
 using namespace cgc::fixtures;
 
 namespace {

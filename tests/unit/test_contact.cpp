@@ -9,10 +9,12 @@
 #include <random>
 #include <vector>
 
-#include "cgc/contact.hpp"
+#include "cgc/element/contact.hpp"
 #include "interaction_fixtures.hpp"
 
 using namespace cgc;
+using namespace cgc::model;
+using namespace cgc::element;
 using namespace cgc::fixtures;
 
 namespace {

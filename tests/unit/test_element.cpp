@@ -9,9 +9,11 @@
 #include <random>
 #include <vector>
 
-#include "cgc/element.hpp"
+#include "cgc/element/q1p0.hpp"
 
 using namespace cgc;
+using namespace cgc::model;
+using namespace cgc::element;
 
 namespace {
 

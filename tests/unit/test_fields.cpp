@@ -10,12 +10,12 @@
 #include <regex>
 #include <sstream>
 
-#include "cgc/fields.hpp"
+#include "cgc/io/fields.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using States = std::vector<std::pair<double, cgc::FieldMesh>>;
+using States = std::vector<std::pair<double, cgc::mesh::FieldMesh>>;
 
 // A fresh directory under the system temp dir, removed afterwards unless CGC_KEEP_TEST_OUTPUT is
 // set (then its path is printed, for inspecting the files by hand).
@@ -51,8 +51,8 @@ std::vector<double> irrational(std::size_t n, double offset) {
 }
 
 // Two quads side by side in the (r, z) plane, nodes 0..2 at z = 0 and 3..5 at z = 1.
-cgc::FieldMesh quad_mesh(double offset) {
-  cgc::FieldMesh m;
+cgc::mesh::FieldMesh quad_mesh(double offset) {
+  cgc::mesh::FieldMesh m;
   m.dim = 2;
   m.coords = {0, 0, 1, 0, 2, 0, 0, 1, 1, 1, 2, 1};
   const std::vector<double> shift = irrational(12, offset + 100.0);
@@ -66,8 +66,8 @@ cgc::FieldMesh quad_mesh(double offset) {
 }
 
 // The unit cube as one hexahedron in VTK order.
-cgc::FieldMesh hex_mesh() {
-  cgc::FieldMesh m;
+cgc::mesh::FieldMesh hex_mesh() {
+  cgc::mesh::FieldMesh m;
   m.dim = 3;
   m.coords = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
   m.cells = {0, 1, 2, 3, 4, 5, 6, 7};
@@ -95,16 +95,16 @@ std::vector<std::size_t> shape(std::size_t count, int components) {
 void check_dataset(const std::string& h5, const std::string& path, const std::vector<std::size_t>& dims,
                    const std::vector<double>& values) {
   CAPTURE(path);
-  const cgc::H5Array a = cgc::read_h5_dataset(h5, path);
+  const cgc::io::H5Array a = cgc::io::read_h5_dataset(h5, path);
   CHECK(a.shape == dims);
   CHECK(a.values == values);  // exact: doubles stored as IEEE binary64, ints converted exactly
 }
 
-void check_state(const std::string& h5, std::size_t i, double value, const cgc::FieldMesh& m) {
+void check_state(const std::string& h5, std::size_t i, double value, const cgc::mesh::FieldMesh& m) {
   const std::string g = "/state_" + std::to_string(i);
   const std::size_t npe = m.dim == 2 ? 4 : 8, nn = m.coords.size() / m.dim, nc = m.cells.size() / npe;
-  CHECK(cgc::read_h5_attribute(h5, g, "time") == std::vector<double>{value});
-  CHECK(cgc::read_h5_attribute(h5, g, "dim") == std::vector<double>{double(m.dim)});
+  CHECK(cgc::io::read_h5_attribute(h5, g, "time") == std::vector<double>{value});
+  CHECK(cgc::io::read_h5_attribute(h5, g, "dim") == std::vector<double>{double(m.dim)});
   std::vector<double> xyz = m.coords;
   if (m.dim == 2) xyz = padded(m.coords, 2);  // (r, z) -> (r, z, 0)
   check_dataset(h5, g + "/geometry", {nn, 3}, xyz);
@@ -146,7 +146,7 @@ int check_data_items(const std::string& xmf_text, const std::string& h5) {
     const bool topology = m.str(5).find("/topology") != std::string::npos;
     CHECK(m.str(2) == (topology ? "Int" : "Float"));
     CHECK(m.str(3) == (topology ? "4" : "8"));
-    CHECK(m.str(1) == dims_text(cgc::read_h5_dataset(h5, m.str(5)).shape));
+    CHECK(m.str(1) == dims_text(cgc::io::read_h5_dataset(h5, m.str(5)).shape));
   }
   return count;
 }
@@ -163,7 +163,7 @@ const char* attribute_type(int components) {
 }
 
 // The grid of state i: its time, topology, and one attribute per field pointing at its dataset.
-void check_grid(const std::string& xmf_text, std::size_t i, double value, const cgc::FieldMesh& m) {
+void check_grid(const std::string& xmf_text, std::size_t i, double value, const cgc::mesh::FieldMesh& m) {
   const std::string g = "state_" + std::to_string(i);
   const std::size_t begin = xmf_text.find("<Grid Name=\"" + g + "\" GridType=\"Uniform\">");
   REQUIRE(begin != std::string::npos);
@@ -175,7 +175,7 @@ void check_grid(const std::string& xmf_text, std::size_t i, double value, const 
   CHECK(grid.find(std::string("TopologyType=\"") + (m.dim == 2 ? "Quadrilateral" : "Hexahedron") +
                   "\" NumberOfElements=\"" + std::to_string(m.cells.size() / npe) + "\"") != std::string::npos);
   CHECK(grid.find("<Geometry GeometryType=\"XYZ\">") != std::string::npos);
-  auto check_attributes = [&](const std::vector<cgc::Field>& fields, const std::string& center,
+  auto check_attributes = [&](const std::vector<cgc::mesh::Field>& fields, const std::string& center,
                               const std::string& group) {
     for (const auto& f : fields) {
       CAPTURE(f.name);
@@ -211,32 +211,32 @@ TEST_CASE("fields: quad states and a hex read back exactly, XDMF consistent", "[
     States states = {{0.0, quad_mesh(0.0)}, {0.25, quad_mesh(1.0)}};
     states[1].second.cell_fields.pop_back();  // meshes and field sets may differ between states
     const std::string base = dir.file("quads");
-    cgc::write_xdmf(base, states);
+    cgc::io::write_xdmf(base, states);
     check_files(base, states);
   }
   SECTION("one hexahedron") {
     const States states = {{std::sqrt(2.0), hex_mesh()}};
     const std::string base = dir.file("hex");
-    cgc::write_xdmf(base, states);
+    cgc::io::write_xdmf(base, states);
     check_files(base, states);
   }
 }
 
 TEST_CASE("fields: I/O errors name the file", "[fields]") {
   const std::string base = "/nonexistent_cgc_dir/sub/out";
-  REQUIRE_THROWS_WITH(cgc::write_xdmf(base, {{0.0, quad_mesh(0.0)}}), Catch::Contains(base + ".h5"));
-  REQUIRE_THROWS_AS(cgc::write_xdmf(base, {{0.0, quad_mesh(0.0)}}), std::runtime_error);
-  REQUIRE_THROWS_WITH(cgc::read_h5_dataset(base + ".h5", "/state_0/geometry"), Catch::Contains(base + ".h5"));
+  REQUIRE_THROWS_WITH(cgc::io::write_xdmf(base, {{0.0, quad_mesh(0.0)}}), Catch::Contains(base + ".h5"));
+  REQUIRE_THROWS_AS(cgc::io::write_xdmf(base, {{0.0, quad_mesh(0.0)}}), std::runtime_error);
+  REQUIRE_THROWS_WITH(cgc::io::read_h5_dataset(base + ".h5", "/state_0/geometry"), Catch::Contains(base + ".h5"));
 
   const TempDir dir;
   const std::string good = dir.file("good");
-  cgc::write_xdmf(good, {{0.0, quad_mesh(0.0)}});
-  REQUIRE_THROWS_WITH(cgc::read_h5_dataset(good + ".h5", "/state_0/cell/nothing"),
+  cgc::io::write_xdmf(good, {{0.0, quad_mesh(0.0)}});
+  REQUIRE_THROWS_WITH(cgc::io::read_h5_dataset(good + ".h5", "/state_0/cell/nothing"),
                       Catch::Contains("/state_0/cell/nothing") && Catch::Contains(good + ".h5"));
-  REQUIRE_THROWS_WITH(cgc::read_h5_attribute(good + ".h5", "/state_0", "nothing"),
+  REQUIRE_THROWS_WITH(cgc::io::read_h5_attribute(good + ".h5", "/state_0", "nothing"),
                       Catch::Contains("nothing") && Catch::Contains(good + ".h5"));
   // Not an HDF5 file: the .xmf text.
-  REQUIRE_THROWS_WITH(cgc::read_h5_dataset(good + ".xmf", "/state_0/geometry"), Catch::Contains(good + ".xmf"));
+  REQUIRE_THROWS_WITH(cgc::io::read_h5_dataset(good + ".xmf", "/state_0/geometry"), Catch::Contains(good + ".xmf"));
 }
 
 TEST_CASE("fields: inconsistent input is rejected before any file is written", "[fields]") {
@@ -244,16 +244,16 @@ TEST_CASE("fields: inconsistent input is rejected before any file is written", "
   const std::string base = dir.file("bad");
   auto rejected = [&](const States& states, const std::string& member) {
     CAPTURE(member);
-    REQUIRE_THROWS_WITH(cgc::write_xdmf(base, states), Catch::Contains(member));
-    REQUIRE_THROWS_AS(cgc::write_xdmf(base, states), std::invalid_argument);
+    REQUIRE_THROWS_WITH(cgc::io::write_xdmf(base, states), Catch::Contains(member));
+    REQUIRE_THROWS_AS(cgc::io::write_xdmf(base, states), std::invalid_argument);
     CHECK_FALSE(fs::exists(base + ".h5"));
     CHECK_FALSE(fs::exists(base + ".xmf"));
   };
-  const cgc::FieldMesh ok = quad_mesh(0.0);
+  const cgc::mesh::FieldMesh ok = quad_mesh(0.0);
   rejected({}, "states");
   rejected({{1.0, ok}, {1.0, ok}}, "states[1] value");
   rejected({{std::nan(""), ok}}, "states[0] value");
-  cgc::FieldMesh m = ok;
+  cgc::mesh::FieldMesh m = ok;
   m.dim = 4;
   rejected({{0.0, m}}, "dim");
   m = ok;

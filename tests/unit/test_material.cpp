@@ -6,9 +6,10 @@
 #include <cmath>
 #include <random>
 
-#include "cgc/material.hpp"
+#include "cgc/model/material.hpp"
 
 using namespace cgc;
+using namespace cgc::model;
 
 namespace {
 

@@ -14,10 +14,10 @@
 #include <limits>
 #include <vector>
 
-#include "cgc/law.hpp"
-#include "cgc/maugis.hpp"
+#include "cgc/model/law.hpp"
+#include "cgc/model/maugis.hpp"
 
-namespace mg = cgc::maugis;
+namespace mg = cgc::model::maugis;
 
 namespace {
 constexpr double pi = 3.14159265358979323846;
@@ -400,13 +400,13 @@ TEST_CASE("maugis: bad input is rejected with the parameter named", "[maugis]") 
 }
 
 TEST_CASE("maugis: mapping of the CGC law and the reference sphere scene", "[maugis]") {
-  cgc::InteractionLaw law;
+  cgc::model::InteractionLaw law;
   law.r0 = 1.0;
   law.w0 = 1.0 / 11.55;  // gamma_W = E/w0 = 11.55 with E = 1
   // Independent constants of (E4): the maximum tension by GSL Brent minimisation of T(r), the
   // work of adhesion by QAGIU of -T from the zero-traction gap.
   gsl_set_error_handler_off();
-  std::function<double(double)> T = [&](double r) { return cgc::surface_traction(law, r).value; };
+  std::function<double(double)> T = [&](double r) { return cgc::model::surface_traction(law, r).value; };
   gsl_function fn{&call, &T};
   gsl_min_fminimizer* mn = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
   gsl_min_fminimizer_set(mn, &fn, 0.8, 0.6, 1.5);

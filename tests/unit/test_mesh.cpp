@@ -3,13 +3,13 @@
 
 #include <cmath>
 
-#include "cgc/mesh.hpp"
+#include "cgc/scene/scene_mesh.hpp"
 
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-double cell_area(const cgc::CellMesh& m, int c, double* min_area) {
+double cell_area(const cgc::mesh::CellMesh& m, int c, double* min_area) {
   double a = 0;  // shoelace formula over the 4 nodes in kernel order
   for (int k = 0; k < 4; ++k) {
     const int p = m.cells[4 * c + k], q = m.cells[4 * c + (k + 1) % 4];
@@ -22,7 +22,7 @@ double cell_area(const cgc::CellMesh& m, int c, double* min_area) {
 }  // namespace
 
 TEST_CASE("graded node distribution", "[mesh]") {
-  const auto x = cgc::graded_nodes(10.0, 0.5, 2.0, 1.2);
+  const auto x = cgc::scene::graded_nodes(10.0, 0.5, 2.0, 1.2);
   REQUIRE(x.front() == 0.0);
   REQUIRE(x.back() == 10.0);
   // Sizes are h inside the uniform zone, then grow by at most the ratio (the last one absorbs
@@ -34,25 +34,25 @@ TEST_CASE("graded node distribution", "[mesh]") {
     if (i > 1 && i + 1 < x.size()) CHECK(size <= 1.2 * (x[i - 1] - x[i - 2]) + 1e-12);
     if (i + 1 == x.size()) CHECK(size <= 1.5 * 1.2 * (x[i - 1] - x[i - 2]));
   }
-  REQUIRE_THROWS_AS(cgc::graded_nodes(1.0, -0.1, 0.0, 1.1), std::invalid_argument);
+  REQUIRE_THROWS_AS(cgc::scene::graded_nodes(1.0, -0.1, 0.0, 1.1), std::invalid_argument);
 }
 
 TEST_CASE("sphere scene mesh: areas, orientation, contact faces", "[mesh]") {
-  cgc::SphereMeshOptions opt;
+  cgc::scene::SphereMeshOptions opt;
   opt.h = 1.0;
   const bool rigid = GENERATE(false, true);
   opt.rigid_flat = rigid;
-  const cgc::CellMesh m = cgc::sphere_scene_mesh(opt);
+  const cgc::mesh::CellMesh m = cgc::scene::sphere_scene_mesh(opt);
   double sphere_area = 0, block_area = 0, min_area = 1e300;
   for (int c = 0; c < m.num_cells(); ++c)
-    (m.cell_body[c] == cgc::sphere_body ? sphere_area : block_area) += cell_area(m, c, &min_area);
+    (m.cell_body[c] == cgc::scene::sphere_body ? sphere_area : block_area) += cell_area(m, c, &min_area);
   CAPTURE(rigid, m.num_cells(), m.num_nodes());
   CHECK(min_area > 0);  // every cell counterclockwise, none degenerate
   // The quarter disk less the circular segments cut off by the straight surface faces; what
   // remains is roundoff of summing ~1e3 cell areas.
   double segments = 0;
   for (int f = 0; f < m.num_faces(); ++f) {
-    if (m.face_body[f] != cgc::sphere_body) continue;
+    if (m.face_body[f] != cgc::scene::sphere_body) continue;
     const int a = m.contact_faces[2 * f], b = m.contact_faces[2 * f + 1];
     const double chord = std::hypot(m.coords[2 * b] - m.coords[2 * a], m.coords[2 * b + 1] - m.coords[2 * a + 1]);
     const double phi = 2 * std::asin(0.5 * chord / opt.R);
@@ -68,7 +68,7 @@ TEST_CASE("sphere scene mesh: areas, orientation, contact faces", "[mesh]") {
     const double tr = m.coords[2 * b] - m.coords[2 * a], tz = m.coords[2 * b + 1] - m.coords[2 * a + 1];
     const double nz = -tr;  // z component of the outward normal (t_z, -t_r)
     const double zmid = 0.5 * (m.coords[2 * a + 1] + m.coords[2 * b + 1]);
-    if (m.face_body[f] == cgc::sphere_body) {
+    if (m.face_body[f] == cgc::scene::sphere_body) {
       const double rmid = 0.5 * (m.coords[2 * a] + m.coords[2 * b]);
       CHECK(tz * rmid - tr * (zmid - opt.R) > 0);  // n . (x - centre) > 0
     } else {
@@ -87,15 +87,15 @@ TEST_CASE("sphere scene mesh: areas, orientation, contact faces", "[mesh]") {
       b = m.cell_body[c];
     }
   CHECK(shared == 0);
-  REQUIRE_THROWS_WITH(([&] { auto o = opt; o.h = -1; cgc::sphere_scene_mesh(o); }()),
+  REQUIRE_THROWS_WITH(([&] { auto o = opt; o.h = -1; cgc::scene::sphere_scene_mesh(o); }()),
                       Catch::Contains("h (element size"));
 }
 
 TEST_CASE("indent scene mesh: volume, surface, constraints", "[mesh]") {
-  cgc::IndentMeshOptions opt;
+  cgc::scene::IndentMeshOptions opt;
   const int n = GENERATE(4, 10);
   opt.elements_per_R0 = n;
-  const cgc::CellMesh m = cgc::indent_scene_mesh(opt);
+  const cgc::mesh::CellMesh m = cgc::scene::indent_scene_mesh(opt);
   // Hexahedra of a tensor grid are boxes: volume = product of the spacings, exact to roundoff.
   double volume = 0;
   for (int c = 0; c < m.num_cells(); ++c) {
@@ -117,9 +117,9 @@ TEST_CASE("indent scene mesh: volume, surface, constraints", "[mesh]") {
   // The first element under the indenter has size R0 / n.
   CHECK(m.coords[3] == Approx(R0 / n));
   int driven = 0;
-  for (const auto& c : m.constraints) driven += c[2] == cgc::Constraint::driven_plus;
+  for (const auto& c : m.constraints) driven += c[2] == cgc::mesh::Constraint::driven_plus;
   const int nx = static_cast<int>(std::lround(std::sqrt(m.num_faces()))) + 1;
   CHECK(driven == nx * nx);  // the whole substrate side
-  REQUIRE_THROWS_WITH(([&] { auto o = opt; o.elements_per_R0 = 1; cgc::indent_scene_mesh(o); }()),
+  REQUIRE_THROWS_WITH(([&] { auto o = opt; o.elements_per_R0 = 1; cgc::scene::indent_scene_mesh(o); }()),
                       Catch::Contains("elements along R0"));
 }

@@ -1,7 +1,7 @@
 // Tests of the bracketed minimiser (cgc/minimum.hpp) against minima known in closed form: it
 // must land within its promise (2 tol of the true minimum) on smooth, kinked and lopsided
 // functions, in about as few evaluations as its method allows.
-#include "cgc/minimum.hpp"
+#include "cgc/path/minimum.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -17,7 +17,7 @@ struct Located {
 };
 
 Located minimise(const std::function<double(double)>& f, double a, double x, double b, double tol) {
-  cgc::BracketedMinimum m(a, f(a), x, f(x), b, f(b), tol);
+  cgc::path::BracketedMinimum m(a, f(a), x, f(x), b, f(b), tol);
   double t;
   while (m.next(&t) && m.evaluations() < 200) m.tell(t, f(t));
   UNSCOPED_INFO("evaluations " << m.evaluations() << " x " << m.x());
@@ -68,11 +68,11 @@ TEST_CASE("bracketed minimum: a kink and a lopsided minimum, no slower than gold
 }
 
 TEST_CASE("bracketed minimum: a bracket the method cannot trust is refused", "[minimum]") {
-  CHECK_THROWS_AS(cgc::BracketedMinimum(0, 1, 2, 0, 1, 1, 1e-6), std::invalid_argument);   // x outside
-  CHECK_THROWS_AS(cgc::BracketedMinimum(0, 1, 0.5, 2, 1, 1, 1e-6), std::invalid_argument); // x not lowest
-  CHECK_THROWS_AS(cgc::BracketedMinimum(0, 1, 0.5, 0, 1, 1, 0), std::invalid_argument);    // tol
+  CHECK_THROWS_AS(cgc::path::BracketedMinimum(0, 1, 2, 0, 1, 1, 1e-6), std::invalid_argument);   // x outside
+  CHECK_THROWS_AS(cgc::path::BracketedMinimum(0, 1, 0.5, 2, 1, 1, 1e-6), std::invalid_argument); // x not lowest
+  CHECK_THROWS_AS(cgc::path::BracketedMinimum(0, 1, 0.5, 0, 1, 1, 0), std::invalid_argument);    // tol
   // Reversed ends are the same bracket.
-  cgc::BracketedMinimum m(1, 1, 0.5, 0, 0, 1, 1e-6);
+  cgc::path::BracketedMinimum m(1, 1, 0.5, 0, 0, 1, 1e-6);
   double t;
   REQUIRE(m.next(&t));
   CHECK(t > 0);

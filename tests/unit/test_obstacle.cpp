@@ -3,7 +3,7 @@
 // the square cross-section), derivatives against central differences in every region (face,
 // edge, tip, inside; also close to the region boundaries), continuity along a path through all
 // regions, the distance against brute-force sampling of the surface, and the symmetries.
-#include "cgc/obstacle.hpp"
+#include "cgc/model/obstacle.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -18,7 +18,7 @@
 
 namespace {
 
-using cgc::Closest;
+using cgc::model::Closest;
 using cgc::Mat3;
 using cgc::Vec3;
 constexpr double pi = 3.14159265358979323846;
@@ -44,7 +44,7 @@ constexpr double fd_step = 1e-6;
 // are exact). Points have |y| <~ 1 and a lever >= 0.02: roundoff ~ eps |y| / h ~ 2e-10 (for
 // n_p: eps / h against a scale >= 1) and truncation ~ (h / lever)^2 <= 3e-9 (n_p's third
 // derivative ~ 1/lever^3 against 1/lever); 1e-8 bounds both.
-void check_derivatives(const cgc::RigidObstacle& body, const Vec3& x) {
+void check_derivatives(const cgc::model::RigidObstacle& body, const Vec3& x) {
   const Closest c = body.closest(x);
   const double dn_scale = std::max(1.0 / std::abs(c.r), c.dn_dx.norm());
   for (int k = 0; k < 3; ++k) {
@@ -174,7 +174,7 @@ TEST_CASE("obstacle: half-space closed form and derivatives", "[obstacle]") {
   auto rng = rng_for(seed);
   const Vec3 p(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
   const Vec3 n = Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)).normalized();
-  const cgc::HalfSpace plane(p, n);
+  const cgc::model::HalfSpace plane(p, n);
   const Vec3 x(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, -2, 2));
   CAPTURE(seed, x.transpose());
   const Closest c = plane.closest(x);
@@ -194,7 +194,7 @@ TEST_CASE("obstacle: sphere closed form and derivatives", "[obstacle]") {
   auto rng = rng_for(seed);
   const Vec3 c0(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
   const double R = uniform(rng, 0.3, 3);
-  const cgc::Sphere sphere(c0, R);
+  const cgc::model::Sphere sphere(c0, R);
   // Directions at random, distances from well inside (r = -0.9 R) to outside (r = R).
   const Vec3 d = Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)).normalized();
   // |r| >= 0.05 R keeps the derivative test's scale max(1/|r|, |dn/dx|) near |dn/dx|.
@@ -212,24 +212,24 @@ TEST_CASE("obstacle: parameters are validated with messages naming them", "[obst
   using Catch::Matchers::Contains;
   const double nan = std::nan("");
   for (const Vec3& n : {Vec3(2, 0, 0), Vec3(0, 0, 0), Vec3(0.6, 0.8, 1e-5), Vec3(nan, 0, 1)})
-    REQUIRE_THROWS_WITH(cgc::HalfSpace(Vec3::Zero(), n), Contains("normal"));
-  REQUIRE_NOTHROW(cgc::HalfSpace(Vec3::Zero(), Vec3(0.6, 0.8, 0)));
+    REQUIRE_THROWS_WITH(cgc::model::HalfSpace(Vec3::Zero(), n), Contains("normal"));
+  REQUIRE_NOTHROW(cgc::model::HalfSpace(Vec3::Zero(), Vec3(0.6, 0.8, 0)));
   for (double R : {0.0, -1.0, nan, std::numeric_limits<double>::infinity()})
-    REQUIRE_THROWS_WITH(cgc::Sphere(Vec3::Zero(), R), Contains("radius"));
-  const cgc::Sphere sphere(Vec3(1, 2, 3), 1.0);
+    REQUIRE_THROWS_WITH(cgc::model::Sphere(Vec3::Zero(), R), Contains("radius"));
+  const cgc::model::Sphere sphere(Vec3(1, 2, 3), 1.0);
   REQUIRE_THROWS_AS(sphere.closest(Vec3(1, 2, 3)), std::invalid_argument);
   for (double a : {0.0, 90.0, -10.0, 120.0, nan})
-    REQUIRE_THROWS_WITH(cgc::VickersPyramid(Vec3::Zero(), a), Contains("half_angle"));
+    REQUIRE_THROWS_WITH(cgc::model::VickersPyramid(Vec3::Zero(), a), Contains("half_angle"));
   for (double az : {-181.0, 180.5, nan})
-    REQUIRE_THROWS_WITH(cgc::VickersPyramid(Vec3::Zero(), 68.0, az), Contains("azimuth"));
-  REQUIRE_NOTHROW(cgc::VickersPyramid(Vec3::Zero(), 45.0, -180.0));
+    REQUIRE_THROWS_WITH(cgc::model::VickersPyramid(Vec3::Zero(), 68.0, az), Contains("azimuth"));
+  REQUIRE_NOTHROW(cgc::model::VickersPyramid(Vec3::Zero(), 45.0, -180.0));
 }
 
 TEST_CASE("obstacle: pyramid geometry matches the independent construction", "[obstacle]") {
   const double azimuth = GENERATE(0.0, 17.0, -45.0);
   const double alpha = GENERATE(68.0, 30.0);
   CAPTURE(azimuth, alpha);
-  const cgc::VickersPyramid body(tip, alpha, azimuth);
+  const cgc::model::VickersPyramid body(tip, alpha, azimuth);
   const Pyramid g = reference_pyramid(alpha, azimuth);
   // Trigonometry and cross products in double: a few ulps.
   for (int i = 0; i < 4; ++i) {
@@ -284,7 +284,7 @@ std::vector<std::pair<Sample, int>> region_samples(const Pyramid& g, int seed) {
 TEST_CASE("obstacle: pyramid derivatives in each region", "[obstacle]") {
   const double azimuth = GENERATE(0.0, 17.0);
   const int seed = GENERATE(range(0, 10));
-  const cgc::VickersPyramid body(tip, 68.0, azimuth);
+  const cgc::model::VickersPyramid body(tip, 68.0, azimuth);
   const Pyramid g = reference_pyramid(68.0, azimuth);
   for (const auto& [s, feature] : region_samples(g, seed)) {
     CAPTURE(azimuth, seed, feature, s.y.transpose(), s.margin);
@@ -299,7 +299,7 @@ TEST_CASE("obstacle: pyramid derivatives in each region", "[obstacle]") {
 TEST_CASE("obstacle: pyramid distance against brute-force sampling of its surface", "[obstacle]") {
   const double azimuth = GENERATE(0.0, 17.0);
   const int seed = GENERATE(range(0, 10));
-  const cgc::VickersPyramid body(tip, 68.0, azimuth);
+  const cgc::model::VickersPyramid body(tip, 68.0, azimuth);
   const Pyramid g = reference_pyramid(68.0, azimuth);
   for (const auto& [s, feature] : region_samples(g, seed)) {
     CAPTURE(azimuth, seed, feature, s.y.transpose());
@@ -325,7 +325,7 @@ TEST_CASE("obstacle: pyramid distance against brute-force sampling of its surfac
 TEST_CASE("obstacle: pyramid closed forms on the axis", "[obstacle]") {
   const double alpha = GENERATE(68.0, 30.0);
   const double h = GENERATE(0.01, 0.7, 3.0);
-  const cgc::VickersPyramid body(tip, alpha, 17.0);
+  const cgc::model::VickersPyramid body(tip, alpha, 17.0);
   CAPTURE(alpha, h);
   // x - tip recovers h along the axis to eps (|tip| + h); a few of those relative to h.
   const double tol = 4 * std::numeric_limits<double>::epsilon() * (tip.norm() + h) / h;
@@ -344,7 +344,7 @@ TEST_CASE("obstacle: pyramid r and n_p are continuous along a path through the r
           "[obstacle]") {
   const double azimuth = GENERATE(0.0, 17.0, 45.0);
   CAPTURE(azimuth);
-  const cgc::VickersPyramid body(tip, 68.0, azimuth);
+  const cgc::model::VickersPyramid body(tip, 68.0, azimuth);
   const Pyramid g = reference_pyramid(68.0, azimuth);
   const Vec3 foot = 0.2 * 0.5 * (g.corner[3] + g.corner[0]);  // on face 0, height 0.2
   const std::vector<Vec3> waypoints = {foot - 0.1 * g.n[0], foot + 0.2 * g.n[0],
@@ -383,7 +383,7 @@ TEST_CASE("obstacle: pyramid symmetry under quarter turns and mirror planes", "[
   const double azimuth = GENERATE(0.0, 17.0);
   const int seed = GENERATE(range(0, 20));
   auto rng = rng_for(seed);
-  const cgc::VickersPyramid body(tip, 68.0, azimuth);
+  const cgc::model::VickersPyramid body(tip, 68.0, azimuth);
   const Vec3 y(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
   const Closest c = body.closest(tip + y);
   if (std::abs(c.r) < 0.02) return;  // dn/dx ~ 1/r: keep the scale finite
@@ -416,7 +416,7 @@ TEST_CASE("obstacle: cone distance against sampling of its surface, derivatives 
   const int seed = GENERATE(range(0, 20));
   auto rng = rng_for(seed);
   const double a = half_angle * degree;
-  const cgc::Cone body(tip, half_angle);
+  const cgc::model::Cone body(tip, half_angle);
   const Vec3 y(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
   CAPTURE(half_angle, seed, y.transpose());
   const Closest c = body.closest(tip + y);
@@ -448,7 +448,7 @@ TEST_CASE("obstacle: cone distance against sampling of its surface, derivatives 
 }
 
 TEST_CASE("obstacle: cone closed forms and the equal-area half-angle", "[obstacle]") {
-  const cgc::Cone body(tip, 60.0);
+  const cgc::model::Cone body(tip, 60.0);
   // Below the tip on the axis: the tip is closest, at the distance below it.
   const Closest below = body.closest(tip - Vec3(0, 0, 0.4));
   CHECK(below.r == Approx(0.4).epsilon(1e-15));
@@ -459,8 +459,8 @@ TEST_CASE("obstacle: cone closed forms and the equal-area half-angle", "[obstacl
   CHECK(out.r == Approx(0.3).epsilon(1e-14));
   CHECK((out.n_p - n).norm() <= 1e-15);
   // pi tan^2(a) = 4 tan^2(68 deg): the Vickers equivalent cone, 70.30 degrees.
-  const double a = cgc::Cone::equal_area_half_angle(68.0);
+  const double a = cgc::model::Cone::equal_area_half_angle(68.0);
   CHECK(pi * std::pow(std::tan(a * degree), 2) == Approx(4 * std::pow(std::tan(68 * degree), 2)).epsilon(1e-14));
   CHECK(a == Approx(70.30).margin(0.005));
-  CHECK_THROWS_WITH(cgc::Cone(tip, 90.0), Catch::Contains("half_angle"));
+  CHECK_THROWS_WITH(cgc::model::Cone(tip, 90.0), Catch::Contains("half_angle"));
 }

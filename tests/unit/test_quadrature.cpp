@@ -4,13 +4,13 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cgc/quadrature.hpp"
+#include "cgc/element/quadrature.hpp"
 
 TEST_CASE("quadrature: the n-point Gauss-Legendre rule integrates x^k on [-1, 1] exactly for k < 2n", "[quadrature]") {
   // Exactly up to rounding: n terms of weights below 2 times |x|^k <= 1, against integrals of
   // 2 / (k + 1) >= 2 / 64, so 1e-13 relative leaves room for the tables' last digits.
-  for (int n = 1; n <= cgc::max_gauss_legendre; ++n) {
-    const cgc::GaussRule& g = cgc::gauss_legendre(n, cgc::max_gauss_legendre, "test");
+  for (int n = 1; n <= cgc::element::max_gauss_legendre; ++n) {
+    const cgc::element::GaussRule& g = cgc::element::gauss_legendre(n, cgc::element::max_gauss_legendre, "test");
     for (int k = 0; k < 2 * n; ++k) {
       double sum = 0;
       for (int i = 0; i < n; ++i) sum += g.w[i] * std::pow(g.x[i], k);
@@ -28,8 +28,8 @@ TEST_CASE("quadrature: the n-point Gauss-Legendre rule integrates x^k on [-1, 1]
 }
 
 TEST_CASE("quadrature: an order outside the caller's range is refused, naming the caller", "[quadrature]") {
-  CHECK_THROWS_AS(cgc::gauss_legendre(0, 16, "body_contact"), std::invalid_argument);
-  CHECK_THROWS_AS(cgc::gauss_legendre(17, 16, "body_contact"), std::invalid_argument);
-  CHECK_THROWS_AS(cgc::gauss_legendre(cgc::max_gauss_legendre + 1, 1000, "x"), std::invalid_argument);
-  CHECK_THROWS_WITH(cgc::gauss_legendre(17, 16, "body_contact"), Catch::Contains("body_contact") && Catch::Contains("[1, 16]"));
+  CHECK_THROWS_AS(cgc::element::gauss_legendre(0, 16, "body_contact"), std::invalid_argument);
+  CHECK_THROWS_AS(cgc::element::gauss_legendre(17, 16, "body_contact"), std::invalid_argument);
+  CHECK_THROWS_AS(cgc::element::gauss_legendre(cgc::element::max_gauss_legendre + 1, 1000, "x"), std::invalid_argument);
+  CHECK_THROWS_WITH(cgc::element::gauss_legendre(17, 16, "body_contact"), Catch::Contains("body_contact") && Catch::Contains("[1, 16]"));
 }

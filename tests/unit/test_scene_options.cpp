@@ -1,16 +1,16 @@
 // Bad scene options are rejected with a message naming the option.
 #include <catch2/catch.hpp>
 
-#include "cgc/indent_scene.hpp"
-#include "cgc/sphere_scene.hpp"
+#include "cgc/scene/indent_scene.hpp"
+#include "cgc/scene/sphere_scene.hpp"
 
 using Catch::Contains;
 
 TEST_CASE("sphere scene options: defaults valid, bad values named", "[options]") {
-  cgc::SphereSceneOptions ok;
+  cgc::scene::SphereSceneOptions ok;
   REQUIRE_NOTHROW(ok.validate());
   auto bad = [&](auto change, const char* name) {
-    cgc::SphereSceneOptions o;
+    cgc::scene::SphereSceneOptions o;
     change(o);
     CAPTURE(name);
     REQUIRE_THROWS_WITH(o.validate(), Contains(name));
@@ -33,11 +33,11 @@ TEST_CASE("sphere scene options: defaults valid, bad values named", "[options]")
 }
 
 TEST_CASE("indent scene options: defaults valid, bad values named", "[options]") {
-  cgc::IndentSceneOptions ok;
+  cgc::scene::IndentSceneOptions ok;
   ok.mesh.R0 = ok.R0();
   REQUIRE_NOTHROW(ok.validate());
   auto bad = [&](auto change, const char* name) {
-    cgc::IndentSceneOptions o;
+    cgc::scene::IndentSceneOptions o;
     o.mesh.R0 = o.R0();
     change(o);
     CAPTURE(name);
@@ -54,7 +54,7 @@ TEST_CASE("indent scene options: defaults valid, bad values named", "[options]")
 }
 
 TEST_CASE("path option: trace or jump, and nothing else") {
-  CHECK(cgc::following_from_name("trace") == cgc::PathOptions::Following::trace);
-  CHECK(cgc::following_from_name("jump") == cgc::PathOptions::Following::jump);
-  CHECK_THROWS_WITH(cgc::following_from_name("jumps"), Catch::Contains("-path"));
+  CHECK(cgc::path::following_from_name("trace") == cgc::path::PathOptions::Following::trace);
+  CHECK(cgc::path::following_from_name("jump") == cgc::path::PathOptions::Following::jump);
+  CHECK_THROWS_WITH(cgc::path::following_from_name("jumps"), Catch::Contains("-path"));
 }

@@ -7,9 +7,11 @@
 #include <random>
 #include <vector>
 
-#include "cgc/surface.hpp"
+#include "cgc/element/surface.hpp"
 
 using namespace cgc;
+using namespace cgc::model;
+using namespace cgc::element;
 
 namespace {
 

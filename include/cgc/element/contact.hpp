@@ -1,0 +1,99 @@
+#pragma once
+// Contact face elements of the surface-force (SF) formulation (MODEL.md §2, E5, E6): the element
+// contact force f_c = - int_{Gamma_e} N^T t_k cos(alpha) da with t_k = T(r) n_p (E4), evaluated on
+// the element's parameter domain through cos(alpha) da = -n_p . A dxi (deta), A the current area
+// vector; its tangent d f_c / d x_e and, against a deformable neighbour, the coupling d f_c / d y
+// with the nodes of each neighbour element that holds a projection point.
+// f_c is the term added to the residual: residual = f_int - f_ext + f_c.
+#include <array>
+
+#include <Eigen/Dense>
+
+#include "cgc/element/coupling.hpp"
+#include "cgc/model/law.hpp"
+#include "cgc/model/obstacle.hpp"
+#include "cgc/element/surface.hpp"
+
+namespace cgc::element {
+
+// 3D bilinear quadrilateral face: nodes counterclockwise seen from outside the body, outward
+// normal along a_xi x a_eta, area vector A = a_xi x a_eta; 3 dofs (x, y, z) per node.
+struct QuadFace {
+  static constexpr int nodes = 4, dim = 3, ndof = 12;
+  static constexpr SurfaceKind neighbour_kind = SurfaceKind::quad3d;
+  using Nodes = Eigen::Matrix<double, 3, 4>;  // column a: current position of node a
+};
+
+// Axisymmetric 2-node edge in the (r, z) half-plane: body on the left walking from node 0 to node 1,
+// outward normal (t_z, -t_r)/|t|, area vector A = 2 pi r_x (t_z, -t_r) per unit xi; 2 dofs (r, z)
+// per node. Points meet the obstacle embedded as (r, 0, z) (see surface.hpp).
+struct AxisymEdge {
+  static constexpr int nodes = 2, dim = 2, ndof = 4;
+  static constexpr SurfaceKind neighbour_kind = SurfaceKind::axisymmetric;
+  using Nodes = Eigen::Matrix<double, 2, 2>;  // column a: (r, z) of node a
+};
+
+// Gauss-Legendre points per direction: accepted range and default (see bench/contact.cpp).
+constexpr int max_contact_gauss = 32;
+constexpr int default_contact_gauss = 6;
+
+enum class Linearise { no, yes };
+
+template <class Face>
+struct FaceContact {
+  using Vector = Eigen::Matrix<double, Face::ndof, 1>;
+  using Matrix = Eigen::Matrix<double, Face::ndof, Face::ndof>;
+  Vector force = Vector::Zero();    // f_c (E6), dofs node-major
+  Matrix tangent = Matrix::Zero();  // d f_c / d x_e (zero unless Linearise::yes)
+  // int t_k cos(alpha) da, the force on this face from the neighbour (axisymmetric: components
+  // (r, 0, z) integrated around the ring; only z is a net force).
+  Vec3 total_force = Vec3::Zero();
+  double normal_force = 0;  // int T(r) cos(alpha) da: positive when repulsive
+  int active_points = 0;    // quadrature points inside the law's cut-off
+};
+
+// One quadrature point inside the cut-off, for output of the contact pressure.
+struct ContactPoint {
+  Vec3 x;           // current position (axisymmetric: (r, 0, z))
+  double r;         // signed distance to the neighbour
+  double traction;  // T(r), the contact pressure (positive: repulsive)
+  Vec3 n_p;         // neighbour's normal at the projection point
+  double area;      // its share of the face: weight * cos(alpha) da (axisymmetric: incl. 2 pi r)
+};
+
+class PointSink {
+public:
+  virtual ~PointSink() = default;
+  virtual void add(const ContactPoint& point) = 0;
+};
+
+// Receives d f_c / d y, one block per neighbour element (coupling.hpp): rows the face's dofs.
+template <class Face>
+using FaceCouplingSink = CouplingSink<Face::ndof, Face>;
+
+// Contact of face x against a rigid obstacle (its derivatives in the obstacle's position are not
+// part of the tangent). n_gauss in [1, max_contact_gauss] per direction; throws otherwise.
+template <class Face>
+FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::InteractionLaw& law,
+                               const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise,
+                               PointSink* points = nullptr);
+
+// Contact of face x against a deformable neighbour surface of matching kind; with
+// Linearise::yes the coupling blocks go to `coupling` (if given).
+template <class Face>
+FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::InteractionLaw& law,
+                               const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
+                               FaceCouplingSink<Face>* coupling = nullptr, PointSink* points = nullptr);
+
+extern template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const model::InteractionLaw&,
+                                                             const model::RigidObstacle&, int, Linearise, PointSink*);
+extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const model::InteractionLaw&,
+                                                                 const model::RigidObstacle&, int, Linearise, PointSink*);
+extern template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const model::InteractionLaw&,
+                                                             const NeighbourSurface&, int, Linearise,
+                                                             FaceCouplingSink<QuadFace>*, PointSink*);
+extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const model::InteractionLaw&,
+                                                                 const NeighbourSurface&, int, Linearise,
+                                                                 FaceCouplingSink<AxisymEdge>*, PointSink*);
+
+}  // namespace cgc::element

@@ -1,0 +1,109 @@
+#pragma once
+// The discretised surface of a deformable neighbour body (MODEL.md §1-2): for a point x of body k,
+// the closest point on the neighbour's surface, the signed distance r and the normal n_p that
+// enter the traction t_k = T(r) n_p (E4), with their derivatives in x and in the nodes of the
+// neighbour element holding the closest point (the coupling terms of the linearised E6).
+//
+// Element kinds and orientation:
+//  - axisymmetric: straight 2-node segments in the (r, z) half-plane, nodes ordered so that the body
+//    lies to the left walking from node 0 to node 1; outward normal n = (t_z, -t_r)/|t|.
+//    Points and vectors are embedded in 3D as (r, 0, z): the meridian plane y = 0 of a frame whose
+//    z axis is the symmetry axis, so obstacles written for 3D scenes serve unchanged.
+//  - quad3d: bilinear 4-node quadrilaterals, nodes counterclockwise seen from outside (local
+//    coordinates (xi, eta) in [-1, 1]^2, node order (-1,-1), (1,-1), (1,1), (-1,1)); outward
+//    normal along a_xi x a_eta.
+// On an element interior n_p is the element normal. On an edge or node (shared or not) n_p is
+// sign * (x - x_p)/|x - x_p|, which is continuous across elements; the sign comes from the outward
+// normal of the element holding x_p.
+#include <array>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "cgc/model/obstacle.hpp"
+
+namespace cgc::element {
+
+enum class SurfaceKind { axisymmetric, quad3d };
+
+// Where on its element the closest point lies.
+enum class Feature { face, edge, node };
+
+struct SurfaceProjection {
+  model::Closest closest;                // r, n_p, dr/dx, dn_p/dx (3D; axisymmetric: (r, 0, z) embedded)
+  Vec3 x_p = Vec3::Zero();        // the closest point
+  int element = -1;               // index of the neighbour element holding x_p
+  Feature feature = Feature::face;
+  Eigen::Vector2d xi = Eigen::Vector2d::Zero();  // local coordinates of x_p (segments: xi(0))
+  std::array<int, 4> node_ids{};  // global ids of that element's nodes (segments: the first two)
+  int n_dofs = 0;                 // columns used below: 4 (axisymmetric) or 12 (quad3d)
+  // Derivatives in the element's node coordinates, node-major: column d*a + c is component c of
+  // node a, with d = 2 components (r, z) per node (axisymmetric) or 3 (x, y, z) (quad3d).
+  Eigen::Matrix<double, 1, 12> dr_dy = Eigen::Matrix<double, 1, 12>::Zero();
+  Eigen::Matrix<double, 3, 12> dn_dy = Eigen::Matrix<double, 3, 12>::Zero();
+};
+
+class NeighbourSurface {
+public:
+  // coords: dofs_per_node() values per node ((r, z) or (x, y, z)) in the same layout as the
+  // derivative columns; connectivity: nodes_per_element() local node indices per element, oriented
+  // as above; global_ids: one per node. Throws std::invalid_argument on inconsistent input.
+  NeighbourSurface(SurfaceKind kind, std::vector<double> coords, std::vector<int> connectivity,
+                   std::vector<int> global_ids);
+
+  SurfaceKind kind() const { return kind_; }
+  int dofs_per_node() const { return kind_ == SurfaceKind::axisymmetric ? 2 : 3; }
+  int nodes_per_element() const { return kind_ == SurfaceKind::axisymmetric ? 2 : 4; }
+  int n_nodes() const { return static_cast<int>(nodes_.size()); }
+  int n_elements() const { return static_cast<int>(elements_.size()); }
+  const std::vector<double>& coordinates() const { return coords_; }
+
+  // Moves the nodes to the current configuration (same layout as the constructor) and rebuilds
+  // the search grid, O(number of elements).
+  void update(const std::vector<double>& coords);
+
+  // The closest point over all elements (bucket search; grows with the distance to the surface).
+  // `hint`: an element likely to be near (e.g. that of a neighbouring query point), tried first;
+  // it only speeds the search up, the result is the same.
+  SurfaceProjection project(const Vec3& x, int hint = -1) const;
+  // The closest point if it lies within max_distance of x, nothing otherwise; cheap when no
+  // element is near (the use: max_distance = the law's cut-off).
+  std::optional<SurfaceProjection> project_within(const Vec3& x, double max_distance, int hint = -1) const;
+  // Reference search over every element, O(number of elements) per query.
+  SurfaceProjection project_brute_force(const Vec3& x) const;
+
+  struct Candidate;  // closest point on one element before derivatives (opaque; src/surface.cpp)
+
+private:
+  struct Box {
+    Vec3 lo, hi;
+  };
+  struct Grid {
+    Vec3 lo = Vec3::Zero(), h = Vec3::Ones();
+    std::array<int, 3> n{1, 1, 1};
+    Vec3 pad = Vec3::Zero();  // largest half-extent of an element box: how far it leaves its cell
+    std::vector<int> start;   // CSR: cell c holds items[start[c] .. start[c+1])
+    std::vector<int> items;
+    std::array<int, 3> index(const Vec3& x) const;  // cell indices, clamped to the grid
+    int cell(const Vec3& x) const;
+  };
+
+  Candidate candidate(const Vec3& x, int e) const;
+  void consider(const Vec3& x, int e, double limit2, std::optional<Candidate>& best) const;
+  void visit_cell(const Vec3& x, const std::array<int, 3>& ijk, double limit2, int skip,
+                  std::optional<Candidate>& best) const;
+  std::optional<Candidate> search(const Vec3& x, double limit, int hint) const;
+  SurfaceProjection finish(const Vec3& x, const Candidate& c) const;
+  void build_grid();
+
+  SurfaceKind kind_;
+  std::vector<double> coords_;
+  std::vector<Vec3> nodes_;  // embedded current positions
+  std::vector<std::array<int, 4>> elements_;
+  std::vector<int> global_ids_;
+  std::vector<Box> boxes_;
+  Grid grid_;
+};
+
+}  // namespace cgc::element

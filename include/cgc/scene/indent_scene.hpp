@@ -1,0 +1,63 @@
+#pragma once
+// The indent scene (MODEL.md §4): a rigid Vickers pyramid pressed into a Neo-Hookean film bonded
+// to a rigid substrate, quarter model with symmetry planes. Reduced units: r0 = 1, E = 1.
+// `-indenter cone`: the pyramid's equal-area cone on a round film, axisymmetric: a 2D stand-in,
+// hundreds of times cheaper per element size, for mesh studies the 3D model cannot afford.
+// In the assembled problem the pyramid stays put and the substrate rises by u: the same relative
+// motion as the indenter's travel u (displacements differ by the rigid translation u e_z).
+#include <petscsys.h>
+
+#include <string>
+
+#include "cgc/element/q1p0.hpp"
+#include "cgc/scene/scene_mesh.hpp"
+#include "cgc/path/follower.hpp"
+#include "cgc/mesh/plex.hpp"
+#include "cgc/assembly/problem.hpp"
+
+namespace cgc::scene {
+
+struct IndentSceneOptions {
+  enum class Indenter { pyramid, cone };
+  Indenter indenter = Indenter::pyramid;
+  double gamma_L = 25.0;     // R0 / r0, the film thickness
+  double gamma_W = 1000.0;   // E / w0 (reference cases 1000, 10, 2.17)
+  double E = 1.0, nu = 0.499;
+  IndentMeshOptions mesh;    // R0 set from gamma_L; elements_per_R0 from -mesh
+  double gap = 0.06;         // initial gap between tip and film, in R0
+  double u_max = 0.5;        // indenter travel at the turn, in R0
+  double u_end = -0.2;       // unloading ends here (the indenter pulled off), in R0
+  int quadrature = 8;
+  element::Kinematics kinematics = element::Kinematics::finite;
+  double cutoff = 1e300;
+  double azimuth = 0.0;      // pyramid rotation about its axis, degrees
+  PetscBool attraction = PETSC_TRUE;  // PETSC_FALSE: adhesion switched off (repulsive wall only)
+  std::string partitioner = "metis";
+  std::string output_dir = "results/indent";
+  PetscBool resume = PETSC_FALSE;   // go on from output_dir/checkpoint.bin (cgc/checkpoint.hpp)
+  double checkpoint_interval = 60;  // seconds between checkpoints (0: after every state)
+  // 3D: a factorisation costs about 50 triangular solves (docs/performance.md), so it is kept
+  // while GMRES needs at most 10 iterations more than right after it. The least forces (before
+  // contact, on unloading) are located to 1e-3 r0 in u: on the coarse gamma_W = 1000 film that
+  // gives P to 2e-6 of its value located to 1e-5 r0, in the same 9 solves per minimum.
+  path::PathOptions path = [] {
+    path::PathOptions p;
+    p.reuse_its = 10;
+    p.minimum_du = 1e-3;
+    return p;
+  }();
+
+  void validate() const;
+  double R0() const { return gamma_L; }
+  double w0() const { return E / gamma_W; }
+};
+
+PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* opt);
+mesh::CellMesh indent_mesh(const IndentSceneOptions& opt);
+assembly::ProblemSpec indent_problem_spec(const IndentSceneOptions& opt);
+path::PathOptions indent_path_options(const IndentSceneOptions& opt);
+// The options that define the problem and its path (not how it is solved), in one line: what a
+// checkpoint must agree with to be resumed.
+std::string indent_scene_name(const IndentSceneOptions& opt);
+
+}  // namespace cgc::scene

@@ -1,0 +1,60 @@
+#pragma once
+// Scene meshes as plain arrays (no PETSc): node coordinates, cells in the element kernels' node
+// order, the body of each cell, boundary faces of the contact surfaces and per-node Dirichlet
+// conditions. plex.hpp turns a CellMesh into a distributed DMPlex.
+#include <string>
+#include <vector>
+
+#include "cgc/mesh/cell_mesh.hpp"
+
+namespace cgc::scene {
+
+// Node positions on [0, length]: sizes h up to `uniform_length`, then growing by `growth` per
+// element; the last element absorbs the remainder (between half and one and a half sizes).
+std::vector<double> graded_nodes(double length, double h, double uniform_length, double growth);
+
+// Sphere scene (MODEL.md §3), axisymmetric, reduced units (r0 = 1). The lower half of a sphere
+// of radius R with its pole at the origin (centre at z = R), loaded at the equatorial cut
+// (u_z = -u there); below it, unless `rigid_flat`, a block [0, width] x [-depth, 0] fixed at its
+// bottom. Both are graded from size h at the contact point.
+struct SphereMeshOptions {
+  double R = 52.5;              // sphere radius (gamma_L r0)
+  double h = 0.5;               // element size at the contact zone
+  double fine_extent = 0.6;     // radius of the zone of size h, in R
+  double growth = 1.15;         // size ratio of neighbouring elements outside it
+  double block_width = 3.0;     // in R
+  double block_depth = 3.0;     // in R
+  bool rigid_flat = false;      // no block: the sphere meets a rigid flat at z = 0
+
+  void validate() const;        // throws std::invalid_argument naming the option
+};
+
+// Body ids of the sphere scene.
+constexpr int sphere_body = 1;
+constexpr int block_body = 2;
+
+mesh::CellMesh sphere_scene_mesh(const SphereMeshOptions& opt);
+
+// Indent scene (MODEL.md §4), reduced units: the quarter segment [0, 3 R0]^2 x [-R0, 0] of a film
+// of thickness R0 whose top z = 0 faces the indenter; symmetry planes x = 0 and y = 0. The
+// substrate side z = -R0 is driven up by u (u_z = +u, u_x = u_y = 0): in the indenter's frame
+// that is the indenter's travel u. Elements have size h = R0 / elements_per_R0 under the
+// indenter (within fine_extent R0 of the axis), graded to the far sides. `axisymmetric`: the
+// (r, z) section [0, 3 R0] x [-R0, 0] of a round film instead (for a cone), u_r = 0 on the axis.
+struct IndentMeshOptions {
+  double R0 = 25.0;             // film thickness (gamma_L r0)
+  int elements_per_R0 = 10;     // "coarse" 10, "fine" 25
+  double fine_extent = 1.5;     // in R0
+  double width = 3.0;           // in R0
+  double growth = 1.2;
+  bool grade_depth = false;     // uniform through the thickness unless set
+  bool axisymmetric = false;
+
+  void validate() const;
+};
+
+constexpr int film_body = 1;
+
+mesh::CellMesh indent_scene_mesh(const IndentMeshOptions& opt);
+
+}  // namespace cgc::scene

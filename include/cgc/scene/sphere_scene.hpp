@@ -1,0 +1,57 @@
+#pragma once
+// The sphere scene (MODEL.md §3) as a set of options and the objects built from them: mesh,
+// assembly spec, Maugis-Dugdale reference and path. Reduced units: r0 = 1, E of the sphere = 1.
+#include <petscsys.h>
+
+#include <string>
+#include <vector>
+
+#include "cgc/element/q1p0.hpp"
+#include "cgc/model/maugis.hpp"
+#include "cgc/scene/scene_mesh.hpp"
+#include "cgc/path/follower.hpp"
+#include "cgc/mesh/plex.hpp"
+#include "cgc/assembly/problem.hpp"
+
+namespace cgc::scene {
+
+struct SphereSceneOptions {
+  double gamma_L = 52.5;     // R0 / r0
+  double gamma_W = 11.55;    // E / w0
+  double E1 = 1.0, nu1 = 0.0;  // sphere
+  double E2 = 1.0, nu2 = 0.0;  // block (or the rigid flat's equivalent, see rigid_flat)
+  // The reduced model: a rigid flat instead of the block, with the sphere's modulus set so that
+  // E* (linear theory) is the same as the two deformable bodies'.
+  bool rigid_flat = false;
+  SphereMeshOptions mesh;    // R is set from gamma_L
+  int quadrature = element::default_contact_gauss;
+  element::Kinematics kinematics = element::Kinematics::finite;
+  assembly::Formulation formulation = assembly::Formulation::SF;
+  int body_quadrature = element::default_body_gauss;  // BF: Gauss points per direction in a cell
+  double cutoff = 1e300;     // law cut-off, in r0 (1e300: none; BF: 20 unless given)
+  double lambda = 1.3;       // Maugis parameter of the comparison
+  std::vector<double> record_a = {0.050, 0.186, 0.329, 0.420};  // Maugis contact radii, in R0
+  double u_start = -5.0;     // first approach (bodies apart, before the jump-in), in r0
+  std::string partitioner = "metis";
+  std::string output_dir = "results/sphere";
+  path::PathOptions path;
+
+  void validate() const;     // throws std::invalid_argument naming the option and its range
+  double R() const { return gamma_L; }
+  double w0() const { return E1 / gamma_W; }
+  double sphere_modulus() const;  // E1, or the equivalent one with a rigid flat
+};
+
+// Reads every option from the PETSc options database (defaults shown by -help).
+PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* opt);
+
+mesh::CellMesh sphere_mesh(const SphereSceneOptions& opt);
+assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& opt);
+// The Maugis-Dugdale model of the scene: R, E* of the two bodies, dgamma of the law, lambda.
+model::maugis::Model sphere_maugis(const SphereSceneOptions& opt);
+// Path options: record states where the CGC contact radius equals Maugis' r_s at record_a
+// (where Maugis' pressure is tensile throughout, r_s = 0: where P equals Maugis' load on the
+// same branch), turn after the last one, end apart again.
+path::PathOptions sphere_path_options(const SphereSceneOptions& opt, const model::maugis::Model& model);
+
+}  // namespace cgc::scene

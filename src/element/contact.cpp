@@ -1,0 +1,174 @@
+#include "cgc/element/contact.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cgc/element/quadrature.hpp"
+
+namespace cgc::element {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+Mat3 skew(const Vec3& v) {
+  Mat3 m;
+  m << 0, -v(2), v(1), v(2), 0, -v(0), -v(1), v(0), 0;
+  return m;
+}
+
+// A face quadrature point: position, area vector A (cos(alpha) da = -n_p . A dxi) and their
+// derivatives in the face's node dofs.
+template <class Face>
+struct FacePoint {
+  Vec3 x, A;
+  Eigen::Matrix<double, 3, Face::ndof> dx, dA;
+};
+
+FacePoint<QuadFace> face_point(const QuadFace::Nodes& xe, double xi, double eta) {
+  static constexpr double xn[4] = {-1, 1, 1, -1}, en[4] = {-1, -1, 1, 1};
+  double N[4], N_xi[4], N_eta[4];
+  FacePoint<QuadFace> p;
+  p.x.setZero();
+  Vec3 a1 = Vec3::Zero(), a2 = Vec3::Zero();
+  for (int a = 0; a < 4; ++a) {
+    const double u = 1 + xi * xn[a], v = 1 + eta * en[a];
+    N[a] = 0.25 * u * v;
+    N_xi[a] = 0.25 * xn[a] * v;
+    N_eta[a] = 0.25 * en[a] * u;
+    p.x += N[a] * xe.col(a);
+    a1 += N_xi[a] * xe.col(a);
+    a2 += N_eta[a] * xe.col(a);
+  }
+  p.A = a1.cross(a2);
+  const Mat3 S1 = skew(a1), S2 = skew(a2);
+  for (int a = 0; a < 4; ++a) {
+    p.dx.block<3, 3>(0, 3 * a) = N[a] * Mat3::Identity();
+    p.dA.block<3, 3>(0, 3 * a) = -N_xi[a] * S2 + N_eta[a] * S1;  // d(a1 x a2)
+  }
+  return p;
+}
+
+FacePoint<AxisymEdge> face_point(const AxisymEdge::Nodes& xe, double xi) {
+  const double N[2] = {0.5 * (1 - xi), 0.5 * (1 + xi)}, dN[2] = {-0.5, 0.5};
+  const Eigen::Vector2d X = N[0] * xe.col(0) + N[1] * xe.col(1);
+  const Eigen::Vector2d t = dN[0] * xe.col(0) + dN[1] * xe.col(1);
+  const Vec3 m(t(1), 0, -t(0));  // outward (t_z, -t_r), embedded
+  FacePoint<AxisymEdge> p;
+  p.x = Vec3(X(0), 0, X(1));
+  p.A = 2 * pi * X(0) * m;
+  p.dx.setZero();
+  for (int a = 0; a < 2; ++a) {
+    p.dx(0, 2 * a) = N[a];
+    p.dx(2, 2 * a + 1) = N[a];
+    p.dA.col(2 * a) = 2 * pi * (N[a] * m + X(0) * dN[a] * Vec3(0, 0, -1));  // via r_x and t_r
+    p.dA.col(2 * a + 1) = 2 * pi * X(0) * dN[a] * Vec3(1, 0, 0);          // via t_z
+  }
+  return p;
+}
+
+template <class Face, class Visit>
+void for_each_point(const typename Face::Nodes& xe, int n_gauss, Visit&& visit) {
+  const GaussRule& g = gauss_legendre(n_gauss, max_contact_gauss, "face_contact");
+  if constexpr (Face::dim == 3) {
+    for (int i = 0; i < n_gauss; ++i)
+      for (int j = 0; j < n_gauss; ++j) visit(face_point(xe, g.x[i], g.x[j]), g.w[i] * g.w[j]);
+  } else {
+    for (int i = 0; i < n_gauss; ++i) visit(face_point(xe, g.x[i]), g.w[i]);
+  }
+}
+
+// One quadrature point of E6: f_c += w N^T g, g = T(r) (n_p . A) n_p = -t_k cos(alpha) da / (w dxi).
+template <class Face>
+void add_force(const FacePoint<Face>& p, double w, const model::Closest& c, const model::LawValue& T,
+               FaceContact<Face>& out, PointSink* points) {
+  const double nA = c.n_p.dot(p.A);
+  const Vec3 g = T.value * nA * c.n_p;
+  out.force.noalias() += w * p.dx.transpose() * g;
+  out.total_force -= w * g;
+  out.normal_force -= w * T.value * nA;
+  ++out.active_points;
+  if (points) points->add({p.x, c.r, T.value, c.n_p, -w * nA});
+}
+
+// dg/dx_e = [T' nA n dr_dx^T + T n (A^T dn_dx) + T nA dn_dx] dx/dx_e + T n n^T dA/dx_e.
+template <class Face>
+void add_tangent(const FacePoint<Face>& p, double w, const model::Closest& c, const model::LawValue& T,
+                 FaceContact<Face>& out) {
+  const Vec3& n = c.n_p;
+  const double nA = n.dot(p.A);
+  const Mat3 M = T.derivative * nA * n * c.dr_dx.transpose() +
+                 T.value * n * (c.dn_dx.transpose() * p.A).transpose() + T.value * nA * c.dn_dx;
+  const Eigen::Matrix<double, 3, Face::ndof> dg = M * p.dx + (T.value * n) * (n.transpose() * p.dA);
+  out.tangent.noalias() += w * p.dx.transpose() * dg;
+}
+
+// dg/dy = T' nA n dr_dy + T n (A^T dn_dy) + T nA dn_dy, y: the neighbour element's node dofs.
+template <class Face>
+void add_coupling(const FacePoint<Face>& p, double w, const SurfaceProjection& s, const model::LawValue& T,
+                  Eigen::Matrix<double, Face::ndof, Face::ndof>& block) {
+  const Vec3& n = s.closest.n_p;
+  const double nA = n.dot(p.A);
+  const auto dr_dy = s.dr_dy.template leftCols<Face::ndof>();
+  const auto dn_dy = s.dn_dy.template leftCols<Face::ndof>();
+  const Eigen::Matrix<double, 3, Face::ndof> dg =
+      (T.derivative * nA * n) * dr_dy + (T.value * n) * (p.A.transpose() * dn_dy) + T.value * nA * dn_dy;
+  block.noalias() += w * p.dx.transpose() * dg;
+}
+
+}  // namespace
+
+template <class Face>
+FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::InteractionLaw& law,
+                               const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise,
+                               PointSink* points) {
+  FaceContact<Face> out;
+  for_each_point<Face>(x, n_gauss, [&](const FacePoint<Face>& p, double w) {
+    const model::Closest c = obstacle.closest(p.x);
+    if (c.r >= law.cutoff) return;  // the law is exactly zero there
+    const model::LawValue T = model::surface_traction(law, c.r);
+    add_force(p, w, c, T, out, points);
+    if (linearise == Linearise::yes) add_tangent(p, w, c, T, out);
+  });
+  return out;
+}
+
+template <class Face>
+FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::InteractionLaw& law,
+                               const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
+                               FaceCouplingSink<Face>* coupling, PointSink* points) {
+  if (neighbour.kind() != Face::neighbour_kind)
+    throw std::invalid_argument("face_contact: the neighbour surface kind must match the face "
+                                "(quad3d for QuadFace, axisymmetric for AxisymEdge)");
+  FaceContact<Face> out;
+  CouplingBuffer<Face::ndof, Face> buffer(coupling);
+  const bool cut = std::isfinite(law.cutoff);
+  int hint = -1;  // neighbouring quadrature points mostly project onto the same element
+  for_each_point<Face>(x, n_gauss, [&](const FacePoint<Face>& p, double w) {
+    // With a cut-off the search stops at it: points beyond cost one near-empty grid look-up.
+    const std::optional<SurfaceProjection> s =
+        cut ? neighbour.project_within(p.x, law.cutoff, hint) : neighbour.project(p.x, hint);
+    if (!s || s->closest.r >= law.cutoff) return;
+    hint = s->element;
+    const model::LawValue T = model::surface_traction(law, s->closest.r);
+    add_force(p, w, s->closest, T, out, points);
+    if (linearise == Linearise::no) return;
+    add_tangent(p, w, s->closest, T, out);
+    if (coupling) add_coupling(p, w, *s, T, buffer.block(*s));
+  });
+  if (coupling) buffer.flush();
+  return out;
+}
+
+template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const model::InteractionLaw&,
+                                                      const model::RigidObstacle&, int, Linearise, PointSink*);
+template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const model::InteractionLaw&,
+                                                          const model::RigidObstacle&, int, Linearise, PointSink*);
+template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const model::InteractionLaw&,
+                                                      const NeighbourSurface&, int, Linearise,
+                                                      FaceCouplingSink<QuadFace>*, PointSink*);
+template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const model::InteractionLaw&,
+                                                          const NeighbourSurface&, int, Linearise,
+                                                          FaceCouplingSink<AxisymEdge>*, PointSink*);
+
+}  // namespace cgc::element

@@ -1,0 +1,52 @@
+// The path options: their checks, and reading the ones every app offers.
+#include <cmath>
+#include <stdexcept>
+
+#include "cgc/core/options.hpp"
+#include "cgc/path/follower.hpp"
+
+namespace cgc::path {
+
+void PathOptions::validate() const {
+  auto need = [](bool ok, const char* msg) {
+    if (!ok) throw std::invalid_argument(msg);
+  };
+  need(du_first != 0 && std::isfinite(du_first), "path: the first step du_first must be finite and nonzero");
+  need(ds_max > 0 && ds_min > 0 && ds_min < ds_max, "-ds_min and -ds_max: need 0 < ds_min < ds_max");
+  need(growth >= 1, "path: the step growth must be >= 1");
+  need(easy_iterations >= 1 && max_steps >= 2, "-max_steps must be >= 2 (and easy_iterations >= 1)");
+  need(max_iterations > easy_iterations, "path: max_iterations must exceed easy_iterations");
+  need(limit_ds >= ds_min && limit_ds <= ds_max, "path: limit_ds must lie in [ds_min, ds_max] (-ds_min, -ds_max)");
+  need(turn_cos > 0 && turn_cos < 1, "path: turn_cos must lie in (0, 1)");
+  need(a_turn >= 0, "path: a_turn (contact radius to turn at) must be >= 0");
+  need(a_turn > 0 || u_turn > u_start, "path: u_turn must exceed u_start when a_turn is 0");
+  need(u_stop < u_turn, "path: u_stop must lie below u_turn");
+  need(record_tol > 0, "path: record_tol must be > 0");
+  need(start_backoff >= 0 && max_backoff >= 0, "path: start_backoff and max_backoff must be >= 0");
+  need(jump_du > 0 && jump_du < ds_max, "-jump_du: need 0 < jump_du < ds_max");
+  need(minimum_du >= 0, "-minimum_du must be >= 0 (0: minima of P not located)");
+  need(reuse_its >= 0, "-reuse_its must be >= 0 (0: factor at every Newton iteration)");
+}
+
+PathOptions::Following following_from_name(const std::string& name) {
+  if (name == "trace") return PathOptions::Following::trace;
+  if (name == "jump") return PathOptions::Following::jump;
+  throw std::invalid_argument("-path must be trace or jump, got " + name);
+}
+
+PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, PathOptions* p) {
+  char following[16] = "trace";
+  PetscFunctionBeginUser;
+  if (p->following == PathOptions::Following::jump) PetscCall(PetscStrncpy(following, "jump", sizeof following));
+  PetscCall(PetscOptionsReal("-ds_max", "largest path step (trace: deformation metric, r0; jump: in u), > ds_min", "", p->ds_max, &p->ds_max, nullptr));
+  PetscCall(PetscOptionsReal("-ds_min", "smallest path step before the run stops", "", p->ds_min, &p->ds_min, nullptr));
+  PetscCall(PetscOptionsInt("-max_steps", "most path steps, >= 2", "", p->max_steps, &p->max_steps, nullptr));
+  PetscCall(PetscOptionsInt("-reuse_its", "keep the factorisation while GMRES needs at most this many iterations more than after it (0: factor at every Newton iteration)", "", p->reuse_its, &p->reuse_its, nullptr));
+  PetscCall(PetscOptionsString("-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", "", following, following, sizeof following, nullptr));
+  PetscCall(PetscOptionsReal("-jump_du", "path jump: limit points located to this step in u, r0", "", p->jump_du, &p->jump_du, nullptr));
+  PetscCall(PetscOptionsReal("-minimum_du", "local minima of P (pull-off, attraction) located to this tolerance in u, r0 (0: off)", "", p->minimum_du, &p->minimum_du, nullptr));
+  PetscCall(guard(comm, [&] { p->following = following_from_name(following); }));
+  PetscFunctionReturn(0);
+}
+
+}  // namespace cgc::path

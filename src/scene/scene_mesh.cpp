@@ -1,0 +1,294 @@
+#include "cgc/scene/scene_mesh.hpp"
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+namespace cgc::scene {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+struct Point2 {
+  double r, z;
+};
+
+Point2 lerp(Point2 a, Point2 b, double t) { return {a.r + t * (b.r - a.r), a.z + t * (b.z - a.z)}; }
+
+// A structured patch of (nx+1) x (ny+1) nodes, ordered i fastest.
+struct Patch {
+  int nx, ny;
+  std::vector<Point2> nodes;
+  const Point2& at(int i, int j) const { return nodes[j * (nx + 1) + i]; }
+};
+
+// Transfinite interpolation between four boundary node rows: bottom/top run along i, left/right
+// along j; corners shared. The blend parameters are the boundaries' own node fractions, so graded
+// boundaries carry their grading into the interior.
+Patch transfinite(const std::vector<Point2>& bottom, const std::vector<Point2>& top,
+                  const std::vector<Point2>& left, const std::vector<Point2>& right,
+                  const std::vector<double>& xi, const std::vector<double>& eta) {
+  Patch p{static_cast<int>(bottom.size()) - 1, static_cast<int>(left.size()) - 1, {}};
+  p.nodes.reserve(bottom.size() * left.size());
+  const Point2 c00 = bottom.front(), c10 = bottom.back(), c01 = top.front(), c11 = top.back();
+  for (int j = 0; j <= p.ny; ++j)
+    for (int i = 0; i <= p.nx; ++i) {
+      const double s = xi[i], t = eta[j];
+      auto blend = [&](double b, double tp, double l, double rt, double k00, double k10,
+                       double k01, double k11) {
+        return (1 - t) * b + t * tp + (1 - s) * l + s * rt -
+               ((1 - s) * (1 - t) * k00 + s * (1 - t) * k10 + (1 - s) * t * k01 + s * t * k11);
+      };
+      p.nodes.push_back({blend(bottom[i].r, top[i].r, left[j].r, right[j].r, c00.r, c10.r, c01.r, c11.r),
+                         blend(bottom[i].z, top[i].z, left[j].z, right[j].z, c00.z, c10.z, c01.z, c11.z)});
+    }
+  return p;
+}
+
+std::vector<double> fractions(const std::vector<double>& nodes) {
+  std::vector<double> f(nodes.size());
+  for (size_t i = 0; i < nodes.size(); ++i) f[i] = nodes[i] / nodes.back();
+  return f;
+}
+
+// Builds a CellMesh from patches, merging nodes of one body that coincide (never across bodies:
+// the sphere's pole and the block's corner share a position in the reference configuration).
+class MeshBuilder {
+public:
+  explicit MeshBuilder(double tol) : tol_(tol) { mesh_.dim = 2; }
+
+  // Adds the patch's cells to `body`; returns the mesh node id of every patch node.
+  std::vector<int> add(const Patch& p, int body) {
+    std::vector<int> id(p.nodes.size());
+    for (size_t k = 0; k < p.nodes.size(); ++k) id[k] = node(p.nodes[k], body);
+    for (int j = 0; j < p.ny; ++j)
+      for (int i = 0; i < p.nx; ++i) {
+        const int n0 = j * (p.nx + 1) + i;
+        for (int n : {n0, n0 + 1, n0 + p.nx + 2, n0 + p.nx + 1}) mesh_.cells.push_back(id[n]);
+        mesh_.cell_body.push_back(body);
+      }
+    return id;
+  }
+
+  void add_face(int a, int b, int body) {
+    mesh_.contact_faces.insert(mesh_.contact_faces.end(), {a, b});
+    mesh_.face_body.push_back(body);
+  }
+
+  mesh::CellMesh finish() {
+    mesh_.constraints.assign(mesh_.num_nodes(), {mesh::Constraint::free, mesh::Constraint::free, mesh::Constraint::free});
+    return std::move(mesh_);
+  }
+
+private:
+  int node(Point2 x, int body) {
+    const auto key = std::make_tuple(body, std::llround(x.r / tol_), std::llround(x.z / tol_));
+    auto it = index_.find(key);
+    if (it != index_.end()) return it->second;
+    const int id = mesh_.num_nodes();
+    mesh_.coords.insert(mesh_.coords.end(), {x.r, x.z});
+    index_.emplace(key, id);
+    return id;
+  }
+
+  double tol_;
+  mesh::CellMesh mesh_;
+  std::map<std::tuple<int, long long, long long>, int> index_;
+};
+
+Point2 on_sphere(double R, double theta) { return {R * std::sin(theta), R - R * std::cos(theta)}; }
+
+// Lower half of the sphere: patch A (pole to 45 degrees), patch B (45 to 90 degrees), and a core
+// square [0, s] x [R - s, R]. Arc nodes are graded from the pole, depth nodes from the surface.
+void add_half_sphere(MeshBuilder& mb, const SphereMeshOptions& o) {
+  const double R = o.R, s = 0.5 * R, quarter = 0.25 * pi * R;
+  const std::vector<double> arcA = graded_nodes(quarter, o.h, o.fine_extent * R, o.growth);
+  const double h_end = arcA[arcA.size() - 1] - arcA[arcA.size() - 2];
+  const std::vector<double> arcB = graded_nodes(quarter, h_end, 0.0, o.growth);
+  const std::vector<double> depth = graded_nodes(R - s, o.h, 2.0 * o.h, o.growth);
+  const std::vector<double> fA = fractions(arcA), fB = fractions(arcB), fd = fractions(depth);
+  const Point2 corner{s, R - s}, mid = on_sphere(R, 0.25 * pi);
+
+  std::vector<Point2> arc_a, core_bottom, arc_b, core_right, axis, diagonal, equator;
+  for (double f : fA) {
+    arc_a.push_back(on_sphere(R, 0.25 * pi * f));
+    core_bottom.push_back({s * f, R - s});
+  }
+  for (double f : fB) {
+    arc_b.push_back(on_sphere(R, 0.25 * pi * (1 + f)));
+    core_right.push_back({s, R - s + s * f});
+  }
+  for (double f : fd) {
+    axis.push_back({0.0, (R - s) * f});
+    diagonal.push_back(lerp(mid, corner, f));
+    equator.push_back(lerp({R, R}, {s, R}, f));
+  }
+  const Patch A = transfinite(arc_a, core_bottom, axis, diagonal, fA, fd);
+  const Patch B = transfinite(arc_b, core_right, diagonal, equator, fB, fd);
+  std::vector<Point2> axis_core, top;
+  for (double f : fB) axis_core.push_back({0.0, R - s + s * f});
+  for (double f : fA) top.push_back({s * f, R});
+  const Patch C = transfinite(core_bottom, top, axis_core, core_right, fA, fB);
+
+  const std::vector<int> ia = mb.add(A, sphere_body), ib = mb.add(B, sphere_body);
+  mb.add(C, sphere_body);
+  // Surface faces: outward normal points away from the centre, the body on the left.
+  for (int i = A.nx; i > 0; --i) mb.add_face(ia[i - 1], ia[i], sphere_body);
+  for (int i = B.nx; i > 0; --i) mb.add_face(ib[i - 1], ib[i], sphere_body);
+}
+
+void add_block(MeshBuilder& mb, const SphereMeshOptions& o) {
+  const std::vector<double> r = graded_nodes(o.block_width * o.R, o.h, o.fine_extent * o.R, o.growth);
+  const std::vector<double> d = graded_nodes(o.block_depth * o.R, o.h, 2.0 * o.h, o.growth);
+  std::vector<Point2> bottom, top, left, right;
+  for (double x : r) {
+    bottom.push_back({x, -d.back()});
+    top.push_back({x, 0.0});
+  }
+  for (auto it = d.rbegin(); it != d.rend(); ++it) {
+    left.push_back({0.0, -*it});
+    right.push_back({r.back(), -*it});
+  }
+  std::vector<double> fz(d.size());
+  for (size_t j = 0; j < d.size(); ++j) fz[j] = 1.0 - d[d.size() - 1 - j] / d.back();
+  const Patch P = transfinite(bottom, top, left, right, fractions(r), fz);
+  const std::vector<int> id = mb.add(P, block_body);
+  // Top faces: outward normal +z, walked in -r so that the block lies on the left.
+  const int row = P.ny * (P.nx + 1);
+  for (int i = P.nx; i > 0; --i) mb.add_face(id[row + i], id[row + i - 1], block_body);
+}
+
+void set_constraints(mesh::CellMesh& m, const SphereMeshOptions& o) {
+  const double tol = 1e-9 * o.R, bottom = -o.block_depth * o.R;
+  for (int n = 0; n < m.num_nodes(); ++n) {
+    const double r = m.coords[2 * n], z = m.coords[2 * n + 1];
+    auto& c = m.constraints[n];
+    if (r < tol) c[0] = mesh::Constraint::fixed;                 // axis: u_r = 0
+    if (z > o.R - tol) c[1] = mesh::Constraint::driven_minus;    // equatorial cut: u_z = -u
+    if (!o.rigid_flat && z < bottom + tol) c = {mesh::Constraint::fixed, mesh::Constraint::fixed, mesh::Constraint::free};
+  }
+}
+
+}  // namespace
+
+std::vector<double> graded_nodes(double length, double h, double uniform_length, double growth) {
+  if (!(length > 0) || !(h > 0) || !(growth >= 1))
+    throw std::invalid_argument("graded_nodes: need length > 0, h > 0, growth >= 1");
+  std::vector<double> x{0.0};
+  double size = h;
+  while (x.back() + size < length) {
+    x.push_back(x.back() + size);
+    if (x.back() >= uniform_length) size *= growth;
+  }
+  // The remainder joins the last element if it is small (that element grows by at most half),
+  // else it becomes an element of its own.
+  if (length - x.back() < 0.5 * size && x.size() > 1) x.pop_back();
+  x.push_back(length);
+  return x;
+}
+
+void SphereMeshOptions::validate() const {
+  auto need = [](bool ok, const std::string& msg) {
+    if (!ok) throw std::invalid_argument(msg);
+  };
+  need(R > 0, "sphere mesh: R (gamma_L) must be > 0");
+  need(h > 0 && h <= 0.05 * R, "sphere mesh: h (element size at contact, in r0) must be in (0, 0.05 R]");
+  need(fine_extent > 0 && fine_extent <= 0.75, "sphere mesh: fine_extent must be in (0, 0.75] R");
+  need(growth >= 1 && growth <= 2, "sphere mesh: growth must be in [1, 2]");
+  need(block_width >= 1, "sphere mesh: block_width must be >= 1 R");
+  need(block_depth >= 1, "sphere mesh: block_depth must be >= 1 R");
+}
+
+mesh::CellMesh sphere_scene_mesh(const SphereMeshOptions& opt) {
+  opt.validate();
+  MeshBuilder mb(1e-9 * opt.R);
+  add_half_sphere(mb, opt);
+  if (!opt.rigid_flat) add_block(mb, opt);
+  mesh::CellMesh m = mb.finish();
+  set_constraints(m, opt);
+  return m;
+}
+
+void IndentMeshOptions::validate() const {
+  auto need = [](bool ok, const std::string& msg) {
+    if (!ok) throw std::invalid_argument(msg);
+  };
+  need(R0 > 0, "indent mesh: R0 (gamma_L) must be > 0");
+  need(elements_per_R0 >= 2 && elements_per_R0 <= 200, "indent mesh: elements along R0 must be in [2, 200]");
+  need(width >= 1 && width <= 20, "indent mesh: width must be in [1, 20] R0");
+  need(fine_extent > 0 && fine_extent <= width, "indent mesh: fine_extent must be in (0, width] R0");
+  need(growth >= 1 && growth <= 2, "indent mesh: growth must be in [1, 2]");
+}
+
+namespace {
+// The film's section in (r, z): quads counterclockwise, top edges walked towards the axis (the
+// film below them, outward normal +z), the substrate side driven up by u.
+mesh::CellMesh axisymmetric_film(const std::vector<double>& rs, const std::vector<double>& ds) {
+  const int nr = static_cast<int>(rs.size()), nz = static_cast<int>(ds.size());
+  mesh::CellMesh m;
+  m.dim = 2;
+  auto id = [&](int i, int k) { return k * nr + i; };
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nr; ++i) m.coords.insert(m.coords.end(), {rs[i], -ds[nz - 1 - k]});
+  for (int k = 0; k + 1 < nz; ++k)
+    for (int i = 0; i + 1 < nr; ++i) {
+      m.cells.insert(m.cells.end(), {id(i, k), id(i + 1, k), id(i + 1, k + 1), id(i, k + 1)});
+      m.cell_body.push_back(film_body);
+    }
+  for (int i = 0; i + 1 < nr; ++i) {
+    m.contact_faces.insert(m.contact_faces.end(), {id(i + 1, nz - 1), id(i, nz - 1)});
+    m.face_body.push_back(film_body);
+  }
+  m.constraints.assign(m.num_nodes(), {mesh::Constraint::free, mesh::Constraint::free, mesh::Constraint::free});
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nr; ++i) {
+      auto& c = m.constraints[id(i, k)];
+      if (i == 0) c[0] = mesh::Constraint::fixed;  // the axis
+      if (k == 0) c = {mesh::Constraint::fixed, mesh::Constraint::driven_plus, mesh::Constraint::free};
+    }
+  return m;
+}
+}  // namespace
+
+mesh::CellMesh indent_scene_mesh(const IndentMeshOptions& o) {
+  o.validate();
+  const double h = o.R0 / o.elements_per_R0;
+  const std::vector<double> xs = graded_nodes(o.width * o.R0, h, o.fine_extent * o.R0, o.growth);
+  const std::vector<double> ds = graded_nodes(o.R0, h, o.grade_depth ? 0.3 * o.R0 : o.R0, o.growth);
+  if (o.axisymmetric) return axisymmetric_film(xs, ds);
+  const int nx = static_cast<int>(xs.size()), nz = static_cast<int>(ds.size());
+  mesh::CellMesh m;
+  m.dim = 3;
+  auto id = [&](int i, int j, int k) { return (k * nx + j) * nx + i; };
+  for (int k = 0; k < nz; ++k)  // k = 0 at the substrate, z ascending to the free surface
+    for (int j = 0; j < nx; ++j)
+      for (int i = 0; i < nx; ++i) m.coords.insert(m.coords.end(), {xs[i], xs[j], -ds[nz - 1 - k]});
+  for (int k = 0; k + 1 < nz; ++k)
+    for (int j = 0; j + 1 < nx; ++j)
+      for (int i = 0; i + 1 < nx; ++i) {
+        for (int kk : {k, k + 1})
+          m.cells.insert(m.cells.end(), {id(i, j, kk), id(i + 1, j, kk), id(i + 1, j + 1, kk), id(i, j + 1, kk)});
+        m.cell_body.push_back(film_body);
+      }
+  for (int j = 0; j + 1 < nx; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {  // top faces, counterclockwise seen from +z (outside)
+      const int k = nz - 1;
+      m.contact_faces.insert(m.contact_faces.end(), {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k)});
+      m.face_body.push_back(film_body);
+    }
+  m.constraints.assign(m.num_nodes(), {mesh::Constraint::free, mesh::Constraint::free, mesh::Constraint::free});
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < nx; ++j)
+      for (int i = 0; i < nx; ++i) {
+        auto& c = m.constraints[id(i, j, k)];
+        if (i == 0) c[0] = mesh::Constraint::fixed;  // symmetry plane x = 0
+        if (j == 0) c[1] = mesh::Constraint::fixed;  // symmetry plane y = 0
+        if (k == 0) c = {mesh::Constraint::fixed, mesh::Constraint::fixed, mesh::Constraint::driven_plus};
+      }
+  return m;
+}
+
+}  // namespace cgc::scene

@@ -1,0 +1,188 @@
+#include "cgc/scene/sphere_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "cgc/core/options.hpp"
+
+namespace cgc::scene {
+
+namespace {
+double gap() { return model::equilibrium_gap(model::InteractionLaw{}); }
+}  // namespace
+
+MaugisByContactRadius maugis_by_contact_radius(const model::maugis::Model& model, double a_max) {
+  MaugisByContactRadius m;
+  const int n = 4000;
+  for (int k = 1; k <= n; ++k) {
+    const double a = a_max * k / n;
+    const model::maugis::ContactState s = model.at_contact_radius(a);
+    if (s.r_s <= 0 || (!m.r_s.empty() && s.r_s <= m.r_s.back())) continue;
+    m.r_s.push_back(s.r_s);
+    m.P.push_back(s.P);
+    m.u.push_back(s.delta - gap());
+  }
+  return m;
+}
+
+bool MaugisByContactRadius::interpolate(double r, double* P_out, double* u_out) const {
+  if (r_s.size() < 2 || r < r_s.front() || r > r_s.back()) return false;
+  const size_t k = std::min<size_t>(std::upper_bound(r_s.begin(), r_s.end(), r) - r_s.begin(), r_s.size() - 1);
+  const double t = (r - r_s[k - 1]) / (r_s[k] - r_s[k - 1]);
+  *P_out = P[k - 1] + t * (P[k] - P[k - 1]);
+  *u_out = u[k - 1] + t * (u[k] - u[k - 1]);
+  return true;
+}
+
+MaugisComparison compare_with_maugis(const std::vector<path::PathPoint>& path, const std::vector<path::Jump>& jumps,
+                                     const model::maugis::Model& model, double R, const std::vector<path::PathPoint>& minima) {
+  MaugisComparison c;
+  const MaugisByContactRadius m = maugis_by_contact_radius(model, 0.6 * R);
+  const double Pc = std::abs(model.load_control_pulloff().P);
+  c.pulloff_load = 1e300;
+  for (const path::PathPoint& p : minima) c.pulloff_load = std::min(c.pulloff_load, p.P);
+  for (const path::PathPoint& p : path) {
+    c.pulloff_load = std::min(c.pulloff_load, p.P);
+    double PM, uM;
+    if (p.retracting || p.a < 0.05 * R || p.a > 0.2 * R || !m.interpolate(p.a, &PM, &uM)) continue;
+    c.P_error_max = std::max(c.P_error_max, std::abs(p.P - PM) / Pc);
+    c.u_error_max = std::max(c.u_error_max, std::abs(p.u - uM) / R);
+    ++c.compared_states;
+  }
+  for (const path::Jump& j : jumps) {
+    if (j.kind == "pull-off" && !c.has_pulloff_displacement) {
+      c.pulloff_displacement = std::isfinite(j.P_limit) ? j.P_limit : j.P_from;  // at the limit point if known
+      c.has_pulloff_displacement = true;
+    }
+    if (j.kind == "jump-in" && !c.has_jumpin) {
+      c.jumpin_u = j.u;
+      c.has_jumpin = true;
+    }
+  }
+  return c;
+}
+
+SphereReport::SphereReport(MPI_Comm comm, const SphereSceneOptions& opt, const model::maugis::Model& model)
+    : comm_(comm), opt_(opt), model_(model), dir_(opt.output_dir + "/") {}
+
+PetscErrorCode SphereReport::open() {
+  PetscFunctionBeginUser;
+  PetscCall(curve_.open(comm_, dir_ + "curve.csv", "u_over_R0,P_over_ER02,a_over_R0,branch,newton_its,seconds"));
+  PetscCall(states_.open(comm_, dir_ + "states.csv", "state,r_over_R0,p_over_E,p_maugis_over_E"));
+  PetscCall(write_maugis_curve());
+  PetscFunctionReturn(0);
+}
+
+// Maugis' curve over all branches, in the CGC approach u = delta - 15^(-1/6) r0.
+PetscErrorCode SphereReport::write_maugis_curve() {
+  io::CsvFile f;
+  const double R = opt_.R(), E = opt_.E1;
+  PetscFunctionBeginUser;
+  PetscCall(f.open(comm_, dir_ + "maugis.csv", "u_over_R0,P_over_ER02,a_over_R0,rs_over_R0"));
+  const model::maugis::ContactState edge = model_.dimensional(model::maugis::contact_edge(model_.lambda()));
+  PetscCall(f.row(io::csv_values({(edge.delta - gap()) / R, edge.P / (E * R * R), 0.0, 0.0})));
+  for (int k = 1; k <= 600; ++k) {
+    const double a = 0.5 * R * std::pow(k / 600.0, 1.5);
+    const model::maugis::ContactState s = model_.at_contact_radius(a);
+    PetscCall(f.row(io::csv_values({(s.delta - gap()) / R, s.P / (E * R * R), s.a / R, s.r_s / R})));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SphereReport::point(const path::PathPoint& p) {
+  const double R = opt_.R(), E = opt_.E1;
+  PetscFunctionBeginUser;
+  PetscCall(curve_.row(io::csv_values({p.u / R, p.P / (E * R * R), p.a / R}) + "," + p.branch() + "," +
+                       std::to_string(p.newton_its) + "," + io::csv_values({p.seconds})));
+  PetscFunctionReturn(0);
+}
+
+// The traction along the sphere's surface beside Maugis' pressure of the paired state.
+PetscErrorCode SphereReport::state(assembly::Problem& problem, const path::RecordTarget& target, const path::PathPoint& p, Vec x) {
+  const double R = opt_.R(), E = opt_.E1;
+  const double a_maugis = std::atof(target.label.substr(2).c_str()) * R;
+  std::vector<assembly::PressureSample> samples;
+  PetscFunctionBeginUser;
+  // x is the bordered state [x; u]: the problem reads only its x part (same layout, shorter).
+  Vec xv;
+  const PetscScalar* arr;
+  PetscInt n;
+  PetscCall(VecGetLocalSize(problem.template_vector(), &n));
+  PetscCall(VecGetArrayRead(x, &arr));
+  PetscCall(VecCreateMPIWithArray(comm_, 1, n, PETSC_DECIDE, arr, &xv));
+  PetscCall(problem.pressure_profile(xv, p.u, sphere_body, &samples));
+  mesh::FieldMesh fields;
+  PetscCall(problem.field_mesh(xv, p.u, &fields));
+  fields_.emplace_back(a_maugis / R, std::move(fields));
+  PetscCall(VecDestroy(&xv));
+  PetscCall(VecRestoreArrayRead(x, &arr));
+  const model::maugis::ContactState ms = model_.at_contact_radius(a_maugis);
+  for (const assembly::PressureSample& s : samples) {
+    if (s.radius > 0.6 * R) break;
+    PetscCall(states_.row(target.label.substr(2) + "," +
+                          io::csv_values({s.radius / R, s.traction / E, model_.pressure(ms, s.radius) / E})));
+  }
+  recorded_.set(target.label, io::Json()
+                                  .set("u_over_R0", p.u / R)
+                                  .set("P_over_ER02", p.P / (E * R * R))
+                                  .set("a_over_R0", p.a / R)
+                                  .set("maugis_P_over_ER02", ms.P / (E * R * R))
+                                  .set("maugis_u_over_R0", (ms.delta - gap()) / R)
+                                  .set("maugis_rs_over_R0", ms.r_s / R));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SphereReport::finish(assembly::Problem& problem, const path::PathFollower& path, double wall_seconds) {
+  const double R = opt_.R(), E = opt_.E1, F = E * R * R;
+  PetscMPIInt size;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm_, &size));
+  const MaugisComparison c = compare_with_maugis(path.path(), path.jumps(), model_, R, path.minima());
+  const model::maugis::ContactState pl = model_.load_control_pulloff(), pd = model_.displacement_control_pulloff();
+  const auto jump = model_.jump_in();
+  long its = 0;
+  for (const path::PathPoint& p : path.path()) its += p.newton_its;
+  model::InteractionLaw law;
+  law.w0 = opt_.w0();
+  io::Json pulloff, maugis, errors, cost;
+  pulloff.set("load_control", c.pulloff_load / F).set("displacement_control", c.has_pulloff_displacement ? c.pulloff_displacement / F : NAN);
+  maugis.set("pulloff_load_control_P_over_ER02", pl.P / F)
+      .set("pulloff_displacement_control_P_over_ER02", pd.P / F)
+      .set("jumpin_u_over_R0", (jump.first.delta - gap()) / R);
+  errors.set("P_of_a_max_over_Pc", c.P_error_max)
+      .set("u_of_a_max_over_R0", c.u_error_max)
+      .set("compared_states", static_cast<long>(c.compared_states))
+      .set("pulloff_load_control_relative", (c.pulloff_load - pl.P) / std::abs(pl.P))
+      .set("pulloff_displacement_control_relative",
+           c.has_pulloff_displacement ? (c.pulloff_displacement - pd.P) / std::abs(pd.P) : NAN)
+      .set("jumpin_u_over_R0", c.has_jumpin ? (c.jumpin_u - (jump.first.delta - gap())) / R : NAN);
+  io::Json summary;
+  summary.set("pulloff_P_over_ER02", pulloff)
+      .set("jumpin_u_over_R0", c.has_jumpin ? c.jumpin_u / R : NAN)
+      .set("lambda", opt_.lambda)
+      .set("lambda_implied", model::maugis::implied_lambda(law, R, model_.E_star()))
+      .set("maugis", maugis)
+      .set("errors_vs_maugis", errors)
+      .set("states", recorded_)
+      .set("completed", std::string(path.completed() ? "yes" : "no: " + path.diagnosis()))
+      .set("wall_seconds", wall_seconds)
+      .set("newton_iterations", its)
+      .set("steps", static_cast<long>(path.path().size()))
+      .set("dofs", static_cast<long>(problem.global_dofs()))
+      .set("ranks", static_cast<long>(size));
+  PetscCall(io::write_text(comm_, dir_ + "summary.json", summary.str() + "\n"));
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  // Recorded in path order; ParaView wants the state values increasing.
+  std::sort(fields_.begin(), fields_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (!fields_.empty()) PetscCall(guard(comm_, [&] {
+      if (rank == 0) io::write_xdmf(dir_ + "fields", fields_);
+    }));
+  PetscCall(PetscPrintf(comm_, "sphere: %s; pull-off P/(E R0^2) = %.6e (Maugis %.6e), %ld Newton iterations, %.1f s\n",
+                        path.completed() ? "completed" : path.diagnosis().c_str(), c.pulloff_load / F, pl.P / F, its,
+                        wall_seconds));
+  PetscFunctionReturn(0);
+}
+
+}  // namespace cgc::scene

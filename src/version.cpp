@@ -1,5 +1,0 @@
-#include "cgc/version.hpp"
-
-namespace cgc {
-const char* version() { return CGC_VERSION; }
-}
