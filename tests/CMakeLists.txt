@@ -45,3 +45,8 @@ cgc_refusal_test(sphere unknown_option "unknown option -bogus" "-bogus|1")
 cgc_refusal_test(sphere mesh_not_resolving_r0 "-h (element size at contact) must be <= 2 r0" "-h|3")
 cgc_refusal_test(sphere quadrature_not_resolving_r0 "-h / -quadrature (contact point spacing) must be <= 0.5 r0" "-h|2|-quadrature|1")
 cgc_refusal_test(maugis negative_lambda "-lambda must be > 0" "-lambda|-1")
+
+# The layering rule of docs/architecture.md: a layer includes only the layers below it.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME "layers: each includes only those below it"
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
