@@ -4,12 +4,11 @@
 #include <stdexcept>
 
 #include "cgc/element/quadrature.hpp"
+#include "cgc/element/shape.hpp"
 
 namespace cgc::element {
 
 namespace {
-
-constexpr double two_pi = 6.28318530717958647693;
 
 // A quadrature point of the cell: shape functions, embedded position and, once it is known to be
 // inside the cut-off, the weighted current volume dv and its derivatives d dv / d x_b (column b).
@@ -23,26 +22,9 @@ struct CellPoint {
   Eigen::Matrix<double, Cell::dim, Cell::nodes> ddv;
 };
 
-// Node a at the natural-coordinate corner sign(a, d) in direction d (element.hpp orders).
-template <class Cell>
-int corner(int a, int d) {
-  if constexpr (Cell::dim == 3) {
-    static constexpr int s[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
-                                    {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
-    return s[a][d];
-  } else {
-    static constexpr int s[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    return s[a][d];
-  }
-}
-
 template <class Cell>
 void locate(const typename Cell::Nodes& xe, CellPoint<Cell>& p) {
-  for (int a = 0; a < Cell::nodes; ++a) {
-    double N = 1;
-    for (int d = 0; d < Cell::dim; ++d) N *= 0.5 * (1 + corner<Cell>(a, d) * p.xi(d));
-    p.N(a) = N;
-  }
+  p.N = Q1<Cell::dim>::values(p.xi);
   const Eigen::Matrix<double, Cell::dim, 1> y = xe * p.N;
   if constexpr (Cell::dim == 3)
     p.x = y;
@@ -50,22 +32,9 @@ void locate(const typename Cell::Nodes& xe, CellPoint<Cell>& p) {
     p.x = Vec3(y(0), 0, y(1));
 }
 
-template <class Cell>
-Eigen::Matrix<double, Cell::dim, Cell::nodes> shape_gradient(const CellPoint<Cell>& p) {
-  Eigen::Matrix<double, Cell::dim, Cell::nodes> dN;
-  for (int a = 0; a < Cell::nodes; ++a)
-    for (int d = 0; d < Cell::dim; ++d) {
-      double g = 0.5 * corner<Cell>(a, d);
-      for (int e = 0; e < Cell::dim; ++e)
-        if (e != d) g *= 0.5 * (1 + corner<Cell>(a, e) * p.xi(e));
-      dN(d, a) = g;
-    }
-  return dN;
-}
-
 // Hexahedron: dv = w det(j), j = dx/dxi; d det(j) / d j = cof(j), so d dv / d x_b = w cof(j) dN_b.
 void measure(const HexCell::Nodes& xe, bool derivative, CellPoint<HexCell>& p) {
-  const Eigen::Matrix<double, 3, 8> dN = shape_gradient(p);
+  const Eigen::Matrix<double, 3, 8> dN = TrilinearHex::gradients(p.xi);
   const Mat3 j = xe * dN.transpose();
   Mat3 cof;
   cof.col(0) = j.col(1).cross(j.col(2));
@@ -78,15 +47,15 @@ void measure(const HexCell::Nodes& xe, bool derivative, CellPoint<HexCell>& p) {
 // Ring: det F = det(j) / det(J0) * r / R and dV = 2 pi R det(J0) dxi give dv = w 2 pi r det(j),
 // j = d(r, z)/dxi; the derivative has the hoop part via r = N . r_e.
 void measure(const AxisymCell::Nodes& xe, bool derivative, CellPoint<AxisymCell>& p) {
-  const Eigen::Matrix<double, 2, 4> dN = shape_gradient(p);
+  const Eigen::Matrix<double, 2, 4> dN = BilinearQuad::gradients(p.xi);
   const Eigen::Matrix2d j = xe * dN.transpose();
   const double det = j.determinant(), r = p.x(0);
-  p.dv = p.w * two_pi * r * det;
+  p.dv = p.w * 2 * pi * r * det;
   if (!derivative) return;
   Eigen::Matrix2d cof;
   cof << j(1, 1), -j(1, 0), -j(0, 1), j(0, 0);
-  p.ddv = p.w * two_pi * r * cof * dN;
-  p.ddv.row(0) += p.w * two_pi * det * p.N.transpose();
+  p.ddv = p.w * 2 * pi * r * cof * dN;
+  p.ddv.row(0) += p.w * 2 * pi * det * p.N.transpose();
 }
 
 // The cell's own components of 3D vectors and matrices (axisymmetric: rows/columns r and z).

@@ -4,12 +4,11 @@
 #include <stdexcept>
 
 #include "cgc/element/quadrature.hpp"
+#include "cgc/element/shape.hpp"
 
 namespace cgc::element {
 
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
 
 Mat3 skew(const Vec3& v) {
   Mat3 m;
@@ -26,43 +25,42 @@ struct FacePoint {
 };
 
 FacePoint<QuadFace> face_point(const QuadFace::Nodes& xe, double xi, double eta) {
-  static constexpr double xn[4] = {-1, 1, 1, -1}, en[4] = {-1, -1, 1, 1};
-  double N[4], N_xi[4], N_eta[4];
+  const BilinearQuad::Point at(xi, eta);
+  const BilinearQuad::Values N = BilinearQuad::values(at);
+  const BilinearQuad::Gradients dN = BilinearQuad::gradients(at);
   FacePoint<QuadFace> p;
   p.x.setZero();
   Vec3 a1 = Vec3::Zero(), a2 = Vec3::Zero();
   for (int a = 0; a < 4; ++a) {
-    const double u = 1 + xi * xn[a], v = 1 + eta * en[a];
-    N[a] = 0.25 * u * v;
-    N_xi[a] = 0.25 * xn[a] * v;
-    N_eta[a] = 0.25 * en[a] * u;
-    p.x += N[a] * xe.col(a);
-    a1 += N_xi[a] * xe.col(a);
-    a2 += N_eta[a] * xe.col(a);
+    p.x += N(a) * xe.col(a);
+    a1 += dN(0, a) * xe.col(a);
+    a2 += dN(1, a) * xe.col(a);
   }
   p.A = a1.cross(a2);
   const Mat3 S1 = skew(a1), S2 = skew(a2);
   for (int a = 0; a < 4; ++a) {
-    p.dx.block<3, 3>(0, 3 * a) = N[a] * Mat3::Identity();
-    p.dA.block<3, 3>(0, 3 * a) = -N_xi[a] * S2 + N_eta[a] * S1;  // d(a1 x a2)
+    p.dx.block<3, 3>(0, 3 * a) = N(a) * Mat3::Identity();
+    p.dA.block<3, 3>(0, 3 * a) = -dN(0, a) * S2 + dN(1, a) * S1;  // d(a1 x a2)
   }
   return p;
 }
 
 FacePoint<AxisymEdge> face_point(const AxisymEdge::Nodes& xe, double xi) {
-  const double N[2] = {0.5 * (1 - xi), 0.5 * (1 + xi)}, dN[2] = {-0.5, 0.5};
-  const Eigen::Vector2d X = N[0] * xe.col(0) + N[1] * xe.col(1);
-  const Eigen::Vector2d t = dN[0] * xe.col(0) + dN[1] * xe.col(1);
+  const LinearEdge::Point at(xi);
+  const LinearEdge::Values N = LinearEdge::values(at);
+  const LinearEdge::Gradients dN = LinearEdge::gradients(at);
+  const Eigen::Vector2d X = N(0) * xe.col(0) + N(1) * xe.col(1);
+  const Eigen::Vector2d t = dN(0) * xe.col(0) + dN(1) * xe.col(1);
   const Vec3 m(t(1), 0, -t(0));  // outward (t_z, -t_r), embedded
   FacePoint<AxisymEdge> p;
   p.x = Vec3(X(0), 0, X(1));
   p.A = 2 * pi * X(0) * m;
   p.dx.setZero();
   for (int a = 0; a < 2; ++a) {
-    p.dx(0, 2 * a) = N[a];
-    p.dx(2, 2 * a + 1) = N[a];
-    p.dA.col(2 * a) = 2 * pi * (N[a] * m + X(0) * dN[a] * Vec3(0, 0, -1));  // via r_x and t_r
-    p.dA.col(2 * a + 1) = 2 * pi * X(0) * dN[a] * Vec3(1, 0, 0);          // via t_z
+    p.dx(0, 2 * a) = N(a);
+    p.dx(2, 2 * a + 1) = N(a);
+    p.dA.col(2 * a) = 2 * pi * (N(a) * m + X(0) * dN(a) * Vec3(0, 0, -1));  // via r_x and t_r
+    p.dA.col(2 * a + 1) = 2 * pi * X(0) * dN(a) * Vec3(1, 0, 0);          // via t_z
   }
   return p;
 }

@@ -3,11 +3,12 @@
 #include <cmath>
 #include <limits>
 
+#include "cgc/element/shape.hpp"
+
 namespace cgc::element {
 
 namespace {
 constexpr double gauss_abscissa = 0.57735026918962576451;  // 1/sqrt(3): 2-point Gauss-Legendre
-constexpr double two_pi = 6.28318530717958647693;
 
 constexpr int flat(int i, int j) { return 3 * i + j; }
 
@@ -25,27 +26,11 @@ struct Hex {
   using Coords = HexCoords;
   using Vector = HexVector;
   using Matrix = HexMatrix;
-  using Natural = Eigen::Vector3d;
-  using Shape = Eigen::Matrix<double, 8, 1>;
-
-  static Natural node(int a) {
-    static constexpr int s[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
-                                    {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
-    return Natural(s[a][0], s[a][1], s[a][2]);
-  }
-
-  static Shape shape(const Natural& xi) {
-    Shape N;
-    for (int a = 0; a < 8; ++a) N(a) = (Natural::Ones() + node(a).cwiseProduct(xi)).prod() / 8.0;
-    return N;
-  }
+  using Shape = TrilinearHex;
+  using Natural = Shape::Point;
 
   static bool reference_point(const Coords& X, const Natural& xi, Point<8>& p) {
-    Eigen::Matrix<double, 3, 8> dN_dxi;
-    for (int a = 0; a < 8; ++a) {
-      const Natural s = node(a), f = Natural::Ones() + s.cwiseProduct(xi);
-      dN_dxi.col(a) = s.cwiseProduct(Natural(f(1) * f(2), f(0) * f(2), f(0) * f(1))) / 8.0;
-    }
+    const Shape::Gradients dN_dxi = Shape::gradients(xi);
     const Mat3 J0 = X * dN_dxi.transpose();
     const double det = J0.determinant();
     if (!(det > 0)) return false;
@@ -87,34 +72,19 @@ struct Axisym {
   using Coords = AxisymCoords;
   using Vector = AxisymVector;
   using Matrix = AxisymMatrix;
-  using Natural = Eigen::Vector2d;
-  using Shape = Eigen::Matrix<double, 4, 1>;
-
-  static Natural node(int a) {
-    static constexpr int s[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    return Natural(s[a][0], s[a][1]);
-  }
-
-  static Shape shape(const Natural& xi) {
-    Shape N;
-    for (int a = 0; a < 4; ++a) N(a) = (Natural::Ones() + node(a).cwiseProduct(xi)).prod() / 4.0;
-    return N;
-  }
+  using Shape = BilinearQuad;
+  using Natural = Shape::Point;
 
   static bool reference_point(const Coords& X, const Natural& xi, Point<4>& p) {
-    Eigen::Matrix<double, 2, 4> dN_dxi;
-    for (int a = 0; a < 4; ++a) {
-      const Natural s = node(a), f = Natural::Ones() + s.cwiseProduct(xi);
-      dN_dxi.col(a) = s.cwiseProduct(Natural(f(1), f(0))) / 4.0;
-    }
+    const Shape::Gradients dN_dxi = Shape::gradients(xi);
     const Eigen::Matrix2d J0 = X * dN_dxi.transpose();
     const double det = J0.determinant();
-    const Shape N = shape(xi);
+    const Shape::Values N = Shape::values(xi);
     const double R = X.row(0).dot(N);
     if (!(det > 0) || !(R > 0)) return false;
     p.g.topRows<2>() = J0.inverse().transpose() * dN_dxi;
     p.g.row(2) = N.transpose() / R;
-    p.dV = two_pi * R * det;  // the 2x2 Gauss weights are 1
+    p.dV = 2 * pi * R * det;  // the 2x2 Gauss weights are 1
     return true;
   }
 
@@ -183,7 +153,7 @@ ElementStatus kinematics(Kinematics kin, const typename El::Coords& X,
                          const typename El::Coords& x, State<El>& s) {
   for (int q = 0; q < El::ngauss; ++q) {
     Point<El::nodes>& p = s.points[q];
-    if (!El::reference_point(X, gauss_abscissa * El::node(q), p))
+    if (!El::reference_point(X, gauss_abscissa * El::Shape::node(q), p))
       return ElementStatus::degenerate_reference;
     s.F[q] = El::deformation(x, p);
     s.V += p.dV;
@@ -272,7 +242,7 @@ ElementStatus stress(const model::NeoHookean& m, Kinematics kin, const typename 
 template <class El>
 typename El::Coords gauss_points(const typename El::Coords& X) {
   typename El::Coords P;
-  for (int q = 0; q < El::ngauss; ++q) P.col(q) = X * El::shape(gauss_abscissa * El::node(q));
+  for (int q = 0; q < El::ngauss; ++q) P.col(q) = X * El::Shape::values(gauss_abscissa * El::Shape::node(q));
   return P;
 }
 }  // namespace

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cgc/element/shape.hpp"
+
 namespace cgc::element {
 
 struct NeighbourSurface::Candidate {
@@ -27,8 +29,6 @@ using Quad = std::array<Vec3, 4>;
 using Candidate = NeighbourSurface::Candidate;
 
 constexpr double inf = std::numeric_limits<double>::infinity();
-constexpr double xi_node[4] = {-1, 1, 1, -1};
-constexpr double eta_node[4] = {-1, -1, 1, 1};
 
 Vec2 in_plane(const Vec3& v) { return {v(0), v(2)}; }
 Vec3 embed(const Vec2& v) { return {v(0), 0.0, v(1)}; }
@@ -43,23 +43,22 @@ Mat3 skew(const Vec3& v) {
 
 // The bilinear patch S(xi) = sum N_a y_a and its tangents a_xi, a_eta at one point.
 struct QuadPoint {
-  std::array<double, 4> N, N_xi, N_eta;
+  BilinearQuad::Values N;
+  BilinearQuad::Gradients dN;  // rows dN_a/dxi, dN_a/deta
   Vec3 S, a1, a2;
 };
 
 QuadPoint quad_point(const Quad& y, const Vec2& xi) {
   QuadPoint q;
+  q.N = BilinearQuad::values(xi);
+  q.dN = BilinearQuad::gradients(xi);
   q.S.setZero();
   q.a1.setZero();
   q.a2.setZero();
   for (int a = 0; a < 4; ++a) {
-    const double u = 1 + xi(0) * xi_node[a], v = 1 + xi(1) * eta_node[a];
-    q.N[a] = 0.25 * u * v;
-    q.N_xi[a] = 0.25 * xi_node[a] * v;
-    q.N_eta[a] = 0.25 * eta_node[a] * u;
-    q.S += q.N[a] * y[a];
-    q.a1 += q.N_xi[a] * y[a];
-    q.a2 += q.N_eta[a] * y[a];
+    q.S += q.N(a) * y[a];
+    q.a1 += q.dN(0, a) * y[a];
+    q.a2 += q.dN(1, a) * y[a];
   }
   return q;
 }
@@ -67,7 +66,7 @@ QuadPoint quad_point(const Quad& y, const Vec2& xi) {
 // The constant mixed derivative a_xi,eta of a bilinear patch (a_xi,xi = a_eta,eta = 0).
 Vec3 quad_a12(const Quad& y) {
   Vec3 a12 = Vec3::Zero();
-  for (int a = 0; a < 4; ++a) a12 += 0.25 * xi_node[a] * eta_node[a] * y[a];
+  for (int a = 0; a < 4; ++a) a12 += BilinearQuad::twist(a) * y[a];
   return a12;
 }
 
@@ -100,7 +99,8 @@ bool quad_interior(const Vec3& x, const Quad& y, Vec2& xi) {
 
 Vec3 quad_unit_normal(const QuadPoint& q) { return q.a1.cross(q.a2).normalized(); }
 
-double side_cos(const Vec3& d, const Vec3& n) {
+template <class Vec>
+double side_cos(const Vec& d, const Vec& n) {
   const double rho = d.norm();
   return rho > 0 ? d.dot(n) / rho : 0.0;
 }
@@ -131,8 +131,9 @@ Candidate quad_boundary(const Vec3& x, const Quad& y) {
     c.feature = Feature::edge;
   }
   const int a = c.a, b = c.b;
-  c.xi = Vec2((1 - c.s) * xi_node[a] + c.s * xi_node[b], (1 - c.s) * eta_node[a] + c.s * eta_node[b]);
-  c.cos = side_cos(x - c.x_p, quad_unit_normal(quad_point(y, c.xi)));
+  auto corner = [](int node, int d) { return BilinearQuad::corner(node, d); };
+  c.xi = Vec2((1 - c.s) * corner(a, 0) + c.s * corner(b, 0), (1 - c.s) * corner(a, 1) + c.s * corner(b, 1));
+  c.cos = side_cos<Vec3>(x - c.x_p, quad_unit_normal(quad_point(y, c.xi)));
   return c;
 }
 
@@ -165,8 +166,7 @@ Candidate segment_candidate(const Vec2& x, const Vec2& y0, const Vec2& y1) {
   } else {
     c.feature = Feature::node;
     c.a = c.b = (s == 1.0) ? 1 : 0;
-    const double rho = d.norm();
-    c.cos = rho > 0 ? d.dot(n) / rho : 0.0;
+    c.cos = side_cos(d, n);
   }
   return c;
 }
@@ -200,12 +200,12 @@ void quad_face_derivatives(const Vec3& x, const Quad& y, const Vec2& xi, Surface
   const Eigen::Matrix<double, 2, 3> dxi_dx = Hinv * g;
   p.closest.dn_dx = P * (u_xi * dxi_dx.row(0) + u_eta * dxi_dx.row(1));
   for (int a = 0; a < 4; ++a) {
-    g.row(0) = -q.N[a] * q.a1.transpose() + q.N_xi[a] * d.transpose();
-    g.row(1) = -q.N[a] * q.a2.transpose() + q.N_eta[a] * d.transpose();
+    g.row(0) = -q.N(a) * q.a1.transpose() + q.dN(0, a) * d.transpose();
+    g.row(1) = -q.N(a) * q.a2.transpose() + q.dN(1, a) * d.transpose();
     const Eigen::Matrix<double, 2, 3> dxi_dy = Hinv * g;
     p.dn_dy.block<3, 3>(0, 3 * a) =
-        P * (u_xi * dxi_dy.row(0) + u_eta * dxi_dy.row(1) - A2 * q.N_xi[a] + A1 * q.N_eta[a]);
-    p.dr_dy.segment<3>(3 * a) = -q.N[a] * n.transpose();
+        P * (u_xi * dxi_dy.row(0) + u_eta * dxi_dy.row(1) - A2 * q.dN(0, a) + A1 * q.dN(1, a));
+    p.dr_dy.segment<3>(3 * a) = -q.N(a) * n.transpose();
   }
 }
 
