@@ -16,8 +16,6 @@ using namespace cgc::bench;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
-
 // A slightly distorted cube of side a with its lowest corner at o + (0, 0, gap).
 HexCell::Nodes cube(const Vec3& o, double a, double gap) {
   HexCell::Nodes x;

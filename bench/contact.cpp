@@ -17,8 +17,6 @@ using namespace cgc::bench;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
-
 class HalfSpace : public RigidObstacle {
 public:
   Closest closest(const Vec3& x) const override {

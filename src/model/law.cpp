@@ -4,10 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "cgc/core/math.hpp"
+
 namespace cgc::model {
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
 
 // Cubic taper s(r): 1 up to cutoff - taper, 0 from cutoff on, C1 in between.
 LawValue taper_factor(const InteractionLaw& law, double r) {

@@ -13,10 +13,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "cgc/core/math.hpp"
+
 namespace cgc::model::maugis {
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
 constexpr double inf = std::numeric_limits<double>::infinity();
 
 std::string fmt(double x) {

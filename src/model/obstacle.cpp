@@ -7,7 +7,6 @@
 namespace cgc::model {
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
 constexpr double degree = pi / 180.0;
 
 void require(bool ok, const std::string& message) {

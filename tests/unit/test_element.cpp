@@ -17,8 +17,6 @@ using namespace cgc::element;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
-
 // Relative error |a - b| / max(|b|, scale): scale is the size below which b counts as zero.
 template <class A, class B>
 double rel_error(const A& a, const B& b, double scale) {

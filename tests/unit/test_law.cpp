@@ -11,6 +11,7 @@
 //      20       1.352e-3     1.422e-3       1.787e-3
 //      40       3.379e-4     3.465e-4       4.468e-4
 // The taper removes more than a hard cut at the same cutoff (it weakens the tail inside it).
+#include "cgc/core/math.hpp"
 #include "cgc/model/law.hpp"
 
 #include <catch2/catch.hpp>
@@ -25,7 +26,7 @@
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using cgc::pi;
 using cgc::model::InteractionLaw;
 using cgc::model::LawValue;
 using Scalar = std::function<double(double)>;

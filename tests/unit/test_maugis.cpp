@@ -14,13 +14,14 @@
 #include <limits>
 #include <vector>
 
+#include "cgc/core/math.hpp"
 #include "cgc/model/law.hpp"
 #include "cgc/model/maugis.hpp"
 
 namespace mg = cgc::model::maugis;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using cgc::pi;
 
 double call(double x, void* f) { return (*static_cast<std::function<double(double)>*>(f))(x); }
 

@@ -21,7 +21,7 @@ namespace {
 using cgc::model::Closest;
 using cgc::Mat3;
 using cgc::Vec3;
-constexpr double pi = 3.14159265358979323846;
+using cgc::pi;
 constexpr double degree = pi / 180;
 
 // One tolerance helper: max-norm |a - b| <= tol * scale (scalars as 1 x 1).

@@ -2,11 +2,11 @@
 // Rigid obstacles (MODEL.md §1, §4): for a point x, the signed distance r to the obstacle, the
 // obstacle's unit outward normal n_p at the closest point, and their derivatives in x. This is
 // the pointwise input of the contact traction t = T(r) n_p (E4).
+#include <array>
+
 #include <Eigen/Dense>
 
 #include "cgc/core/math.hpp"
-
-#include <array>
 
 namespace cgc::model {
 
