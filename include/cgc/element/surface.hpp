@@ -12,37 +12,20 @@
 //  - quad3d: bilinear 4-node quadrilaterals, nodes counterclockwise seen from outside (local
 //    coordinates (xi, eta) in [-1, 1]^2, node order (-1,-1), (1,-1), (1,1), (-1,1)); outward
 //    normal along a_xi x a_eta.
-// On an element interior n_p is the element normal. On an edge or node (shared or not) n_p is
-// sign * (x - x_p)/|x - x_p|, which is continuous across elements; the sign comes from the outward
-// normal of the element holding x_p.
+// The geometry on one element (closest point, r, n_p and their derivatives) is projection.hpp's;
+// this class finds the element, by a bucket search.
 #include <array>
 #include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
 
-#include "cgc/model/obstacle.hpp"
+#include "cgc/core/math.hpp"
+#include "cgc/element/projection.hpp"
 
 namespace cgc::element {
 
 enum class SurfaceKind { axisymmetric, quad3d };
-
-// Where on its element the closest point lies.
-enum class Feature { face, edge, node };
-
-struct SurfaceProjection {
-  model::Closest closest;                // r, n_p, dr/dx, dn_p/dx (3D; axisymmetric: (r, 0, z) embedded)
-  Vec3 x_p = Vec3::Zero();        // the closest point
-  int element = -1;               // index of the neighbour element holding x_p
-  Feature feature = Feature::face;
-  Eigen::Vector2d xi = Eigen::Vector2d::Zero();  // local coordinates of x_p (segments: xi(0))
-  std::array<int, 4> node_ids{};  // global ids of that element's nodes (segments: the first two)
-  int n_dofs = 0;                 // columns used below: 4 (axisymmetric) or 12 (quad3d)
-  // Derivatives in the element's node coordinates, node-major: column d*a + c is component c of
-  // node a, with d = 2 components (r, z) per node (axisymmetric) or 3 (x, y, z) (quad3d).
-  Eigen::Matrix<double, 1, 12> dr_dy = Eigen::Matrix<double, 1, 12>::Zero();
-  Eigen::Matrix<double, 3, 12> dn_dy = Eigen::Matrix<double, 3, 12>::Zero();
-};
 
 class NeighbourSurface {
 public:
@@ -73,9 +56,8 @@ public:
   // Reference search over every element, O(number of elements) per query.
   SurfaceProjection project_brute_force(const Vec3& x) const;
 
-  struct Candidate;  // closest point on one element before derivatives (opaque; src/surface.cpp)
-
 private:
+  using Candidate = ProjectionCandidate;
   struct Box {
     Vec3 lo, hi;
   };
