@@ -34,28 +34,20 @@ void bench_kernel() {
   std::printf("# BF cell kernel: hexahedron of side 1 r0 at gap ~0.8 r0 (all points inside the 5 r0 cut-off)\n");
   std::printf("n_gauss  points  rigid_force[1/s]  rigid_force+tangent[1/s]  neighbour_force[1/s]  neighbour_force+tangent+coupling[1/s]\n");
   for (int n : {2, 4, 6, 8}) {
-    const int m = 40000 / (n * n * n) + 20;
-    double acc = 0;
-    auto rate = [&](auto eval) { return m / median_seconds(7, [&] { for (int i = 0; i < m; ++i) acc += eval(i); }); };
-    const double rf = rate([&](int i) {
-      return body_contact<HexCell>(cube(Vec3(0.001 * i, 0, 0), 1.0, 0.8), law, plane, n, Linearise::no).force(2);
-    });
-    const double rt = rate([&](int i) {
-      return body_contact<HexCell>(cube(Vec3(0.001 * i, 0, 0), 1.0, 0.8), law, plane, n, Linearise::yes).tangent(2, 2);
-    });
-    const double nf = rate([&](int i) {
-      return body_contact<HexCell>(cube(Vec3(20 + 0.01 * i, 20, 0.5), 1.0, 0.8), law, s, n, Linearise::no).force(2);
-    });
-    const double nt = rate([&](int i) {
-      return body_contact<HexCell>(cube(Vec3(20 + 0.01 * i, 20, 0.5), 1.0, 0.8), law, s, n, Linearise::yes, &sink).tangent(2, 2);
-    });
-    std::printf("%7d  %6d  %16.4g  %24.4g  %20.4g  %37.4g\n", n, n * n * n, rf, rt, nf, nt);
-    if (acc == 12345.678) std::printf("%g\n", acc + sink.sum);
+    const KernelRates r = kernel_rates(
+        40000 / (n * n * n) + 20, 7,
+        [&](int i, Linearise lin) { return body_contact<HexCell>(cube(Vec3(0.001 * i, 0, 0), 1.0, 0.8), law, plane, n, lin); },
+        [&](int i, Linearise lin) {
+          return body_contact<HexCell>(cube(Vec3(20 + 0.01 * i, 20, 0.5), 1.0, 0.8), law, s, n, lin,
+                                       lin == Linearise::yes ? &sink : nullptr);
+        });
+    std::printf("%7d  %6d  %16.4g  %24.4g  %20.4g  %37.4g\n", n, n * n * n, r.rigid_force, r.rigid_tangent,
+                r.neighbour_force, r.neighbour_coupling);
   }
+  if (sink.sum == 12345.678) std::printf("%g\n", sink.sum);
   std::printf("\n# the same at n = 6 for cells beyond the cut-off (every point skipped), and the axisymmetric cell\n");
-  const int m = 2000;
   double acc = 0;
-  auto rate = [&](auto eval) { return m / median_seconds(7, [&] { for (int i = 0; i < m; ++i) acc += eval(i); }); };
+  auto rate = [&](auto eval) { return calls_per_second(2000, 7, acc, eval); };
   const double far_rigid = rate([&](int i) {
     return body_contact<HexCell>(cube(Vec3(0.001 * i, 0, 0), 1.0, 5.5), law, plane, 6, Linearise::yes).force(2);
   });

@@ -47,24 +47,17 @@ void bench_kernel() {
   std::printf("# face kernel: 3D quad face of side 1 r0 at gap ~0.8 r0, cut-off 5 r0\n");
   std::printf("n_gauss  rigid_force[1/s]  rigid_force+tangent[1/s]  neighbour_force[1/s]  neighbour_force+tangent+coupling[1/s]\n");
   for (int n : {2, 4, 6, 8, 12}) {
-    const int m = 20000 / (n * n) + 50;
-    double acc = 0;
-    auto rate = [&](auto eval) { return m / median_seconds(9, [&] { for (int i = 0; i < m; ++i) acc += eval(i); }); };
-    const double rf = rate([&](int i) {
-      return face_contact<QuadFace>(face_down(Vec3(0.001 * i, 0, 0), 1.0, 0.8), law, plane, n, Linearise::no).force(2);
-    });
-    const double rt = rate([&](int i) {
-      return face_contact<QuadFace>(face_down(Vec3(0.001 * i, 0, 0), 1.0, 0.8), law, plane, n, Linearise::yes).tangent(2, 2);
-    });
-    const double nf = rate([&](int i) {
-      return face_contact<QuadFace>(face_down(Vec3(20 + 0.01 * i, 20, 0.5), 1.0, 0.8), law, s, n, Linearise::no).force(2);
-    });
-    const double nt = rate([&](int i) {
-      return face_contact<QuadFace>(face_down(Vec3(20 + 0.01 * i, 20, 0.5), 1.0, 0.8), law, s, n, Linearise::yes, &sink).tangent(2, 2);
-    });
-    std::printf("%7d  %16.4g  %24.4g  %20.4g  %37.4g\n", n, rf, rt, nf, nt);
-    if (acc == 12345.678) std::printf("%g\n", acc + sink.sum);
+    const KernelRates r = kernel_rates(
+        20000 / (n * n) + 50, 9,
+        [&](int i, Linearise lin) { return face_contact<QuadFace>(face_down(Vec3(0.001 * i, 0, 0), 1.0, 0.8), law, plane, n, lin); },
+        [&](int i, Linearise lin) {
+          return face_contact<QuadFace>(face_down(Vec3(20 + 0.01 * i, 20, 0.5), 1.0, 0.8), law, s, n, lin,
+                                        lin == Linearise::yes ? &sink : nullptr);
+        });
+    std::printf("%7d  %16.4g  %24.4g  %20.4g  %37.4g\n", n, r.rigid_force, r.rigid_tangent, r.neighbour_force,
+                r.neighbour_coupling);
   }
+  if (sink.sum == 12345.678) std::printf("%g\n", sink.sum);
 }
 
 void bench_search() {

@@ -2,7 +2,10 @@
 // What the SF face (test_contact.cpp) and BF cell (test_bodyforce.cpp) kernel tests share: their
 // own rigid obstacles (the library's live in obstacle.cpp and have tests of their own), the law,
 // and the central finite differences that the tangents and coupling blocks are checked against.
+#include <catch2/catch.hpp>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -48,6 +51,11 @@ public:
   double radius;
 };
 
+// The two rigid obstacles the tangent tests sweep, as one list.
+inline std::array<const RigidObstacle*, 2> both(const TestHalfSpace& plane, const TestSphere& sphere) {
+  return {&plane, &sphere};
+}
+
 inline InteractionLaw law_with(double w0, double cutoff = std::numeric_limits<double>::infinity(),
                                double taper = 0) {
   InteractionLaw law;
@@ -82,6 +90,15 @@ Eigen::MatrixXd fd_tangent(const typename Element::Nodes& x, Eval eval) {
       K.col(Element::dim * a + c) = (eval(xp).force - eval(xm).force) / (2 * fd_h);
     }
   return K;
+}
+
+// Checks the tangent of eval(x) against central FD of its force and returns eval(x) for the
+// caller's own checks.
+template <class Element, class Eval>
+auto checked_tangent(const typename Element::Nodes& x, Eval eval) {
+  const auto c = eval(x);
+  CHECK(rel_error(c.tangent, fd_tangent<Element>(x, eval)) < fd_tol);
+  return c;
 }
 
 // FD of an element's force (force(), evaluated against s as it stands) in the coordinates of

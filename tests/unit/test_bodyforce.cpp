@@ -216,24 +216,22 @@ TEST_CASE("bodyforce: tangent matches central FD against rigid obstacles", "[bod
     HexCell::Nodes x = box(1.2, 1.0, 0.75, 1.65);
     for (int a = 0; a < 8; ++a) x.col(a) += Vec3(u(rng), u(rng), u(rng));
     sphere.position = Vec3(0.5, 0.4, -3.0);
-    for (const RigidObstacle* ob : {static_cast<const RigidObstacle*>(&plane), static_cast<const RigidObstacle*>(&sphere)}) {
-      const auto eval = [&](const HexCell::Nodes& y) { return body_contact<HexCell>(y, law, *ob, 5, Linearise::yes); };
-      const auto c = eval(x);
+    for (const RigidObstacle* ob : both(plane, sphere)) {
+      const auto c = checked_tangent<HexCell>(
+          x, [&](const HexCell::Nodes& y) { return body_contact<HexCell>(y, law, *ob, 5, Linearise::yes); });
       CHECK(c.active_points > (cut ? 0 : 124));
       if (cut) CHECK(c.active_points < 125);
-      CHECK(rel_error(c.tangent, fd_tangent<HexCell>(x, eval)) < fd_tol);
     }
   }
   SECTION("axisymmetric quadrilateral") {
     AxisymCell::Nodes x = ring(0.5, 1.8, 0.75, 1.7);
     for (int a = 0; a < 4; ++a) x.col(a) += Eigen::Vector2d(u(rng), u(rng));
     sphere.position = Vec3(0, 0, -3.0);
-    for (const RigidObstacle* ob : {static_cast<const RigidObstacle*>(&plane), static_cast<const RigidObstacle*>(&sphere)}) {
-      const auto eval = [&](const AxisymCell::Nodes& y) { return body_contact<AxisymCell>(y, law, *ob, 7, Linearise::yes); };
-      const auto c = eval(x);
+    for (const RigidObstacle* ob : both(plane, sphere)) {
+      const auto c = checked_tangent<AxisymCell>(
+          x, [&](const AxisymCell::Nodes& y) { return body_contact<AxisymCell>(y, law, *ob, 7, Linearise::yes); });
       CHECK(c.active_points > 0);
       if (cut) CHECK(c.active_points < 49);
-      CHECK(rel_error(c.tangent, fd_tangent<AxisymCell>(x, eval)) < fd_tol);
     }
   }
 }

@@ -205,22 +205,20 @@ TEST_CASE("contact: tangent matches central FD against rigid obstacles", "[conta
   SECTION("quad face") {
     QuadFace::Nodes x = flat_face_down(1.6, 1.3, 0.0);
     for (int a = 0; a < 4; ++a) x.col(a) += Vec3(u(rng), u(rng), 0.8 + 3 * u(rng) + 0.5 * a);
-    for (const RigidObstacle* ob : {static_cast<const RigidObstacle*>(&plane), static_cast<const RigidObstacle*>(&sphere)}) {
-      const auto eval = [&](const QuadFace::Nodes& y) { return face_contact<QuadFace>(y, law, *ob, 6, Linearise::yes); };
-      const auto c = eval(x);
+    for (const RigidObstacle* ob : both(plane, sphere)) {
+      const auto c = checked_tangent<QuadFace>(
+          x, [&](const QuadFace::Nodes& y) { return face_contact<QuadFace>(y, law, *ob, 6, Linearise::yes); });
       CHECK(c.active_points > 0);
-      CHECK(rel_error(c.tangent, fd_tangent<QuadFace>(x, eval)) < fd_tol);
     }
   }
   SECTION("axisymmetric edge") {
     AxisymEdge::Nodes x;  // body above, normal about -z, a sphere on the axis below
     x << 0.3 + u(rng), 1.9 + u(rng), 0.8 + u(rng), 1.2 + 2 * u(rng);
     sphere.position = Vec3(0, 0, -3.0);
-    for (const RigidObstacle* ob : {static_cast<const RigidObstacle*>(&plane), static_cast<const RigidObstacle*>(&sphere)}) {
-      const auto eval = [&](const AxisymEdge::Nodes& y) { return face_contact<AxisymEdge>(y, law, *ob, 6, Linearise::yes); };
-      const auto c = eval(x);
+    for (const RigidObstacle* ob : both(plane, sphere)) {
+      const auto c = checked_tangent<AxisymEdge>(
+          x, [&](const AxisymEdge::Nodes& y) { return face_contact<AxisymEdge>(y, law, *ob, 6, Linearise::yes); });
       CHECK(c.active_points > 0);
-      CHECK(rel_error(c.tangent, fd_tangent<AxisymEdge>(x, eval)) < fd_tol);
     }
   }
 }

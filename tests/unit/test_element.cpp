@@ -10,21 +10,14 @@
 #include <vector>
 
 #include "cgc/element/q1p0.hpp"
+#include "relative_error.hpp"
 
 using namespace cgc;
 using namespace cgc::model;
+using cgc::fixtures::rel_error;
 using namespace cgc::element;
 
 namespace {
-
-// Relative error |a - b| / max(|b|, scale): scale is the size below which b counts as zero.
-template <class A, class B>
-double rel_error(const A& a, const B& b, double scale) {
-  return (a - b).norm() / std::max(b.norm(), scale);
-}
-double rel_error(double a, double b, double scale) {
-  return std::abs(a - b) / std::max(std::abs(b), scale);
-}
 
 // Central differences in the nodal coordinates (size ~1): truncation ~h^2 ~ 1e-12 and roundoff
 // ~eps |Pi| / h ~ 1e-10 relative to the force scale; 1e-6 leaves a wide margin.

@@ -7,20 +7,13 @@
 #include <random>
 
 #include "cgc/model/material.hpp"
+#include "relative_error.hpp"
 
 using namespace cgc;
 using namespace cgc::model;
+using cgc::fixtures::rel_error;
 
 namespace {
-
-// Relative error |a - b| / max(|b|, scale): scale is the size below which b counts as zero.
-template <class A, class B>
-double rel_error(const A& a, const B& b, double scale) {
-  return (a - b).norm() / std::max(b.norm(), scale);
-}
-double rel_error(double a, double b, double scale) {
-  return std::abs(a - b) / std::max(std::abs(b), scale);
-}
 
 Mat3 random_rotation(std::mt19937& gen) {
   std::normal_distribution<double> n(0.0, 1.0);

@@ -20,7 +20,7 @@
 
 namespace cgc::element {
 
-// Trilinear hexahedron, nodes in the VTK order of element.hpp, dofs [x0, y0, z0, x1, ...]; its
+// Trilinear hexahedron, nodes in the VTK order of shape.hpp, dofs [x0, y0, z0, x1, ...]; its
 // neighbour is a quad3d surface (QuadFace elements, 12 dofs).
 struct HexCell {
   static constexpr int nodes = 8, dim = 3, ndof = 24;
@@ -28,7 +28,7 @@ struct HexCell {
   using Face = QuadFace;
 };
 
-// Axisymmetric bilinear quadrilateral in (r, z), nodes counterclockwise as in element.hpp, dofs
+// Axisymmetric bilinear quadrilateral in (r, z), nodes counterclockwise as in shape.hpp, dofs
 // [r0, z0, r1, ...]; the full 360-degree ring. Points meet the neighbour embedded as (r, 0, z);
 // its neighbour is an axisymmetric surface (AxisymEdge elements, 4 dofs).
 struct AxisymCell {
