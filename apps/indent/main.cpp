@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cgc/assembly/field_sampler.hpp"
 #include "cgc/path/checkpoint.hpp"
 #include "cgc/io/fields.hpp"
 #include "cgc/scene/indent_scene.hpp"
@@ -38,7 +39,7 @@ static PetscErrorCode write_fields(cgc::assembly::Problem& problem, const cgc::s
   const cgc::Vec3 tip = round ? cgc::Vec3(0, o.gap * o.R0(), 0) : cgc::Vec3(0, 0, o.gap * o.R0());
   const size_t D = round ? 2 : 3;
   cgc::mesh::FieldMesh mesh;
-  PetscCall(problem.field_mesh(x, p.u, &mesh, &tip));
+  PetscCall(cgc::assembly::field_mesh(problem, x, p.u, &mesh, &tip));
   PetscCall(VecDestroy(&x));
   PetscCall(VecRestoreArrayRead(X, &a));
   if (rank == 0) {  // z, the last coordinate, into the indenter's frame

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "cgc/core/options.hpp"
+#include "cgc/core/owned.hpp"
+#include "cgc/mesh/faces.hpp"
 
 namespace cgc::io {
 
@@ -48,11 +50,15 @@ int positive_int(const std::string& s, const char* option, const std::string& en
   return v;
 }
 
+// The spelling of each constraint in -gmsh_bc and in messages.
+const std::pair<const char*, mesh::Constraint> constraint_names[] = {{"free", mesh::Constraint::free},
+                                                                     {"fixed", mesh::Constraint::fixed},
+                                                                     {"driven_plus", mesh::Constraint::driven_plus},
+                                                                     {"driven_minus", mesh::Constraint::driven_minus}};
+
 mesh::Constraint constraint_from_name(const std::string& s, const char* option, const std::string& entry) {
-  if (s == "free") return mesh::Constraint::free;
-  if (s == "fixed") return mesh::Constraint::fixed;
-  if (s == "driven_plus") return mesh::Constraint::driven_plus;
-  if (s == "driven_minus") return mesh::Constraint::driven_minus;
+  for (const auto& [name, c] : constraint_names)
+    if (s == name) return c;
   bad_entry(option, entry, "has '" + s + "', not one of free, fixed, driven_plus, driven_minus");
 }
 
@@ -93,12 +99,8 @@ std::map<int, std::array<mesh::Constraint, 3>> group_to_constraints(const std::s
 // ---- reading on rank 0 ----------------------------------------------------------------------
 
 const char* constraint_name(mesh::Constraint c) {
-  switch (c) {
-    case mesh::Constraint::free: return "free";
-    case mesh::Constraint::fixed: return "fixed";
-    case mesh::Constraint::driven_plus: return "driven_plus";
-    case mesh::Constraint::driven_minus: return "driven_minus";
-  }
+  for (const auto& [name, value] : constraint_names)
+    if (value == c) return name;
   return "?";
 }
 
@@ -126,21 +128,20 @@ PetscErrorCode check_header(const std::string& file, int* major) {
 // format 2.2, where Gmsh writes the element once per group.
 PetscErrorCode open_gmsh(const std::string& file, DM* dm) {
   int major = 0;
-  PetscViewer viewer;
-  PetscOptions opts;
+  OwnedOptions opts;  // outlives the viewer that uses it
+  OwnedViewer viewer;
   PetscFunctionBeginUser;
   PetscCall(check_header(file, &major));
-  PetscCall(PetscOptionsCreate(&opts));
+  PetscCall(PetscOptionsCreate(opts.address()));
   if (major == 4) PetscCall(PetscOptionsSetValue(opts, "-dm_plex_gmsh_multiple_tags", "true"));
-  PetscCall(PetscViewerCreate(PETSC_COMM_SELF, &viewer));
-  PetscCall(PetscObjectSetOptions((PetscObject)viewer, opts));
+  PetscCall(PetscViewerCreate(PETSC_COMM_SELF, viewer.address()));
+  PetscCall(PetscObjectSetOptions((PetscObject)viewer.get(), opts));
   PetscCall(PetscViewerSetType(viewer, PETSCVIEWERASCII));
   PetscCall(PetscViewerFileSetMode(viewer, FILE_MODE_READ));
   PetscCall(PetscViewerFileSetName(viewer, file.c_str()));
-  const PetscErrorCode ierr = DMPlexCreateGmsh(PETSC_COMM_SELF, viewer, PETSC_TRUE, dm);
-  PetscCall(PetscViewerDestroy(&viewer));
-  PetscCall(PetscOptionsDestroy(&opts));
-  PetscCall(ierr);
+  PetscCall(DMPlexCreateGmsh(PETSC_COMM_SELF, viewer, PETSC_TRUE, dm));
+  PetscCall(viewer.destroy());
+  PetscCall(opts.destroy());
   PetscFunctionReturn(0);
 }
 
@@ -194,14 +195,11 @@ PetscErrorCode gather_nodes(DM g, mesh::CellMesh* m, std::vector<int>* node_of) 
 
 // The node ids of a point's closure vertices, in closure order.
 PetscErrorCode closure_nodes(DM g, PetscInt p, const std::vector<int>& node_of, std::vector<int>* nodes) {
-  PetscInt vStart, vEnd, n, *pts = nullptr;
+  std::vector<PetscInt> vertices;
   PetscFunctionBeginUser;
-  PetscCall(DMPlexGetDepthStratum(g, 0, &vStart, &vEnd));
-  nodes->clear();
-  PetscCall(DMPlexGetTransitiveClosure(g, p, PETSC_TRUE, &n, &pts));
-  for (PetscInt i = 0; i < n; ++i)
-    if (pts[2 * i] >= vStart && pts[2 * i] < vEnd) nodes->push_back(node_of[pts[2 * i] - vStart]);
-  PetscCall(DMPlexRestoreTransitiveClosure(g, p, PETSC_TRUE, &n, &pts));
+  PetscCall(mesh::closure_vertices(g, p, &vertices));
+  nodes->resize(vertices.size());
+  for (size_t i = 0; i < vertices.size(); ++i) (*nodes)[i] = node_of[vertices[i]];
   PetscFunctionReturn(0);
 }
 
@@ -264,36 +262,20 @@ PetscErrorCode gather_cells(DM g, const std::vector<int>& node_of, mesh::CellMes
 // The values of a label of the serial mesh, ascending (none if the file has no such groups).
 PetscErrorCode label_values(DM g, const char* name, std::vector<PetscInt>* values) {
   DMLabel label = nullptr;
-  IS is;
+  OwnedIS is;
   PetscInt n;
   const PetscInt* v;
   PetscFunctionBeginUser;
   values->clear();
   PetscCall(DMGetLabel(g, name, &label));
   if (!label) PetscFunctionReturn(0);
-  PetscCall(DMLabelGetValueIS(label, &is));
+  PetscCall(DMLabelGetValueIS(label, is.address()));
   PetscCall(ISGetLocalSize(is, &n));
   PetscCall(ISGetIndices(is, &v));
   values->assign(v, v + n);
   std::sort(values->begin(), values->end());  // groups in id order, whatever the file's order
   PetscCall(ISRestoreIndices(is, &v));
-  PetscCall(ISDestroy(&is));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode stratum(DM g, const char* name, PetscInt value, std::vector<PetscInt>* points) {
-  IS is;
-  PetscInt n;
-  const PetscInt* p;
-  PetscFunctionBeginUser;
-  points->clear();
-  PetscCall(DMGetStratumIS(g, name, value, &is));
-  if (!is) PetscFunctionReturn(0);
-  PetscCall(ISGetLocalSize(is, &n));
-  PetscCall(ISGetIndices(is, &p));
-  points->assign(p, p + n);
-  PetscCall(ISRestoreIndices(is, &p));
-  PetscCall(ISDestroy(&is));
+  PetscCall(is.destroy());
   PetscFunctionReturn(0);
 }
 
@@ -319,7 +301,7 @@ PetscErrorCode assign_bodies(DM g, const GmshMapping& map, mesh::CellMesh* m) {
     const auto it = map.body_of_volume_group.find((int)v);
     PetscCheck(it != map.body_of_volume_group.end(), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
                "cell group %d has no body: add it to -gmsh_bodies", (int)v);
-    PetscCall(stratum(g, "Cell Sets", v, &cells));
+    PetscCall(mesh::stratum_points(g, "Cell Sets", v, &cells));
     for (PetscInt c : cells) {
       PetscCheck(group[c] == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the cell at %s is in cell groups %d and %d",
                  at(*m, &m->cells[c * m->nodes_per_cell()], m->nodes_per_cell()).c_str(), group[c], (int)v);
@@ -333,36 +315,20 @@ PetscErrorCode assign_bodies(DM g, const GmshMapping& map, mesh::CellMesh* m) {
   PetscFunctionReturn(0);
 }
 
-// Faces of a hexahedron (kernel order) and edges of a quadrilateral, each ordered so that its
-// normal points out of a positively oriented cell (the CellMesh convention).
-const int quad_edges[4][4] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
-const int hex_faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
-
-// A boundary face as its cell's outward-oriented local face.
-PetscErrorCode outward_face(DM g, const mesh::CellMesh& m, PetscInt face, std::vector<int>* nodes) {
+// A boundary face (its nodes in `nodes`) onto the contact surface of `body`, as its cell's
+// outward-oriented local face.
+PetscErrorCode add_outward_face(DM g, PetscInt face, const std::vector<int>& nodes, int body, mesh::CellMesh* m) {
   PetscInt ns;
   const PetscInt* supp;
   PetscFunctionBeginUser;
-  const int npf = m.nodes_per_face(), npc = m.nodes_per_cell();
   PetscCall(DMPlexGetSupportSize(g, face, &ns));
   PetscCheck(ns == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the contact face at %s is inside the mesh, not on its boundary",
-             at(m, nodes->data(), npf).c_str());
+             at(*m, nodes.data(), m->nodes_per_face()).c_str());
   PetscCall(DMPlexGetSupport(g, face, &supp));
-  const int* cell = &m.cells[supp[0] * npc];
-  std::vector<int> want(*nodes);
-  std::sort(want.begin(), want.end());
-  for (int f = 0; f < (m.dim == 2 ? 4 : 6); ++f) {
-    const int* local = m.dim == 2 ? quad_edges[f] : hex_faces[f];
-    std::vector<int> have(npf);
-    for (int k = 0; k < npf; ++k) have[k] = cell[local[k]];
-    std::vector<int> sorted(have);
-    std::sort(sorted.begin(), sorted.end());
-    if (sorted == want) {
-      *nodes = have;
-      PetscFunctionReturn(0);
-    }
-  }
-  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_PLIB, "face not found in its cell");
+  const int f = mesh::find_face(m->dim, &m->cells[supp[0] * m->nodes_per_cell()], nodes.data());
+  PetscCheck(f >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "face not found in its cell");
+  mesh::add_contact_face(*m, static_cast<int>(supp[0]), f, body);
+  PetscFunctionReturn(0);
 }
 
 // Adds a group's constraints to the face's vertices; set_by keeps the group behind each one.
@@ -402,14 +368,11 @@ PetscErrorCode gather_faces(DM g, const GmshMapping& map, const std::vector<int>
     const auto bc = map.constraint_of_group.find((int)v);
     if (contact == map.contact_of_surface_group.end() && bc == map.constraint_of_group.end())
       *ignored += (ignored->empty() ? "" : ", ") + std::to_string(v);
-    PetscCall(stratum(g, "Face Sets", v, &faces));
+    PetscCall(mesh::stratum_points(g, "Face Sets", v, &faces));
     for (PetscInt f : faces) {
       PetscCall(closure_nodes(g, f, node_of, &nodes));
       if (bc != map.constraint_of_group.end()) PetscCall(constrain(m, nodes, (int)v, bc->second, &set_by));
-      if (contact == map.contact_of_surface_group.end()) continue;
-      PetscCall(outward_face(g, *m, f, &nodes));
-      m->contact_faces.insert(m->contact_faces.end(), nodes.begin(), nodes.end());
-      m->face_body.push_back(contact->second);
+      if (contact != map.contact_of_surface_group.end()) PetscCall(add_outward_face(g, f, nodes, contact->second, m));
     }
   }
   PetscFunctionReturn(0);
@@ -445,12 +408,11 @@ PetscErrorCode translate(DM g, const GmshMapping& map, mesh::CellMesh* m, std::s
 }
 
 PetscErrorCode read_and_translate(const std::string& file, const GmshMapping& map, mesh::CellMesh* m, std::string* ignored) {
-  DM g = nullptr;
+  OwnedDM g;
   PetscFunctionBeginUser;
-  PetscErrorCode ierr = open_gmsh(file, &g);
-  if (!ierr) ierr = translate(g, map, m, ignored);
-  PetscCall(DMDestroy(&g));
-  PetscCall(ierr);
+  PetscCall(open_gmsh(file, g.address()));
+  PetscCall(translate(g, map, m, ignored));
+  PetscCall(g.destroy());
   PetscFunctionReturn(0);
 }
 

@@ -6,6 +6,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cgc/core/owned.hpp"
+#include "cgc/mesh/faces.hpp"
+
 namespace cgc::mesh {
 
 namespace {
@@ -105,6 +108,83 @@ PetscErrorCode owned_points(DM dm, std::vector<char>* owned) {
 
 int closure_to_kernel(int dim, int closure_index) {
   return dim == 3 ? hex_permutation[closure_index] : closure_index;
+}
+
+PetscErrorCode stratum_points(DM dm, const char* name, PetscInt value, std::vector<PetscInt>* points) {
+  OwnedIS is;
+  PetscInt n;
+  const PetscInt* p;
+  PetscFunctionBeginUser;
+  points->clear();
+  PetscCall(DMGetStratumIS(dm, name, value, is.address()));
+  if (!is) PetscFunctionReturn(0);
+  PetscCall(ISGetLocalSize(is, &n));
+  PetscCall(ISGetIndices(is, &p));
+  points->assign(p, p + n);
+  PetscCall(ISRestoreIndices(is, &p));
+  PetscCall(is.destroy());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode closure_vertices(DM dm, PetscInt p, std::vector<PetscInt>* vertices) {
+  PetscInt vStart, vEnd, n, *pts = nullptr;
+  PetscFunctionBeginUser;
+  PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
+  vertices->clear();
+  PetscCall(DMPlexGetTransitiveClosure(dm, p, PETSC_TRUE, &n, &pts));
+  for (PetscInt i = 0; i < n; ++i)
+    if (pts[2 * i] >= vStart && pts[2 * i] < vEnd) vertices->push_back(pts[2 * i] - vStart);
+  PetscCall(DMPlexRestoreTransitiveClosure(dm, p, PETSC_TRUE, &n, &pts));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode kernel_cells(DM dm, std::vector<PlexCell>* cells) {
+  PetscInt dim, cStart, cEnd, b;
+  DMLabel body;
+  std::vector<PetscInt> closure;
+  PetscFunctionBeginUser;
+  PetscCall(DMGetDimension(dm, &dim));
+  PetscCall(DMPlexGetHeightStratum(dm, 0, &cStart, &cEnd));
+  PetscCall(DMGetLabel(dm, "body", &body));
+  PetscCheck(body, PetscObjectComm((PetscObject)dm), PETSC_ERR_ARG_WRONG, "mesh has no 'body' label");
+  const size_t npc = dim == 2 ? 4 : 8;
+  cells->clear();
+  for (PetscInt c = cStart; c < cEnd; ++c) {
+    PetscCall(closure_vertices(dm, c, &closure));
+    PetscCheck(closure.size() == npc, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "cell %d is not a %s", (int)c,
+               dim == 2 ? "quadrilateral" : "hexahedron");
+    PetscCall(DMLabelGetValue(body, c, &b));
+    PlexCell cell{static_cast<int>(b), {}};
+    for (size_t j = 0; j < npc; ++j) cell.nodes[j] = closure[closure_to_kernel(dim, j)];
+    cells->push_back(cell);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode contact_faces(DM dm, int body, const std::vector<PlexCell>& cells,
+                             std::vector<std::array<PetscInt, 4>>* faces) {
+  PetscInt dim, cStart, cEnd, ns;
+  const PetscInt* supp;
+  std::vector<PetscInt> points, closure;
+  PetscFunctionBeginUser;
+  PetscCall(DMGetDimension(dm, &dim));
+  PetscCall(DMPlexGetHeightStratum(dm, 0, &cStart, &cEnd));
+  PetscCall(stratum_points(dm, "contact", body, &points));
+  faces->clear();
+  for (PetscInt f : points) {
+    PetscCall(closure_vertices(dm, f, &closure));
+    PetscCheck(closure.size() == (size_t)nodes_per_face(dim), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
+               "contact face %d is not a %s", (int)f, dim == 2 ? "segment" : "quadrilateral");
+    PetscCall(DMPlexGetSupportSize(dm, f, &ns));
+    PetscCheck(ns == 1, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "contact face %d is not on the boundary", (int)f);
+    PetscCall(DMPlexGetSupport(dm, f, &supp));
+    std::array<PetscInt, 4> v{};
+    std::copy(closure.begin(), closure.begin() + nodes_per_face(dim), v.begin());
+    PetscCheck(orient_outward(dim, cells[supp[0] - cStart].nodes.data(), v.data()), PETSC_COMM_SELF, PETSC_ERR_PLIB,
+               "contact face %d is not a face of its cell", (int)f);
+    faces->push_back(v);
+  }
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode create_plex(MPI_Comm comm, const CellMesh& mesh, Partitioner partitioner, DM* dm) {

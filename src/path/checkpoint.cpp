@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "cgc/core/gather.hpp"
 #include "cgc/core/options.hpp"
 
 namespace cgc::path {
@@ -157,10 +158,9 @@ PetscErrorCode write_event(PetscLogEvent* event) {
 
 PetscErrorCode write_checkpoint(const std::string& file, const assembly::Problem& problem, const SavedRun& run) {
   MPI_Comm comm = problem.comm();
-  PetscMPIInt rank, size;
+  PetscMPIInt rank;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscLogEvent event;
   PetscCall(write_event(&event));
   PetscCall(PetscLogEventBegin(event, 0, 0, 0, 0));
@@ -174,21 +174,13 @@ PetscErrorCode write_checkpoint(const std::string& file, const assembly::Problem
     local[dof_record * i + 4] = run.path.x[i];
     local[dof_record * i + 5] = run.path.t[i];
   }
-  const int count = static_cast<int>(local.size());
-  std::vector<int> counts(size), displs(size, 0);
-  PetscCallMPI(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm));
-  std::vector<double> body;
-  size_t head = 0;
+  std::vector<double> body, records;
+  PetscCall(gather_to_root(comm, local, &records));
   if (rank == 0) {
     body = encode_run(run);
-    const PetscInt dofs = problem.global_dofs();
-    body.push_back(static_cast<double>(dofs));
-    head = body.size();
-    for (int r = 1; r < size; ++r) displs[r] = displs[r - 1] + counts[r - 1];
-    body.resize(head + dof_record * static_cast<size_t>(dofs));
+    body.push_back(static_cast<double>(problem.global_dofs()));
+    body.insert(body.end(), records.begin(), records.end());
   }
-  PetscCallMPI(MPI_Gatherv(local.data(), count, MPI_DOUBLE, rank == 0 ? body.data() + head : nullptr, counts.data(),
-                           displs.data(), MPI_DOUBLE, 0, comm));
   int ok = 1;
   if (rank == 0) {
     const std::string tmp = file + ".tmp";

@@ -6,11 +6,12 @@
 #include <string>
 #include <tuple>
 
+#include "cgc/core/math.hpp"
+#include "cgc/mesh/faces.hpp"
+
 namespace cgc::scene {
 
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
 
 struct Point2 {
   double r, z;
@@ -60,8 +61,8 @@ class MeshBuilder {
 public:
   explicit MeshBuilder(double tol) : tol_(tol) { mesh_.dim = 2; }
 
-  // Adds the patch's cells to `body`; returns the mesh node id of every patch node.
-  std::vector<int> add(const Patch& p, int body) {
+  // Adds the patch's cells to `body`, cell (i, j) of the patch after those before it.
+  void add(const Patch& p, int body) {
     std::vector<int> id(p.nodes.size());
     for (size_t k = 0; k < p.nodes.size(); ++k) id[k] = node(p.nodes[k], body);
     for (int j = 0; j < p.ny; ++j)
@@ -70,13 +71,11 @@ public:
         for (int n : {n0, n0 + 1, n0 + p.nx + 2, n0 + p.nx + 1}) mesh_.cells.push_back(id[n]);
         mesh_.cell_body.push_back(body);
       }
-    return id;
   }
 
-  void add_face(int a, int b, int body) {
-    mesh_.contact_faces.insert(mesh_.contact_faces.end(), {a, b});
-    mesh_.face_body.push_back(body);
-  }
+  int num_cells() const { return mesh_.num_cells(); }
+  // Face f (faces.hpp) of cell c onto the contact surface of `body`.
+  void add_face(int c, int f, int body) { mesh::add_contact_face(mesh_, c, f, body); }
 
   mesh::CellMesh finish() {
     mesh_.constraints.assign(mesh_.num_nodes(), {mesh::Constraint::free, mesh::Constraint::free, mesh::Constraint::free});
@@ -133,11 +132,15 @@ void add_half_sphere(MeshBuilder& mb, const SphereMeshOptions& o) {
   for (double f : fA) top.push_back({s * f, R});
   const Patch C = transfinite(core_bottom, top, axis_core, core_right, fA, fB);
 
-  const std::vector<int> ia = mb.add(A, sphere_body), ib = mb.add(B, sphere_body);
+  const int a0 = mb.num_cells();
+  mb.add(A, sphere_body);
+  const int b0 = mb.num_cells();
+  mb.add(B, sphere_body);
   mb.add(C, sphere_body);
-  // Surface faces: outward normal points away from the centre, the body on the left.
-  for (int i = A.nx; i > 0; --i) mb.add_face(ia[i - 1], ia[i], sphere_body);
-  for (int i = B.nx; i > 0; --i) mb.add_face(ib[i - 1], ib[i], sphere_body);
+  // The surface: the bottom edges (face 0) of the first cell rows of A and B, from the
+  // equator towards the pole.
+  for (int i = A.nx; i > 0; --i) mb.add_face(a0 + i - 1, 0, sphere_body);
+  for (int i = B.nx; i > 0; --i) mb.add_face(b0 + i - 1, 0, sphere_body);
 }
 
 void add_block(MeshBuilder& mb, const SphereMeshOptions& o) {
@@ -155,10 +158,10 @@ void add_block(MeshBuilder& mb, const SphereMeshOptions& o) {
   std::vector<double> fz(d.size());
   for (size_t j = 0; j < d.size(); ++j) fz[j] = 1.0 - d[d.size() - 1 - j] / d.back();
   const Patch P = transfinite(bottom, top, left, right, fractions(r), fz);
-  const std::vector<int> id = mb.add(P, block_body);
-  // Top faces: outward normal +z, walked in -r so that the block lies on the left.
-  const int row = P.ny * (P.nx + 1);
-  for (int i = P.nx; i > 0; --i) mb.add_face(id[row + i], id[row + i - 1], block_body);
+  const int top_row = mb.num_cells() + (P.ny - 1) * P.nx;
+  mb.add(P, block_body);
+  // The surface: the top edges (face 2) of the last cell row, outward normal +z, in -r.
+  for (int i = P.nx; i > 0; --i) mb.add_face(top_row + i - 1, 2, block_body);
 }
 
 void set_constraints(mesh::CellMesh& m, const SphereMeshOptions& o) {
@@ -238,10 +241,7 @@ mesh::CellMesh axisymmetric_film(const std::vector<double>& rs, const std::vecto
       m.cells.insert(m.cells.end(), {id(i, k), id(i + 1, k), id(i + 1, k + 1), id(i, k + 1)});
       m.cell_body.push_back(film_body);
     }
-  for (int i = 0; i + 1 < nr; ++i) {
-    m.contact_faces.insert(m.contact_faces.end(), {id(i + 1, nz - 1), id(i, nz - 1)});
-    m.face_body.push_back(film_body);
-  }
+  for (int i = 0; i + 1 < nr; ++i) mesh::add_contact_face(m, (nz - 2) * (nr - 1) + i, 2, film_body);  // top edges
   m.constraints.assign(m.num_nodes(), {mesh::Constraint::free, mesh::Constraint::free, mesh::Constraint::free});
   for (int k = 0; k < nz; ++k)
     for (int i = 0; i < nr; ++i) {
@@ -274,11 +274,8 @@ mesh::CellMesh indent_scene_mesh(const IndentMeshOptions& o) {
         m.cell_body.push_back(film_body);
       }
   for (int j = 0; j + 1 < nx; ++j)
-    for (int i = 0; i + 1 < nx; ++i) {  // top faces, counterclockwise seen from +z (outside)
-      const int k = nz - 1;
-      m.contact_faces.insert(m.contact_faces.end(), {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k)});
-      m.face_body.push_back(film_body);
-    }
+    for (int i = 0; i + 1 < nx; ++i)  // the top faces (face 1) of the top layer
+      mesh::add_contact_face(m, ((nz - 2) * (nx - 1) + j) * (nx - 1) + i, 1, film_body);
   m.constraints.assign(m.num_nodes(), {mesh::Constraint::free, mesh::Constraint::free, mesh::Constraint::free});
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < nx; ++j)

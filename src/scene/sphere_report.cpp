@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "cgc/assembly/field_sampler.hpp"
 #include "cgc/core/options.hpp"
 
 namespace cgc::scene {
@@ -113,7 +114,7 @@ PetscErrorCode SphereReport::state(assembly::Problem& problem, const path::Recor
   PetscCall(VecCreateMPIWithArray(comm_, 1, n, PETSC_DECIDE, arr, &xv));
   PetscCall(problem.pressure_profile(xv, p.u, sphere_body, &samples));
   mesh::FieldMesh fields;
-  PetscCall(problem.field_mesh(xv, p.u, &fields));
+  PetscCall(assembly::field_mesh(problem, xv, p.u, &fields));
   fields_.emplace_back(a_maugis / R, std::move(fields));
   PetscCall(VecDestroy(&xv));
   PetscCall(VecRestoreArrayRead(x, &arr));

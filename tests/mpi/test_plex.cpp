@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cgc/mesh/plex.hpp"
+#include "cgc/scene/scene_mesh.hpp"
 
 namespace {
 

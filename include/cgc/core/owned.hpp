@@ -66,5 +66,28 @@ using OwnedDM = Owned<DM, DMDestroy>;
 using OwnedIS = Owned<IS, ISDestroy>;
 using OwnedSF = Owned<PetscSF, PetscSFDestroy>;
 using OwnedNullSpace = Owned<MatNullSpace, MatNullSpaceDestroy>;
+using OwnedSection = Owned<PetscSection, PetscSectionDestroy>;
+using OwnedViewer = Owned<PetscViewer, PetscViewerDestroy>;
+using OwnedOptions = Owned<PetscOptions, PetscOptionsDestroy>;
+
+// A work vector of a DM's local layout, borrowed (DMGetLocalVector) and given back when its
+// owner goes, a failing restore reported like a failing destroy above.
+class LocalVec {
+public:
+  explicit LocalVec(DM dm) : dm_(dm) {}
+  ~LocalVec() {
+    if (v_ && DMRestoreLocalVector(dm_, &v_))
+      (void)PetscError(PETSC_COMM_SELF, __LINE__, "cgc::LocalVec", __FILE__, PETSC_ERR_LIB, PETSC_ERROR_REPEAT,
+                       "restoring a local vector failed");
+  }
+  LocalVec(const LocalVec&) = delete;
+  LocalVec& operator=(const LocalVec&) = delete;
+  PetscErrorCode get() { return DMGetLocalVector(dm_, &v_); }
+  operator Vec() const { return v_; }
+
+private:
+  DM dm_;
+  Vec v_ = nullptr;
+};
 
 }  // namespace cgc

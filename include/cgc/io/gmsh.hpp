@@ -16,7 +16,7 @@
 #include <map>
 #include <string>
 
-#include "cgc/scene/scene_mesh.hpp"
+#include "cgc/mesh/cell_mesh.hpp"
 #include "cgc/mesh/plex.hpp"
 
 namespace cgc::io {

@@ -1,7 +1,7 @@
 #pragma once
 // Scene meshes as plain arrays (no PETSc): node coordinates, cells in the element kernels' node
 // order, the body of each cell, boundary faces of the contact surfaces and per-node Dirichlet
-// conditions. plex.hpp turns a CellMesh into a distributed DMPlex.
+// conditions (mesh/cell_mesh.hpp), contact faces as faces of their cells (mesh/faces.hpp).
 #include <string>
 #include <vector>
 

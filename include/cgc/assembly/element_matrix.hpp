@@ -1,0 +1,106 @@
+#pragma once
+// How element results enter the assembly: the kernels of each dimension, an element's
+// stiffness block into the Jacobian (with the dR/du column through its prescribed dofs), and
+// the coupling blocks to a neighbour surface's nodes (neighbour_exchange.hpp).
+#include <petscmat.h>
+
+#include <algorithm>
+#include <array>
+
+#include "cgc/assembly/neighbour_exchange.hpp"
+#include "cgc/element/bodyforce.hpp"
+#include "cgc/element/contact.hpp"
+#include "cgc/element/coupling.hpp"
+#include "cgc/element/q1p0.hpp"
+
+namespace cgc::assembly {
+
+// The element kinds of a D-dimensional scene (2: axisymmetric).
+template <int D>
+struct KernelsOf;
+template <>
+struct KernelsOf<2> {
+  using Face = element::AxisymEdge;
+  using Cell = element::AxisymCell;
+};
+template <>
+struct KernelsOf<3> {
+  using Face = element::QuadFace;
+  using Cell = element::HexCell;
+};
+
+// The Q1P0 kernels of both kinds under one name, for code written once over D.
+inline element::ElementStatus q1p0(const model::NeoHookean& m, element::Kinematics k, const element::AxisymCoords& X,
+                            const element::AxisymCoords& x, double& e, element::AxisymVector& f, element::AxisymMatrix* K) {
+  return element::axisym_q1p0(m, k, X, x, e, f, K);
+}
+inline element::ElementStatus q1p0(const model::NeoHookean& m, element::Kinematics k, const element::HexCoords& X,
+                            const element::HexCoords& x, double& e, element::HexVector& f, element::HexMatrix* K) {
+  return element::hex_q1p0(m, k, X, x, e, f, K);
+}
+inline element::ElementStatus q1p0_centre_stress(const model::NeoHookean& m, element::Kinematics k,
+                                                 const element::AxisymCoords& X, const element::AxisymCoords& x,
+                                                 Mat3* sigma) {
+  element::AxisymStress s;
+  const element::ElementStatus st = element::axisym_q1p0_stress(m, k, X, x, s);
+  *sigma = s.centre;
+  return st;
+}
+inline element::ElementStatus q1p0_centre_stress(const model::NeoHookean& m, element::Kinematics k,
+                                                 const element::HexCoords& X, const element::HexCoords& x, Mat3* sigma) {
+  element::HexStress s;
+  const element::ElementStatus st = element::hex_q1p0_stress(m, k, X, x, s);
+  *sigma = s.centre;
+  return st;
+}
+
+// The first N entries of a node array (cells keep 8 slots, faces 4, whatever their kind).
+template <int N, size_t M>
+std::array<PetscInt, N> first(const std::array<PetscInt, M>& a) {
+  std::array<PetscInt, N> out;
+  std::copy(a.begin(), a.begin() + N, out.begin());
+  return out;
+}
+
+// K into J at (rows, cols), and K * drive (the derivative through prescribed values) into col_u.
+template <int N, int M>
+PetscErrorCode add_block(Mat J, const std::array<PetscInt, N>& rows, const std::array<PetscInt, M>& cols,
+                         const Eigen::Matrix<double, N, M>& K, const Eigen::Matrix<double, M, 1>& drive,
+                         PetscInt col_u) {
+  PetscFunctionBeginUser;
+  const Eigen::Matrix<double, N, M, Eigen::RowMajor> rm = K;
+  PetscCall(MatSetValues(J, N, rows.data(), M, cols.data(), rm.data(), ADD_VALUES));
+  if (!drive.isZero()) {
+    const Eigen::Matrix<double, N, 1> column = K * drive;
+    PetscCall(MatSetValues(J, N, rows.data(), 1, &col_u, column.data(), ADD_VALUES));
+  }
+  PetscFunctionReturn(0);
+}
+
+// Receives the neighbour couplings of one face (SF) or cell (BF) and adds them to J: rows the
+// element's dofs, columns the dofs of the neighbour surface element's nodes.
+template <int NR, class Face>
+class CouplingToMatrix : public element::CouplingSink<NR, Face> {
+public:
+  CouplingToMatrix(Mat J, const std::array<PetscInt, NR>& rows, const GatheredSurface& s, PetscInt col_u)
+      : J_(J), rows_(rows), s_(s), col_u_(col_u) {}
+  void add(const element::CouplingBlock<NR, Face>& b) override {
+    std::array<PetscInt, Face::ndof> cols;
+    Eigen::Matrix<double, Face::ndof, 1> drive;
+    for (int a = 0; a < Face::nodes; ++a)
+      for (int c = 0; c < Face::dim; ++c) {
+        cols[a * Face::dim + c] = s_.dof_global[b.node_ids[a] * Face::dim + c];
+        drive(a * Face::dim + c) = s_.dof_drive[b.node_ids[a] * Face::dim + c];
+      }
+    if (!error) error = add_block<NR, Face::ndof>(J_, rows_, cols, b.block, drive, col_u_);
+  }
+  PetscErrorCode error = 0;
+
+private:
+  Mat J_;
+  const std::array<PetscInt, NR>& rows_;
+  const GatheredSurface& s_;
+  PetscInt col_u_;
+};
+
+}  // namespace cgc::assembly

@@ -1,0 +1,56 @@
+#pragma once
+// The contact surfaces of deformable neighbour bodies, known whole on every rank: a contact face
+// integrates its traction against the neighbour's current surface (E4), whose closest element
+// may be on any rank. The faces, their node numbering and dof indices are gathered once; at
+// every evaluation the owners of the surface nodes send their current positions to all ranks
+// and each rank rebuilds its search structure.
+#include <petscdmplex.h>
+
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "cgc/assembly/dof_map.hpp"
+#include "cgc/core/gather.hpp"
+#include "cgc/element/surface.hpp"
+#include "cgc/mesh/plex.hpp"
+
+namespace cgc::assembly {
+
+struct GatheredSurface {
+  int body = 0;
+  std::vector<PetscInt> vertex_global;  // surface node -> global vertex number (sorted)
+  std::vector<PetscInt> dof_global;  // surface node dof -> global dof index, -1 if constrained
+  std::vector<double> dof_drive;     // surface node dof -> d(value)/du
+  std::unique_ptr<element::NeighbourSurface> mesh;
+
+  // Who sends which node positions, fixed at setup.
+  std::vector<PetscInt> owned_local;  // the local vertices this rank contributes ...
+  std::vector<int> slot_of_received;  // ... and the surface node of each gathered one, in order
+  GatherLayout layout;                // of the coordinates (dim doubles per node)
+  std::vector<double> coords;         // current positions, dim per surface node
+};
+
+class NeighbourExchange {
+public:
+  // Collective. Gathers the contact faces of each of `bodies` (the same list on every rank).
+  PetscErrorCode setup(DM dm, const DofMap& dofs, const std::vector<mesh::PlexCell>& cells,
+                       const std::vector<int>& bodies);
+  // Collective. Moves every surface to the local displacement `xl` (a local vector's array).
+  PetscErrorCode update(const PetscScalar* xl);
+  const GatheredSurface& surface(int body) const { return *surfaces_.at(body); }
+
+private:
+  PetscErrorCode gather_faces(const std::vector<mesh::PlexCell>& cells, GatheredSurface* s,
+                              std::vector<int>* connectivity);
+  PetscErrorCode gather_owners(GatheredSurface* s);
+  PetscErrorCode gather_positions(GatheredSurface& s, const PetscScalar* displacement);
+
+  DM dm_ = nullptr;  // borrowed from the Problem, as is dofs_
+  const DofMap* dofs_ = nullptr;
+  std::vector<PetscInt> vertex_global_;  // local vertex -> global vertex number
+  std::vector<char> vertex_owned_;       // local vertex -> owned by this rank
+  std::map<int, std::unique_ptr<GatheredSurface>> surfaces_;  // by body id
+};
+
+}  // namespace cgc::assembly

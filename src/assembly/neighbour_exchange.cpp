@@ -1,0 +1,137 @@
+#include "cgc/assembly/neighbour_exchange.hpp"
+
+#include <algorithm>
+
+#include "cgc/core/options.hpp"
+#include "cgc/mesh/faces.hpp"
+
+namespace cgc::assembly {
+
+namespace {
+
+// The index of global vertex g among a surface's sorted vertices.
+int slot(const std::vector<PetscInt>& sorted, PetscInt g) {
+  return static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), g) - sorted.begin());
+}
+
+}  // namespace
+
+PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::vector<mesh::PlexCell>& cells,
+                                        const std::vector<int>& bodies) {
+  IS numbering;
+  const PetscInt* gnum;
+  PetscFunctionBeginUser;
+  dm_ = dm;
+  dofs_ = &dofs;
+  PetscCall(DMPlexGetVertexNumbering(dm, &numbering));
+  PetscCall(ISGetIndices(numbering, &gnum));
+  vertex_global_.resize(dofs.num_vertices());
+  vertex_owned_.resize(dofs.num_vertices());
+  for (PetscInt v = 0; v < dofs.num_vertices(); ++v) {
+    vertex_global_[v] = gnum[v] < 0 ? -(gnum[v] + 1) : gnum[v];
+    vertex_owned_[v] = gnum[v] >= 0;
+  }
+  PetscCall(ISRestoreIndices(numbering, &gnum));
+  const int dim = dofs.dim();
+  for (int body : bodies) {
+    if (surfaces_.count(body)) continue;
+    auto s = std::make_unique<GatheredSurface>();
+    s->body = body;
+    std::vector<int> connectivity;
+    PetscCall(gather_faces(cells, s.get(), &connectivity));
+    PetscCall(gather_owners(s.get()));
+    PetscCall(s->layout.setup(PetscObjectComm((PetscObject)dm), dim * static_cast<int>(s->owned_local.size()),
+                              GatherLayout::To::all));
+    s->coords.assign(s->vertex_global.size() * dim, 0.0);
+    PetscCall(gather_positions(*s, nullptr));
+    std::vector<int> ids(s->vertex_global.size());
+    for (size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
+    PetscCall(guard(PetscObjectComm((PetscObject)dm), [&] {
+      s->mesh = std::make_unique<element::NeighbourSurface>(
+          dim == 2 ? element::SurfaceKind::axisymmetric : element::SurfaceKind::quad3d, s->coords, connectivity, ids);
+    }));
+    surfaces_[body] = std::move(s);
+  }
+  PetscFunctionReturn(0);
+}
+
+// Every rank's contact faces of the body as surface nodes (*connectivity), the surface's nodes
+// the sorted global vertices on them.
+PetscErrorCode NeighbourExchange::gather_faces(const std::vector<mesh::PlexCell>& cells, GatheredSurface* s,
+                                               std::vector<int>* connectivity) {
+  std::vector<std::array<PetscInt, 4>> faces;
+  std::vector<PetscInt> mine, all;
+  PetscFunctionBeginUser;
+  PetscCall(mesh::contact_faces(dm_, s->body, cells, &faces));
+  const int npf = mesh::nodes_per_face(dofs_->dim());
+  for (const auto& f : faces)
+    for (int k = 0; k < npf; ++k) mine.push_back(vertex_global_[f[k]]);
+  PetscCall(allgather(PetscObjectComm((PetscObject)dm_), mine, &all));
+  s->vertex_global = all;
+  std::sort(s->vertex_global.begin(), s->vertex_global.end());
+  s->vertex_global.erase(std::unique(s->vertex_global.begin(), s->vertex_global.end()), s->vertex_global.end());
+  connectivity->resize(all.size());
+  for (size_t i = 0; i < all.size(); ++i) (*connectivity)[i] = slot(s->vertex_global, all[i]);
+  PetscFunctionReturn(0);
+}
+
+// The owners of the surface nodes contribute them, once: slot, global dofs and drives.
+PetscErrorCode NeighbourExchange::gather_owners(GatheredSurface* s) {
+  const int dim = dofs_->dim();
+  MPI_Comm comm = PetscObjectComm((PetscObject)dm_);
+  std::vector<PetscInt> slots_mine, slots, dofs_mine, dofs, drive_mine, drive;
+  PetscFunctionBeginUser;
+  for (PetscInt v = 0; v < dofs_->num_vertices(); ++v) {
+    if (!vertex_owned_[v] || !std::binary_search(s->vertex_global.begin(), s->vertex_global.end(), vertex_global_[v]))
+      continue;
+    s->owned_local.push_back(v);
+    slots_mine.push_back(slot(s->vertex_global, vertex_global_[v]));
+    for (int c = 0; c < dim; ++c) {
+      dofs_mine.push_back(dofs_->global(dofs_->offset(v) + c));
+      drive_mine.push_back(static_cast<PetscInt>(dofs_->drive(dofs_->offset(v) + c)));
+    }
+  }
+  PetscCall(allgather(comm, slots_mine, &slots));
+  PetscCall(allgather(comm, dofs_mine, &dofs));
+  PetscCall(allgather(comm, drive_mine, &drive));
+  const size_t nn = s->vertex_global.size();
+  PetscCheck(slots.size() == nn, comm, PETSC_ERR_PLIB, "surface of body %d: %d nodes owned, %d expected", s->body,
+             (int)slots.size(), (int)nn);
+  s->slot_of_received.assign(slots.begin(), slots.end());
+  s->dof_global.assign(nn * dim, -1);
+  s->dof_drive.assign(nn * dim, 0.0);
+  for (size_t i = 0; i < nn; ++i)
+    for (int c = 0; c < dim; ++c) {
+      s->dof_global[slots[i] * dim + c] = dofs[i * dim + c];
+      s->dof_drive[slots[i] * dim + c] = static_cast<double>(drive[i * dim + c]);
+    }
+  PetscFunctionReturn(0);
+}
+
+// The current positions of a surface's nodes on every rank (displacement null: reference).
+PetscErrorCode NeighbourExchange::gather_positions(GatheredSurface& s, const PetscScalar* displacement) {
+  const int dim = dofs_->dim();
+  std::vector<double> mine, all;
+  PetscFunctionBeginUser;
+  mine.reserve(s.owned_local.size() * dim);
+  for (PetscInt v : s.owned_local)
+    for (int c = 0; c < dim; ++c) {
+      const PetscInt d = dofs_->offset(v) + c;
+      mine.push_back(dofs_->reference(d) + (displacement ? PetscRealPart(displacement[d]) : 0.0));
+    }
+  PetscCall(s.layout.gather(mine.data(), &all));
+  for (size_t i = 0; i < s.slot_of_received.size(); ++i)
+    for (int c = 0; c < dim; ++c) s.coords[s.slot_of_received[i] * dim + c] = all[i * dim + c];
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode NeighbourExchange::update(const PetscScalar* xl) {
+  PetscFunctionBeginUser;
+  for (auto& [body, s] : surfaces_) {
+    PetscCall(gather_positions(*s, xl));
+    PetscCall(guard(PetscObjectComm((PetscObject)dm_), [&] { s->mesh->update(s->coords); }));
+  }
+  PetscFunctionReturn(0);
+}
+
+}  // namespace cgc::assembly
