@@ -7,10 +7,12 @@
 namespace cgc::io {
 
 namespace {
-bool root(MPI_Comm comm) {
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  return rank == 0;
+PetscErrorCode is_root(MPI_Comm comm, bool* root) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  *root = rank == 0;
+  PetscFunctionReturn(0);
 }
 
 std::string number(double x) {
@@ -32,8 +34,10 @@ std::string quoted(const std::string& s) {
 
 PetscErrorCode make_directory(MPI_Comm comm, const std::string& dir) {
   int ok = 1;
+  bool root;
   PetscFunctionBeginUser;
-  if (root(comm)) {
+  PetscCall(is_root(comm, &root));
+  if (root) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     ok = !ec;
@@ -49,11 +53,12 @@ CsvFile::~CsvFile() {
 
 PetscErrorCode CsvFile::open(MPI_Comm comm, const std::string& path, const std::string& header) {
   int ok = 1;
+  bool root;
   PetscFunctionBeginUser;
-  if (root(comm)) {
+  PetscCall(is_root(comm, &root));
+  if (root) {
     file_ = std::fopen(path.c_str(), "w");
-    ok = file_ != nullptr;
-    if (ok) std::fprintf(file_, "%s\n", header.c_str());
+    ok = file_ != nullptr && std::fprintf(file_, "%s\n", header.c_str()) >= 0;
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
   PetscCheck(ok, comm, PETSC_ERR_FILE_OPEN, "cannot write %s", path.c_str());
@@ -62,10 +67,9 @@ PetscErrorCode CsvFile::open(MPI_Comm comm, const std::string& path, const std::
 
 PetscErrorCode CsvFile::row(const std::string& line) {
   PetscFunctionBeginUser;
-  if (file_) {
-    std::fprintf(file_, "%s\n", line.c_str());
-    std::fflush(file_);
-  }
+  if (file_)
+    PetscCheck(std::fprintf(file_, "%s\n", line.c_str()) >= 0 && std::fflush(file_) == 0, PETSC_COMM_SELF,
+               PETSC_ERR_FILE_WRITE, "cannot write a row of a CSV file");
   PetscFunctionReturn(0);
 }
 
@@ -112,14 +116,13 @@ std::string Json::str(int indent) const {
 
 PetscErrorCode write_text(MPI_Comm comm, const std::string& path, const std::string& text) {
   int ok = 1;
+  bool root;
   PetscFunctionBeginUser;
-  if (root(comm)) {
+  PetscCall(is_root(comm, &root));
+  if (root) {
     FILE* f = std::fopen(path.c_str(), "w");
-    ok = f != nullptr;
-    if (f) {
-      std::fputs(text.c_str(), f);
-      std::fclose(f);
-    }
+    ok = f != nullptr && std::fputs(text.c_str(), f) >= 0;
+    if (f) ok = std::fclose(f) == 0 && ok;
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
   PetscCheck(ok, comm, PETSC_ERR_FILE_OPEN, "cannot write %s", path.c_str());

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -14,9 +15,12 @@ namespace {
 
 using cgc::mesh::Constraint;
 
+// data/meshes/ of the source tree. __FILE__ is relative to the build directory where ccache
+// rewrites paths (CCACHE_BASEDIR), and this binary is the build directory's tests/cgc_mpi.
 const std::string mesh_dir = [] {
-  const std::string here = __FILE__;
-  return here.substr(0, here.rfind("tests/mpi")) + "data/meshes/";
+  std::filesystem::path here = __FILE__;
+  if (here.is_relative()) here = std::filesystem::canonical("/proc/self/exe").parent_path().parent_path() / here;
+  return (here.parent_path().parent_path().parent_path() / "data" / "meshes" / "").lexically_normal().string();
 }();
 
 // The mapping written in the comment of two_bodies_2d.msh.
