@@ -447,7 +447,7 @@ PetscErrorCode read_gmsh_options(MPI_Comm comm, GmshOptions* opt) {
        bc[PETSC_MAX_PATH_LEN] = "";
   PetscFunctionBeginUser;
   PetscCall(PetscStrncpy(file, opt->file.c_str(), sizeof file));
-  PetscOptionsBegin(comm, nullptr, "Gmsh mesh (include/cgc/gmsh.hpp)", "");
+  PetscOptionsBegin(comm, nullptr, "Gmsh mesh (include/cgc/io/gmsh.hpp)", "");
   PetscCall(PetscOptionsString("-gmsh_file", ".msh file, format 2.2 or 4.1, ASCII", "", file, file, sizeof file, nullptr));
   PetscCall(PetscOptionsString("-gmsh_bodies", "cell group:body, ...", "", bodies, bodies, sizeof bodies, nullptr));
   PetscCall(PetscOptionsString("-gmsh_contact", "face group:body of the contact surface, ...", "", contact, contact,

@@ -1,9 +1,14 @@
-// The sphere scene as a distributed DMPlex: nothing lost or duplicated across ranks, METIS
-// balances the cells, labels survive distribution.
+// The scene meshes as distributed DMPlexes: nothing lost or duplicated across ranks, METIS
+// balances the cells, labels survive distribution, and the cells and contact faces read back
+// are in kernel order, positively oriented and outward.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <vector>
 
+#include "cgc/core/math.hpp"
+#include "cgc/mesh/faces.hpp"
 #include "cgc/mesh/plex.hpp"
 #include "cgc/scene/scene_mesh.hpp"
 
@@ -22,6 +27,36 @@ PetscInt owned_in_label(DM dm, const char* label, PetscInt value, const std::vec
   ISRestoreIndices(is, &pts);
   ISDestroy(&is);
   return count;
+}
+
+// The reference position of every local vertex.
+std::vector<cgc::Vec3> vertex_positions(DM dm) {
+  PetscInt dim, vStart, vEnd;
+  Vec coords;
+  PetscSection cs;
+  const PetscScalar* X;
+  DMGetDimension(dm, &dim);
+  DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd);
+  DMGetCoordinatesLocal(dm, &coords);
+  DMGetCoordinateSection(dm, &cs);
+  VecGetArrayRead(coords, &X);
+  std::vector<cgc::Vec3> out(vEnd - vStart, cgc::Vec3::Zero());
+  for (PetscInt v = vStart; v < vEnd; ++v) {
+    PetscInt off;
+    PetscSectionGetOffset(cs, v, &off);
+    for (int c = 0; c < dim; ++c) out[v - vStart](c) = PetscRealPart(X[off + c]);
+  }
+  VecRestoreArrayRead(coords, &X);
+  return out;
+}
+
+// A cell's measure in kernel order: the quad's area (shoelace), or for the box-shaped
+// hexahedra of the indent scene the triple product of its edges from node 0.
+double signed_measure(int dim, const std::vector<cgc::Vec3>& x, const std::array<PetscInt, 8>& n) {
+  if (dim == 3) return (x[n[1]] - x[n[0]]).dot((x[n[3]] - x[n[0]]).cross(x[n[4]] - x[n[0]]));
+  double a = 0;
+  for (int k = 0; k < 4; ++k) a += 0.5 * (x[n[k]](0) * x[n[(k + 1) % 4]](1) - x[n[(k + 1) % 4]](0) * x[n[k]](1));
+  return a;
 }
 
 PetscInt global_sum(PetscInt x) {
@@ -62,5 +97,55 @@ TEST_CASE("sphere scene DMPlex keeps cells, faces and constraints across ranks")
   CHECK(global_sum(owned_in_label(dm, "contact", cgc::scene::block_body, owned)) == faces_block);
   CHECK(global_sum(owned_in_label(dm, "bc_0", static_cast<PetscInt>(cgc::mesh::Constraint::fixed), owned)) == fixed_r);
   CHECK(global_sum(owned_in_label(dm, "bc_1", static_cast<PetscInt>(cgc::mesh::Constraint::driven_minus), owned)) == driven_z);
+  DMDestroy(&dm);
+}
+
+TEST_CASE("cells and contact faces read back from the DMPlex: kernel order, outward faces") {
+  const int dim = GENERATE(2, 3);
+  cgc::mesh::CellMesh mesh;
+  if (dim == 2) {
+    cgc::scene::SphereMeshOptions opt;
+    opt.h = 1.0;
+    mesh = cgc::scene::sphere_scene_mesh(opt);
+  } else {
+    cgc::scene::IndentMeshOptions opt;
+    opt.elements_per_R0 = 4;
+    mesh = cgc::scene::indent_scene_mesh(opt);
+  }
+  DM dm;
+  REQUIRE(cgc::mesh::create_plex(PETSC_COMM_WORLD, mesh, cgc::mesh::Partitioner::metis, &dm) == 0);
+  const std::vector<cgc::Vec3> x = vertex_positions(dm);
+  std::vector<cgc::mesh::PlexCell> cells;
+  REQUIRE(cgc::mesh::kernel_cells(dm, &cells) == 0);
+  CAPTURE(dim, cells.size());
+  int inverted = 0;
+  for (const auto& c : cells) inverted += !(signed_measure(dim, x, c.nodes) > 0);
+  CHECK(inverted == 0);
+  // Every face's normal, as the contact kernels read it, points away from the centre of the
+  // cell whose face it is.
+  PetscInt faces = 0, inward = 0, orphans = 0;
+  for (int body = 1; body <= 2; ++body) {
+    std::vector<std::array<PetscInt, 4>> found;
+    REQUIRE(cgc::mesh::contact_faces(dm, body, cells, &found) == 0);
+    faces += static_cast<PetscInt>(found.size());
+    for (const auto& f : found) {
+      const auto cell = std::find_if(cells.begin(), cells.end(),
+                                     [&](const auto& c) { return cgc::mesh::find_face(dim, c.nodes.data(), f.data()) >= 0; });
+      if (cell == cells.end()) {
+        ++orphans;
+        continue;
+      }
+      const int npc = dim == 2 ? 4 : 8, npf = cgc::mesh::nodes_per_face(dim);
+      cgc::Vec3 cc = cgc::Vec3::Zero(), fc = cgc::Vec3::Zero();
+      for (int k = 0; k < npc; ++k) cc += x[cell->nodes[k]] / npc;
+      for (int k = 0; k < npf; ++k) fc += x[f[k]] / npf;
+      const cgc::Vec3 normal = dim == 2 ? cgc::Vec3(x[f[1]](1) - x[f[0]](1), -(x[f[1]](0) - x[f[0]](0)), 0)
+                                        : cgc::Vec3((x[f[2]] - x[f[0]]).cross(x[f[3]] - x[f[1]]));
+      inward += !(normal.dot(fc - cc) > 0);
+    }
+  }
+  CHECK(orphans == 0);
+  CHECK(inward == 0);
+  CHECK(global_sum(faces) == mesh.num_faces());  // a boundary face lives with its one cell
   DMDestroy(&dm);
 }

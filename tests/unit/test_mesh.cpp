@@ -1,8 +1,13 @@
-// The sphere scene's generated mesh: valid cells, exact areas, outward contact faces, sizes.
+// The faces of a cell (outward in kernel order) and the scenes' generated meshes: valid cells,
+// exact areas, outward contact faces, sizes.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
+#include "cgc/core/math.hpp"
+#include "cgc/mesh/faces.hpp"
 #include "cgc/scene/scene_mesh.hpp"
 
 namespace {
@@ -19,7 +24,58 @@ double cell_area(const cgc::mesh::CellMesh& m, int c, double* min_area) {
   return a;
 }
 
+// The reference cell in kernel order: the unit square (r, z) counterclockwise, the unit cube
+// bottom face then top face, both counterclockwise seen from +z.
+cgc::Vec3 reference_node(int dim, int k) {
+  static const double square[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  if (dim == 2) return {square[k][0], square[k][1], 0};
+  return {square[k % 4][0], square[k % 4][1], static_cast<double>(k / 4)};
+}
+
+// The normal of a face as the contact kernels read it (surface.hpp), scaled to its length or
+// area (in 3D the cross product of the diagonals is twice the area).
+cgc::Vec3 face_normal(int dim, const std::array<int, 4>& nodes) {
+  const cgc::Vec3 a = reference_node(dim, nodes[0]), b = reference_node(dim, nodes[1]);
+  if (dim == 2) return {b(1) - a(1), -(b(0) - a(0)), 0};
+  return 0.5 * (reference_node(dim, nodes[2]) - a).cross(reference_node(dim, nodes[3]) - b);
+}
+
 }  // namespace
+
+TEST_CASE("cell faces point out of the reference cell and are found in any node order", "[mesh]") {
+  const int dim = GENERATE(2, 3);
+  const int npc = dim == 2 ? 4 : 8, npf = cgc::mesh::nodes_per_face(dim);
+  std::array<int, 8> cell{};
+  for (int k = 0; k < npc; ++k) cell[k] = 10 + k;  // node ids other than the local indices
+  cgc::Vec3 centre = cgc::Vec3::Zero();
+  for (int k = 0; k < npc; ++k) centre += reference_node(dim, k) / npc;
+  for (int f = 0; f < cgc::mesh::faces_per_cell(dim); ++f) {
+    CAPTURE(dim, f);
+    const std::array<int, 4>& local = cgc::mesh::cell_face(dim, f);
+    cgc::Vec3 face_centre = cgc::Vec3::Zero();
+    for (int k = 0; k < npf; ++k) face_centre += reference_node(dim, local[k]) / npf;
+    // Unit faces: the normal is the unit outward direction exactly.
+    CHECK(face_normal(dim, local).dot((face_centre - centre).normalized()) == Approx(1.0));
+    const std::array<int, 4> nodes = cgc::mesh::outward_face(dim, cell.data(), f);
+    for (int k = 0; k < npf; ++k) CHECK(nodes[k] == cell[local[k]]);
+    // The face reversed (a cyclic order the other way round, starting at its last node).
+    std::array<int, 4> reversed = nodes;
+    std::reverse(reversed.begin(), reversed.begin() + npf);
+    CHECK(cgc::mesh::find_face(dim, cell.data(), reversed.data()) == f);
+    std::array<int, 4> oriented = reversed;
+    REQUIRE(cgc::mesh::orient_outward(dim, cell.data(), oriented.data()));
+    if (dim == 2) {
+      CHECK(oriented == nodes);  // an edge has one outward order
+    } else {
+      CHECK(oriented[0] == reversed[0]);  // a quadrilateral keeps its first node ...
+      std::array<int, 4> cycle = oriented;
+      std::rotate(cycle.begin(), std::find(cycle.begin(), cycle.end(), nodes[0]), cycle.end());
+      CHECK(cycle == nodes);  // ... and turns outward
+    }
+  }
+  const std::array<int, 4> none{10, 12, 99, 98};  // a diagonal, no face
+  CHECK(cgc::mesh::find_face(dim, cell.data(), none.data()) == -1);
+}
 
 TEST_CASE("graded node distribution", "[mesh]") {
   const auto x = cgc::scene::graded_nodes(10.0, 0.5, 2.0, 1.2);
