@@ -1,14 +1,10 @@
 #include "cgc/assembly/problem.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 #include "cgc/assembly/element_matrix.hpp"
 #include "cgc/assembly/log_events.hpp"
-#include "cgc/assembly/pressure_profile.hpp"
 #include "cgc/assembly/solver_aids.hpp"
-#include "cgc/core/gather.hpp"
-#include "cgc/element/surface.hpp"
 #include "cgc/mesh/faces.hpp"
 
 namespace cgc::assembly {
