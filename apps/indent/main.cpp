@@ -74,7 +74,7 @@ static cgc::io::Json summarise(const cgc::scene::IndentSceneOptions& o, const cg
   for (const cgc::path::PathPoint& p : path.minima()) its += p.newton_its, least(p, "a minimum located between states");
   for (const cgc::path::Jump& j : path.jumps()) {
     cgc::path::PathPoint limit;
-    limit.u = j.u, limit.P = j.P_limit, limit.retracting = j.kind == "pull-off";
+    limit.u = j.u, limit.P = j.P_limit, limit.retracting = j.kind == cgc::path::Jump::Kind::pull_off;
     if (std::isfinite(j.P_limit)) least(limit, "a limit point (extrapolated from the states before it)");
   }
   if (path.completed()) P_pulloff = P_least_unloading;
@@ -88,7 +88,7 @@ static cgc::io::Json summarise(const cgc::scene::IndentSceneOptions& o, const cg
   for (const cgc::path::Jump& j : path.jumps()) {
     jump_u.push_back(j.u / R0), jump_from.push_back(j.P_from / F), jump_to.push_back(j.P_to / F);
     jump_limit.push_back(j.P_limit / F);
-    loading_jumps += j.kind == "jump-in";
+    loading_jumps += j.kind == cgc::path::Jump::Kind::jump_in;
   }
   const bool jumps_at_once = path.u_started() < 0 ||
                              (!path.path().empty() && path.path().front().landed);
@@ -181,7 +181,7 @@ static PetscErrorCode run() {
   PetscCall(path.run(
       row,
       [&](const cgc::path::RecordTarget& t, const cgc::path::PathPoint& p, Vec X) {
-        return t.label == "u_max" ? write_fields(*problem, opt, p, X) : 0;
+        return t.id == cgc::scene::indent_record_u_max ? write_fields(*problem, opt, p, X) : 0;
       },
       [&]() -> PetscErrorCode {
         PetscLogDouble now;

@@ -41,7 +41,7 @@ std::vector<double> encode_run(const SavedRun& r) {
   put_points(c.path);
   b.push_back(static_cast<double>(c.jumps.size()));
   for (const Jump& j : c.jumps)
-    put(&b, {j.kind == "pull-off" ? 1.0 : 0.0, j.u, j.P_from, j.a_from, j.P_to, j.a_to, double(j.landed), j.P_limit});
+    put(&b, {j.kind == Jump::Kind::pull_off ? 1.0 : 0.0, j.u, j.P_from, j.a_from, j.P_to, j.a_to, double(j.landed), j.P_limit});
   b.push_back(static_cast<double>(c.recorded.size()));
   for (bool done : c.recorded) b.push_back(done);
   put_points(c.minima);
@@ -95,7 +95,7 @@ void decode_run(Cursor& in, int format, SavedRun* r) {
   decode_points(in, &c.path);
   c.jumps.resize(in.count(format >= 4 ? jump_record : jump_record - 1));
   for (Jump& j : c.jumps) {
-    j.kind = in.next() != 0 ? "pull-off" : "jump-in";
+    j.kind = in.next() != 0 ? Jump::Kind::pull_off : Jump::Kind::jump_in;
     j.u = in.next(), j.P_from = in.next(), j.a_from = in.next(), j.P_to = in.next(), j.a_to = in.next();
     j.landed = in.next() != 0;
     if (format >= 4) j.P_limit = in.next();

@@ -13,52 +13,6 @@
 
 namespace cgc::path {
 
-std::string PathPoint::branch() const {
-  return std::string(retracting ? "retract" : "approach") + (landed ? "-jump" : stable ? "" : "-unstable");
-}
-
-namespace {
-// The first state after `from` where the path crosses u on a stable branch; its index in *at.
-bool landing(const std::vector<PathPoint>& path, size_t from, double u, Jump* j, size_t* at) {
-  for (size_t k = from + 1; k < path.size(); ++k) {
-    const PathPoint &p = path[k - 1], &q = path[k];
-    if (!q.stable || !p.stable || (p.u - u) * (q.u - u) > 0 || p.u == q.u) continue;
-    const double t = (u - p.u) / (q.u - p.u);
-    j->P_to = p.P + t * (q.P - p.P);
-    j->a_to = p.a + t * (q.a - p.a);
-    j->landed = true;
-    *at = k;
-    return true;
-  }
-  return false;
-}
-}  // namespace
-
-// The experiment follows the stable branch to a limit point, jumps to the first stable state at
-// the same u further along the traced path, and goes on from there: limit points in the part it
-// jumped over (a discrete surface snapping node by node makes small ones) are never met.
-std::vector<Jump> find_jumps(const std::vector<PathPoint>& path) {
-  std::vector<Jump> jumps;
-  size_t k = 1;
-  while (k < path.size()) {
-    const PathPoint &p = path[k - 1], &q = path[k];
-    if (!(p.stable && !q.stable && p.retracting == q.retracting)) {
-      ++k;
-      continue;
-    }
-    Jump j;
-    j.kind = p.retracting ? "pull-off" : "jump-in";
-    j.u = p.u;
-    j.P_from = p.P;
-    j.a_from = p.a;
-    size_t at = path.size();
-    landing(path, k, j.u, &j, &at);
-    jumps.push_back(j);
-    k = at + 1;
-  }
-  return jumps;
-}
-
 PathFollower::PathFollower(assembly::EquilibriumSystem& system, const PathOptions& options)
     : sys_(system), opt_(options), comm_(system.comm()) {
   opt_.validate();
@@ -702,9 +656,6 @@ double quantity_of(const RecordTarget& t, double u, const assembly::Observation&
   }
 }
 assembly::Observation observed(const PathPoint& p) { return assembly::Observation{p.P, p.a}; }
-const char* quantity_name(RecordTarget::Quantity q) {
-  return q == RecordTarget::Quantity::u ? "u" : q == RecordTarget::Quantity::P ? "P" : "a";
-}
 }  // namespace
 
 // The first unrecorded target that the step from the last accepted state to c passes, on the
@@ -923,8 +874,7 @@ PetscErrorCode PathFollower::run(const PointCallback& on_point, const StateCallb
   }
   for (const RecordTarget& t : opt_.record)
     PetscCall(PetscInfo(snes_, "record %s where %s = %g on the %s part\n", t.label.c_str(),
-                        quantity_name(t.quantity), t.value,
-                        t.branch == RecordTarget::Branch::any ? "any" : t.branch == RecordTarget::Branch::stable ? "stable" : "unstable"));
+                        to_string(t.quantity), t.value, to_string(t.branch)));
   double& ds = step_;
   while (static_cast<int>(path_.size()) < opt_.max_steps) {
     bool stop;

@@ -177,7 +177,7 @@ PetscErrorCode PathFollower::relax(double u, Vec from, Candidate* c, bool* ok) {
 PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate& to) {
   PetscFunctionBeginUser;
   Jump j;
-  j.kind = retracting_ ? "pull-off" : "jump-in";
+  j.kind = retracting_ ? Jump::Kind::pull_off : Jump::Kind::jump_in;
   j.u = from.u;
   j.P_from = from.P;
   j.a_from = from.a;
@@ -190,7 +190,7 @@ PetscErrorCode PathFollower::record_jump(const PathPoint& from, const Candidate&
   jumps_.push_back(j);
   landing_ = true;
   if (opt_.progress)
-    PetscCall(PetscPrintf(comm_, "%s at u %+.6f: P %+.6e -> %+.6e\n", j.kind.c_str(), j.u, j.P_from, j.P_to));
+    PetscCall(PetscPrintf(comm_, "%s at u %+.6f: P %+.6e -> %+.6e\n", to_string(j.kind), j.u, j.P_from, j.P_to));
   PetscFunctionReturn(0);
 }
 

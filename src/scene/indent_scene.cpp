@@ -130,8 +130,8 @@ path::PathOptions indent_path_options(const IndentSceneOptions& o) {
   // where the tip reaches the undeformed surface, closes the stretch over which the most
   // attractive force before contact is taken (wherever the states before it fell). (Appended
   // after u_max: a checkpoint written before it existed resumes without it, PathFollower::resume.)
-  p.record = {path::RecordTarget{path::RecordTarget::Quantity::u, o.u_max * o.R0(), path::RecordTarget::Branch::any, "u_max"},
-              path::RecordTarget{path::RecordTarget::Quantity::u, o.gap * o.R0(), path::RecordTarget::Branch::any, "contact_onset"}};
+  p.record = {path::RecordTarget{path::RecordTarget::Quantity::u, o.u_max * o.R0(), path::RecordTarget::Branch::any, "u_max", indent_record_u_max},
+              path::RecordTarget{path::RecordTarget::Quantity::u, o.gap * o.R0(), path::RecordTarget::Branch::any, "contact_onset", indent_record_contact_onset}};
   return p;
 }
 

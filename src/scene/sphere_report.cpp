@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 #include "cgc/core/options.hpp"
 
@@ -51,11 +50,11 @@ MaugisComparison compare_with_maugis(const std::vector<path::PathPoint>& path, c
     ++c.compared_states;
   }
   for (const path::Jump& j : jumps) {
-    if (j.kind == "pull-off" && !c.has_pulloff_displacement) {
+    if (j.kind == path::Jump::Kind::pull_off && !c.has_pulloff_displacement) {
       c.pulloff_displacement = std::isfinite(j.P_limit) ? j.P_limit : j.P_from;  // at the limit point if known
       c.has_pulloff_displacement = true;
     }
-    if (j.kind == "jump-in" && !c.has_jumpin) {
+    if (j.kind == path::Jump::Kind::jump_in && !c.has_jumpin) {
       c.jumpin_u = j.u;
       c.has_jumpin = true;
     }
@@ -101,9 +100,11 @@ PetscErrorCode SphereReport::point(const path::PathPoint& p) {
 // The traction along the sphere's surface beside Maugis' pressure of the paired state.
 PetscErrorCode SphereReport::state(assembly::Problem& problem, const path::RecordTarget& target, const path::PathPoint& p, Vec x) {
   const double R = opt_.R(), E = opt_.E1;
-  const double a_maugis = std::atof(target.label.substr(2).c_str()) * R;
   std::vector<assembly::PressureSample> samples;
   PetscFunctionBeginUser;
+  PetscCheck(target.id >= 0 && target.id < static_cast<int>(opt_.record_a.size()), comm_, PETSC_ERR_ARG_OUTOFRANGE,
+             "SphereReport::state: no record_a for the target %s", target.label.c_str());
+  const double a = opt_.record_a[target.id], a_maugis = a * R;
   // x is the bordered state [x; u]: the problem reads only its x part (same layout, shorter).
   Vec xv;
   const PetscScalar* arr;
@@ -120,7 +121,7 @@ PetscErrorCode SphereReport::state(assembly::Problem& problem, const path::Recor
   const model::maugis::ContactState ms = model_.at_contact_radius(a_maugis);
   for (const assembly::PressureSample& s : samples) {
     if (s.radius > 0.6 * R) break;
-    PetscCall(states_.row(target.label.substr(2) + "," +
+    PetscCall(states_.row(std::to_string(a) + "," +
                           io::csv_values({s.radius / R, s.traction / E, model_.pressure(ms, s.radius) / E})));
   }
   recorded_.set(target.label, io::Json()

@@ -143,10 +143,12 @@ path::PathOptions sphere_path_options(const SphereSceneOptions& o, const model::
   path::PathOptions p = o.path;
   p.record.clear();
   double last = 0;
-  for (double a : o.record_a) {
+  for (size_t i = 0; i < o.record_a.size(); ++i) {
+    const double a = o.record_a[i];
     const model::maugis::ContactState s = model.at_contact_radius(a * o.R());
     path::RecordTarget t;
     t.label = "a=" + std::to_string(a);
+    t.id = static_cast<int>(i);  // (SphereReport::state: its Maugis contact radius)
     if (s.r_s > 0) {  // pair by contact radius: CGC's sign change of the traction is Maugis' r_s
       t.quantity = path::RecordTarget::Quantity::a;
       t.value = s.r_s;

@@ -175,7 +175,7 @@ TEST_CASE("coarse indent, strong adhesion followed as the experiment: the film j
   REQUIRE(!jumps.empty());
   CHECK(pts.front().landed);
   CHECK(pts.front().u == 0);
-  CHECK(jumps.front().kind == "jump-in");
+  CHECK(jumps.front().kind == cgc::path::Jump::Kind::jump_in);
   CHECK(jumps.front().u == 0);
   CHECK(jumps.front().a_to > 0);
   CHECK(std::isnan(jumps.front().P_limit));  // no states before it to extrapolate from
@@ -212,7 +212,7 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
     REQUIRE(path.checkpoint(&saved.path) == 0);
     // A jump, as an experiment's run would have saved (a traced run derives its own from its
     // states), to see every field of it come back.
-    saved.path.jumps.push_back(cgc::path::Jump{"pull-off", 0.5, -0.25, 2.0, -0.125, 0.0, -0.375, true});
+    saved.path.jumps.push_back(cgc::path::Jump{cgc::path::Jump::Kind::pull_off, 0.5, -0.25, 2.0, -0.125, 0.0, -0.375, true});
     REQUIRE(cgc::path::write_checkpoint(file, *problem, saved) == 0);
   }
   auto serial = indent_problem(PETSC_COMM_SELF, o14);
@@ -226,7 +226,7 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
   REQUIRE(saved.path.path.size() == 10);
   REQUIRE(saved.path.jumps.size() == 1);
   const cgc::path::Jump& j = saved.path.jumps[0];
-  CHECK((j.kind == "pull-off" && j.u == 0.5 && j.P_from == -0.25 && j.a_from == 2.0 && j.P_to == -0.125 &&
+  CHECK((j.kind == cgc::path::Jump::Kind::pull_off && j.u == 0.5 && j.P_from == -0.25 && j.a_from == 2.0 && j.P_to == -0.125 &&
          j.a_to == 0.0 && j.P_limit == -0.375 && j.landed));
   cgc::path::PathFollower rest(*serial, cgc::scene::indent_path_options(o14));
   REQUIRE(rest.setup() == 0);

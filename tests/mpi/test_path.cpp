@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <stdexcept>
 
 #include "cgc/core/interrupt.hpp"
+#include "cgc/core/owned.hpp"
 #include "cgc/model/law.hpp"
 #include "cgc/path/follower.hpp"
 
@@ -19,10 +21,9 @@ constexpr double H = 5.0, k = 0.5;
 class SpringsOnWall : public cgc::assembly::EquilibriumSystem {
 public:
   explicit SpringsOnWall(PetscInt n_local, double stiffness = k) : k_(stiffness) {
-    VecCreateMPI(PETSC_COMM_WORLD, n_local, PETSC_DETERMINE, &tmpl_);
-    VecGetSize(tmpl_, &n_);
+    if (VecCreateMPI(PETSC_COMM_WORLD, n_local, PETSC_DETERMINE, tmpl_.address()) || VecGetSize(tmpl_, &n_))
+      throw std::runtime_error("SpringsOnWall: cannot create the template vector");
   }
-  ~SpringsOnWall() override { VecDestroy(&tmpl_); }
   MPI_Comm comm() const override { return PETSC_COMM_WORLD; }
   Vec template_vector() const override { return tmpl_; }
   PetscErrorCode initial_guess(double u, Vec x) override { return VecSet(x, H - u); }
@@ -32,15 +33,16 @@ public:
   PetscErrorCode jacobian(Vec x, double, Mat J, PetscInt col_u, bool* dom) override {
     PetscInt lo, hi;
     const PetscScalar* z;
-    VecGetOwnershipRange(x, &lo, &hi);
-    VecGetArrayRead(x, &z);
+    PetscFunctionBeginUser;
+    PetscCall(VecGetOwnershipRange(x, &lo, &hi));
+    PetscCall(VecGetArrayRead(x, &z));
     for (PetscInt i = lo; i < hi; ++i) {
-      MatSetValue(J, i, i, k_ - cgc::model::surface_traction(law_, z[i - lo]).derivative, ADD_VALUES);
-      MatSetValue(J, i, col_u, k_, ADD_VALUES);
+      PetscCall(MatSetValue(J, i, i, k_ - cgc::model::surface_traction(law_, z[i - lo]).derivative, ADD_VALUES));
+      PetscCall(MatSetValue(J, i, col_u, k_, ADD_VALUES));
       *dom = *dom || z[i - lo] <= 0;
     }
-    VecRestoreArrayRead(x, &z);
-    return 0;
+    PetscCall(VecRestoreArrayRead(x, &z));
+    PetscFunctionReturn(0);
   }
   PetscErrorCode pattern(Vec x, double u, Mat pre, PetscInt col_u) override {
     bool dom = false;
@@ -50,10 +52,11 @@ public:
   // P: the force on the wall (mean over masses); a: the mean height, to check equilibrium.
   PetscErrorCode observe(Vec x, double, cgc::assembly::Observation* obs) override {
     PetscScalar sum;
-    VecSum(x, &sum);
+    PetscFunctionBeginUser;
+    PetscCall(VecSum(x, &sum));
     obs->a = PetscRealPart(sum) / n_;
     obs->P = cgc::model::surface_traction(law_, obs->a).value;
-    return 0;
+    PetscFunctionReturn(0);
   }
 
 private:
@@ -62,20 +65,21 @@ private:
     const PetscScalar* z;
     PetscScalar* out;
     PetscInt n;
-    VecGetLocalSize(x, &n);
-    VecGetArrayRead(x, &z);
-    VecGetArray(r, &out);
+    PetscFunctionBeginUser;
+    PetscCall(VecGetLocalSize(x, &n));
+    PetscCall(VecGetArrayRead(x, &z));
+    PetscCall(VecGetArray(r, &out));
     for (PetscInt i = 0; i < n; ++i) {
       out[i] = f(PetscRealPart(z[i]));
       *dom = *dom || z[i] <= 0;
     }
-    VecRestoreArray(r, &out);
-    VecRestoreArrayRead(x, &z);
-    return 0;
+    PetscCall(VecRestoreArray(r, &out));
+    PetscCall(VecRestoreArrayRead(x, &z));
+    PetscFunctionReturn(0);
   }
   cgc::model::InteractionLaw law_;
   double k_;
-  Vec tmpl_ = nullptr;
+  cgc::OwnedVec tmpl_;
   PetscInt n_ = 0;
 };
 
@@ -117,13 +121,16 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
   opt.limit_ds = 4e-4;
   // States to record: u = 2 on the unstable part (u decreases there), and height 0.74 in contact (below the pull-off height).
   using T = cgc::path::RecordTarget;
-  opt.record = {T{T::Quantity::u, 2.0, T::Branch::unstable, "u"}, T{T::Quantity::a, 0.74, T::Branch::any, "a"}};
+  // Their ids are the caller's, handed back with the states.
+  opt.record = {T{T::Quantity::u, 2.0, T::Branch::unstable, "u", 7}, T{T::Quantity::a, 0.74, T::Branch::any, "a", 3}};
   cgc::path::PathFollower path(sys, opt);
   REQUIRE(path.setup() == 0);
   std::vector<std::pair<std::string, cgc::path::PathPoint>> recorded;
+  std::vector<int> ids;
   REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; },
                    [&](const T& t, const cgc::path::PathPoint& p, Vec) {
                      recorded.emplace_back(t.label, p);
+                     ids.push_back(t.id);
                      return 0;
                    }) == 0);
   CAPTURE(path.diagnosis());
@@ -132,6 +139,7 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
 
   // Both states recorded once, on their part of the path, to record_tol.
   REQUIRE(recorded.size() == 2);
+  CHECK(ids == std::vector<int>{7, 3});
   CHECK(recorded[0].first == "u");
   CHECK(recorded[0].second.u == Approx(2.0).margin(opt.record_tol));
   CHECK_FALSE(recorded[0].second.stable);
@@ -153,8 +161,10 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
   const double z_in = limit_height(0.891, 3.0), z_off = limit_height(0.766, 0.891);
   const auto jumps = cgc::path::find_jumps(pts);
   REQUIRE(jumps.size() == 2);  // jump-in on approach, pull-off on retraction
-  CHECK(jumps[0].kind == "jump-in");
-  CHECK(jumps[1].kind == "pull-off");
+  CHECK(jumps[0].kind == cgc::path::Jump::Kind::jump_in);
+  CHECK(jumps[1].kind == cgc::path::Jump::Kind::pull_off);
+  CHECK(std::string(cgc::path::to_string(jumps[0].kind)) == "jump-in");  // as the output writes them
+  CHECK(std::string(cgc::path::to_string(jumps[1].kind)) == "pull-off");
   // The jump is reported at the last stable traced state before the limit point; steps across
   // it are at most limit_ds = 4e-4 long, and u(z) curves with |u''| = |T''|/k < 130 there, so
   // the sampled limit lies within 130 * limit_ds^2 / 2 = 1e-5 of the true one.
@@ -190,8 +200,8 @@ TEST_CASE("path follower turns at limit points that its steps jump over") {
   }
   const auto jumps = cgc::path::find_jumps(pts);
   REQUIRE(jumps.size() == 2);
-  CHECK(jumps[0].kind == "jump-in");
-  CHECK(jumps[1].kind == "pull-off");
+  CHECK(jumps[0].kind == cgc::path::Jump::Kind::jump_in);
+  CHECK(jumps[1].kind == cgc::path::Jump::Kind::pull_off);
 }
 
 TEST_CASE("path followed as the experiment: stable states, jumps at the limit points") {
@@ -226,8 +236,8 @@ TEST_CASE("path followed as the experiment: stable states, jumps at the limit po
   }
   const auto jumps = path.jumps();
   REQUIRE(jumps.size() == 2);
-  CHECK(jumps[0].kind == "jump-in");
-  CHECK(jumps[1].kind == "pull-off");
+  CHECK(jumps[0].kind == cgc::path::Jump::Kind::jump_in);
+  CHECK(jumps[1].kind == cgc::path::Jump::Kind::pull_off);
   // Each jump leaves from the last stable state before its limit point, which lies at most
   // jump_du beyond it; Newton on the quadratic fold converges right up to the limit point
   // (from outside the two nearby roots it goes to the nearer one), so nothing is lost before.

@@ -96,12 +96,12 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
   const auto jumps = cgc::path::find_jumps(t.path);
   REQUIRE(jumps.size() >= 2);
   for (const auto& j : jumps) {
-    CAPTURE(j.kind, j.u, j.P_from, j.P_to, j.a_to);
+    CAPTURE(cgc::path::to_string(j.kind), j.u, j.P_from, j.P_to, j.a_to);
     CHECK(j.landed);
   }
-  CHECK(jumps.front().kind == "jump-in");
+  CHECK(jumps.front().kind == cgc::path::Jump::Kind::jump_in);
   CHECK(jumps.front().a_to > 0);
-  CHECK(jumps.back().kind == "pull-off");
+  CHECK(jumps.back().kind == cgc::path::Jump::Kind::pull_off);
   CHECK(jumps.back().a_to == 0);
 
   // Against Maugis-Dugdale (lambda = 1.3). Measured with small-strain kinematics and the rigid
@@ -161,12 +161,12 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
     return std::find_if(tj.begin(), tj.end(), [&](const cgc::path::Jump& t) { return t.kind == j.kind && std::abs(t.u - j.u) < du; });
   };
   for (const auto& j : jj) {
-    CAPTURE(j.kind, j.u, j.P_from);
+    CAPTURE(cgc::path::to_string(j.kind), j.u, j.P_from);
     CHECK(traced_twin(j) != tj.end());
   }
-  CHECK(jj.front().kind == "jump-in");
+  CHECK(jj.front().kind == cgc::path::Jump::Kind::jump_in);
   CHECK(jj.front().u == Approx(tj.front().u).margin(du));
-  CHECK(jj.back().kind == "pull-off");
+  CHECK(jj.back().kind == cgc::path::Jump::Kind::pull_off);
   CHECK(jj.back().a_to == 0);
   CHECK(jj.back().u == Approx(tj.back().u).margin(du));
   // At a limit point P departs from its value like the square root of the distance in u, so
@@ -184,7 +184,7 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   for (const auto& j : jj) {
     const auto t = traced_twin(j);
     REQUIRE(t != tj.end());
-    CAPTURE(j.kind, j.u, j.P_from, j.P_limit, t->P_from);
+    CAPTURE(cgc::path::to_string(j.kind), j.u, j.P_from, j.P_limit, t->P_from);
     REQUIRE(std::isfinite(j.P_limit));
     CHECK(std::abs(j.P_limit - t->P_from) <= std::abs(j.P_from - t->P_from) + 5e-4 * Pc);
     from_off += std::abs(j.P_from - t->P_from), limit_off += std::abs(j.P_limit - t->P_from);

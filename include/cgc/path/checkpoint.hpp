@@ -10,8 +10,8 @@
 
 #include <string>
 
-#include "cgc/path/follower.hpp"
 #include "cgc/assembly/problem.hpp"
+#include "cgc/path/record.hpp"
 
 namespace cgc::path {
 

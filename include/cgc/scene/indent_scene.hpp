@@ -56,6 +56,8 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* opt);
 mesh::CellMesh indent_mesh(const IndentSceneOptions& opt);
 assembly::ProblemSpec indent_problem_spec(const IndentSceneOptions& opt);
 path::PathOptions indent_path_options(const IndentSceneOptions& opt);
+// The states indent_path_options records (their RecordTarget::id).
+enum IndentRecord : int { indent_record_u_max, indent_record_contact_onset };
 // The options that define the problem and its path (not how it is solved), in one line: what a
 // checkpoint must agree with to be resumed.
 std::string indent_scene_name(const IndentSceneOptions& opt);

@@ -1,11 +1,24 @@
 // The path options: their checks, and reading the ones every app offers.
+#include "cgc/path/options.hpp"
+
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
-#include "cgc/core/options.hpp"
-#include "cgc/path/follower.hpp"
-
 namespace cgc::path {
+
+namespace {
+// -path's choices, in the order of PathOptions::Following.
+constexpr const char* following_names[] = {"trace", "jump"};
+}  // namespace
+
+const char* to_string(RecordTarget::Quantity q) {
+  return q == RecordTarget::Quantity::u ? "u" : q == RecordTarget::Quantity::P ? "P" : "a";
+}
+
+const char* to_string(RecordTarget::Branch b) {
+  return b == RecordTarget::Branch::any ? "any" : b == RecordTarget::Branch::stable ? "stable" : "unstable";
+}
 
 void PathOptions::validate() const {
   auto need = [](bool ok, const char* msg) {
@@ -29,23 +42,24 @@ void PathOptions::validate() const {
 }
 
 PathOptions::Following following_from_name(const std::string& name) {
-  if (name == "trace") return PathOptions::Following::trace;
-  if (name == "jump") return PathOptions::Following::jump;
+  for (size_t i = 0; i < std::size(following_names); ++i)
+    if (name == following_names[i]) return static_cast<PathOptions::Following>(i);
   throw std::invalid_argument("-path must be trace or jump, got " + name);
 }
 
-PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, PathOptions* p) {
-  char following[16] = "trace";
+PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm, PathOptions* p) {
+  PetscInt following = static_cast<PetscInt>(p->following);
   PetscFunctionBeginUser;
-  if (p->following == PathOptions::Following::jump) PetscCall(PetscStrncpy(following, "jump", sizeof following));
   PetscCall(PetscOptionsReal("-ds_max", "largest path step (trace: deformation metric, r0; jump: in u), > ds_min", "", p->ds_max, &p->ds_max, nullptr));
   PetscCall(PetscOptionsReal("-ds_min", "smallest path step before the run stops", "", p->ds_min, &p->ds_min, nullptr));
   PetscCall(PetscOptionsInt("-max_steps", "most path steps, >= 2", "", p->max_steps, &p->max_steps, nullptr));
   PetscCall(PetscOptionsInt("-reuse_its", "keep the factorisation while GMRES needs at most this many iterations more than after it (0: factor at every Newton iteration)", "", p->reuse_its, &p->reuse_its, nullptr));
-  PetscCall(PetscOptionsString("-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", "", following, following, sizeof following, nullptr));
+  PetscCall(PetscOptionsEList("-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", "",
+                              following_names, static_cast<PetscInt>(std::size(following_names)),
+                              following_names[following], &following, nullptr));
   PetscCall(PetscOptionsReal("-jump_du", "path jump: limit points located to this step in u, r0", "", p->jump_du, &p->jump_du, nullptr));
   PetscCall(PetscOptionsReal("-minimum_du", "local minima of P (pull-off, attraction) located to this tolerance in u, r0 (0: off)", "", p->minimum_du, &p->minimum_du, nullptr));
-  PetscCall(guard(comm, [&] { p->following = following_from_name(following); }));
+  p->following = static_cast<PathOptions::Following>(following);
   PetscFunctionReturn(0);
 }
 

@@ -1,0 +1,80 @@
+#pragma once
+// The options of path following (cgc/path/follower.hpp): how the path is followed, its step
+// control, where it turns and stops, and the states to record on the way.
+#include <petscsys.h>
+
+#include <string>
+#include <vector>
+
+namespace cgc::path {
+
+// A state to record on approach: where `quantity` reaches `value` on the chosen part of the path.
+struct RecordTarget {
+  enum class Quantity { u, a, P };
+  enum class Branch { any, stable, unstable };
+  Quantity quantity = Quantity::a;
+  double value = 0;
+  Branch branch = Branch::any;
+  std::string label;  // its name in the output
+  int id = 0;         // the caller's key for it (e.g. an index into its own list), handed back with the state
+};
+
+const char* to_string(RecordTarget::Quantity q);  // "u", "a", "P"
+const char* to_string(RecordTarget::Branch b);    // "any", "stable", "unstable"
+
+struct PathOptions {
+  enum class Following { trace, jump };
+  Following following = Following::trace;
+  double u_start = -2.0;      // first state (bodies apart), in r0
+  // Where no equilibrium exists at u_start (strong adhesion: the surfaces jump together at
+  // once), the path starts further back, u_start - k start_backoff for k = 1..max_backoff; the
+  // experiment starting at u_start then jumps at once, which the traced path shows. 0: off.
+  double start_backoff = 0.0;
+  int max_backoff = 10;
+  double du_first = 0.05;     // first step in u, in r0
+  double ds_max = 0.25;       // largest step, in the metric W (jump: in u, r0)
+  double ds_min = 1e-5;       // below this the run stops with a diagnosis
+  double growth = 1.5;        // step growth after an easy step
+  int easy_iterations = 4;    // Newton iterations that count as easy (the step grows) ...
+  int max_iterations = 10;    // ... and beyond which a step is repeated shorter (halved
+                              // already above easy + 3)
+  int max_steps = 5000;
+  // A step across a limit point of u is repeated shorter until it is at most this long, so
+  // that jumps are located to about limit_ds^2 times the path's curvature there.
+  double limit_ds = 0.01;
+  // Jump: a step that finds no stable state is repeated shorter down to jump_du (r0); below
+  // it the state jumps, so limit points are located to jump_du in u.
+  double jump_du = 1e-3;
+  // A step is repeated shorter when its secant turns from the tangent by more than
+  // acos(turn_cos) (25 degrees): it keeps the steps short where the path bends sharply.
+  double turn_cos = 0.9;
+  double a_turn = 0.0;        // approach until a >= a_turn (0: until u >= u_turn)
+  double u_turn = 1e300;
+  double u_stop = -2.0;       // retraction ends at u <= u_stop on a stable branch
+  std::vector<RecordTarget> record;  // states to record on approach
+  double record_tol = 1e-4;   // tolerance of their values (absolute: r0, or E r0^2 for P)
+  bool progress = true;       // print a line per accepted state
+  // Linear solves: 0 factors the Jacobian at every Newton iteration (LU, KSPPREONLY). K > 0
+  // keeps the preconditioner (the LU of an earlier Jacobian, or whatever -pc_type builds) as
+  // long as GMRES on the current Jacobian needs at most K iterations, and rebuilds it at the
+  // next Jacobian otherwise, or at once when a linear solve fails.
+  int reuse_its = 0;
+  // Each local minimum of P that three successive states bracket on one smooth stretch of the
+  // path (u monotone, no jump between them: the most attractive force before contact, a
+  // pull-off without a jump) is located to this tolerance in u (r0) by solves at fixed u
+  // (BracketedMinimum, cgc/path/minimum.hpp), so that it does not depend on where the states
+  // fell. 0: off.
+  double minimum_du = 0;
+
+  void validate() const;      // throws std::invalid_argument naming the option
+};
+
+// "trace" or "jump" (the option -path); throws std::invalid_argument naming -path otherwise.
+PathOptions::Following following_from_name(const std::string& name);
+
+// Reads the path options every app offers (-ds_max, -ds_min, -max_steps, -reuse_its, -path,
+// -jump_du, -minimum_du) into p, inside the caller's PetscOptionsBegin/End block; p's values
+// are the defaults. (PETSc itself refuses a -path outside its list; comm is the block's.)
+PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, PathOptions* p);
+
+}  // namespace cgc::path
