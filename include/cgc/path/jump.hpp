@@ -1,0 +1,59 @@
+#pragma once
+// Following::jump: the path as the displacement-controlled experiment goes (cgc/path/follower.hpp).
+// Steps in u from stable state to stable state; where even a step of jump_du finds none, u has
+// passed a limit point and the state relaxes at that u to the stable state that a damped motion
+// from the last one reaches: pseudo-transient continuation, D (x - x_n) / tau + R(x) = 0, which
+// follows the gradient flow of the energy downhill and ends on a minimum rather than on the
+// saddle that Newton alone might find. The softening of the stiffness along a branch
+// extrapolates to the limit point ahead: where to shorten the steps, and P at the limit point.
+// Where the traced path is a cascade of small snaps (a coarse surface snapping ring by ring
+// onto a strongly adhesive indenter) this avoids tracing every unstable part.
+#include "cgc/path/strategy.hpp"
+
+namespace cgc::path {
+
+class JumpStrategy : public Strategy {
+public:
+  using Strategy::Strategy;
+  PetscErrorCode setup() override;
+  std::vector<Jump> jumps() const override { return jumps_; }
+
+private:
+  enum class PseudoStep { full, shortened, failed };
+  PetscErrorCode start(bool* ok) override;
+  PetscErrorCode advance(Outcome* outcome) override;
+  PetscErrorCode after_state(bool* done) override;
+  PetscErrorCode save(PathCheckpoint* cp) const override;
+  PetscErrorCode restore(const PathCheckpoint& cp) override;
+  PetscErrorCode minimum_direction(Vec dir) override;
+  double next_u(const PathPoint& p) const;
+  PetscErrorCode predict(double u);
+  PetscErrorCode measure_correction(double* correction, double* predicted);
+  PetscErrorCode shorten(double u, double step);
+  PetscErrorCode relax_past_limit(double u, const PathPoint& p, Candidate* c, bool* ok, bool* snapped);
+  PetscErrorCode accept_static(const PathPoint& p, double step, Candidate* c, Outcome* outcome);
+  PetscErrorCode static_step(double u, int max_its, Candidate* c, bool* ok);
+  PetscErrorCode relaxation_damping();
+  PetscErrorCode relax(double u, Vec from, Candidate* c, bool* ok);
+  PetscErrorCode pseudo_step(double tau, PseudoStep* outcome);
+  PetscErrorCode motion(double* moved, double* travelled);
+  PetscErrorCode settle(double u, int* its, bool* ok);
+  PetscErrorCode record_jump(const PathPoint& from, const Candidate& to);
+  PetscErrorCode track_softening(bool smooth);
+  double limit_point_distance() const;
+  double limit_point_force() const;
+
+  std::vector<Jump> jumps_;
+  // The damping of relax(): the stiffness diagonal at the first state (elastic only: the
+  // bodies apart) on the contact surface dofs, 0 elsewhere and on u; the anchor of the pseudo-
+  // time step, and the state the relaxation started from.
+  OwnedVec damping_, anchor_, relax_start_;
+  OwnedVec work_, soft_rhs_, soft_mode_;  // differences of states; track_softening's solve
+  bool tangent_known_ = false;  // T_ holds dX/du at the last state
+  // The squared least eigenvalue of the stiffness at the last state and at the one before it on
+  // the same branch (0: unknown), which extrapolate to the limit point ahead (track_softening,
+  // limit_point_distance).
+  double softness_ = 0, softness_before_ = 0;
+};
+
+}  // namespace cgc::path

@@ -1,0 +1,416 @@
+#include "cgc/path/bordered.hpp"
+
+#include <petscmat.h>
+#include <petscpc.h>
+
+#include <cmath>
+#include <string>
+
+namespace cgc::path {
+
+namespace {
+// f() with `view` showing the x part of X's array (read only).
+template <class F>
+PetscErrorCode viewing_x(Vec X, Vec view, F&& f) {
+  const PetscScalar* x;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecPlaceArray(view, x));
+  PetscCall(f());
+  PetscCall(VecResetArray(view));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscFunctionReturn(0);
+}
+
+// Row N of the bordered matrix, the derivative of the constraint: 1 at the controlled entry
+// and -g there at u (the controlled quantity is x_j - u g_j); u alone under displacement
+// control. With `values` false it is the pattern of every entry that can become the
+// controlled one (those with a metric weight W, and u).
+PetscErrorCode constraint_row(Mat J, PetscInt N, Vec W, PetscInt control, double g, bool values) {
+  PetscInt lo, hi;
+  const PetscScalar* w;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetOwnershipRange(W, &lo, &hi));
+  if (values) {
+    if (control >= lo && control < hi) PetscCall(MatSetValue(J, N, control, 1.0, ADD_VALUES));
+    if (control != N && N >= lo && N < hi) PetscCall(MatSetValue(J, N, N, -g, ADD_VALUES));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(VecGetArrayRead(W, &w));
+  for (PetscInt i = lo; i < hi; ++i)
+    if (i == N || w[i - lo] != 0.0) PetscCall(MatSetValue(J, N, i, 0.0, ADD_VALUES));
+  PetscCall(VecRestoreArrayRead(W, &w));
+  PetscFunctionReturn(0);
+}
+}  // namespace
+
+BorderedSystem::BorderedSystem(assembly::EquilibriumSystem& system, int reuse_its)
+    : sys_(system), reuse_its_(reuse_its) {
+  layout_.comm = system.comm();
+}
+
+PetscErrorCode BorderedSystem::setup() {
+  PetscFunctionBeginUser;
+  PetscCall(log_stages(&stages_));
+  Vec tmpl = sys_.template_vector();
+  PetscCall(BorderedLayout::around(sys_.comm(), tmpl, &layout_));
+  PetscCall(layout_.create(&X_));
+  for (OwnedVec* v : {&F_, &retry_, &e_N_, &damped_}) PetscCall(VecDuplicate(X_, v->address()));
+  PetscCall(layout_.create_x_view(&xview_));
+  PetscCall(layout_.create_x_view(&rview_));
+  PetscCall(metric_.setup(layout_, sys_));
+  PetscCall(create_solver());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::create_solver() {
+  KSP ksp;
+  PC pc;
+  PetscFunctionBeginUser;
+  PetscCall(SNESCreate(layout_.comm, snes_.address()));
+  PetscCall(SNESSetFunction(snes_, F_, form_function, this));
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  if (reuse_its_ > 0) {
+    // An old factorisation is a near-exact preconditioner: GMRES converges in a few iterations
+    // each of which gains orders of magnitude, so a tight tolerance keeps Newton quadratic.
+    PetscCall(KSPSetType(ksp, KSPGMRES));
+    PetscCall(KSPGMRESSetRestart(ksp, 3 * reuse_its_));
+    PetscCall(KSPSetTolerances(ksp, 1e-10, 1e-50, PETSC_DEFAULT, 3 * reuse_its_));
+  } else {
+    PetscCall(KSPSetType(ksp, KSPPREONLY));
+  }
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCLU));
+  PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  // Forces are in E r0^2; the roundoff floor of the assembled residual is about 1e-9 on the
+  // scene meshes, so the absolute tolerance sits above it (all overridable with -snes_*).
+  PetscCall(SNESSetTolerances(snes_, 1e-8, 1e-10, 1e-12, 30, 100000));
+  PetscCall(SNESSetFromOptions(snes_));
+  PetscCall(set_convergence_test());
+  PetscCall(SNESGetTolerances(snes_, nullptr, &snes_rtol_, nullptr, &snes_max_its_, nullptr));
+  PetscBool split;
+  PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split));
+  if (split) PetscCall(split_border(pc));
+  PetscFunctionReturn(0);
+}
+
+// The default test, and the give-up of a stalled Newton (converged); a user's
+// -snes_convergence_test takes the place of both.
+PetscErrorCode BorderedSystem::set_convergence_test() {
+  const char* prefix;
+  PetscBool user_test;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetOptionsPrefix(snes_, &prefix));
+  PetscCall(PetscOptionsHasName(nullptr, prefix, "-snes_convergence_test", &user_test));
+  if (!user_test) PetscCall(SNESSetConvergenceTest(snes_, converged, this, nullptr));
+  PetscFunctionReturn(0);
+}
+
+// For -pc_type fieldsplit: the path parameter u as split "u" (first: its row is the path
+// constraint, which in displacement control fixes u outright) and the displacements as split
+// "x", carrying the system's near-nullspace for an algebraic multigrid on the stiffness.
+PetscErrorCode BorderedSystem::split_border(PC pc) {
+  PetscInt start;
+  OwnedIS is_u, is_x;
+  OwnedNullSpace modes;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetOwnershipRange(X_, &start, nullptr));
+  PetscCall(ISCreateStride(layout_.comm, layout_.holds_u() ? 1 : 0, layout_.N, 1, is_u.address()));
+  PetscCall(ISCreateStride(layout_.comm, layout_.n_local, start, 1, is_x.address()));
+  PetscCall(sys_.near_nullspace(modes.address()));
+  if (modes) PetscCall(PetscObjectCompose(reinterpret_cast<PetscObject>(is_x.get()), "nearnullspace",
+                                          reinterpret_cast<PetscObject>(modes.get())));
+  PetscCall(PCFieldSplitSetIS(pc, "u", is_u));
+  PetscCall(PCFieldSplitSetIS(pc, "x", is_x));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::duplicate(OwnedVec* v) const {
+  PetscFunctionBeginUser;
+  PetscCall(VecDuplicate(X_, v->address()));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::form_function(SNES, Vec X, Vec F, void* ctx) {
+  return static_cast<BorderedSystem*>(ctx)->function(X, F);
+}
+
+PetscErrorCode BorderedSystem::form_jacobian(SNES, Vec X, Mat J, Mat, void* ctx) {
+  auto* self = static_cast<BorderedSystem*>(ctx);
+  PetscFunctionBeginUser;
+  PetscCall(self->jacobian(X, J));
+  if (self->reuse_its_ > 0) PetscCall(self->choose_rebuild());
+  PetscFunctionReturn(0);
+}
+
+// SNES consults the lag right after the Jacobian callback: -2 rebuilds the preconditioner once,
+// -1 keeps it. It is kept while GMRES needs at most reuse_its iterations more than it did right
+// after the last rebuild (an approximate factorisation, e.g. block low-rank, needs a few anyway).
+PetscErrorCode BorderedSystem::choose_rebuild() {
+  KSP ksp;
+  PetscInt its;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(KSPGetIterationNumber(ksp, &its));
+  if (fresh_its_ < 0) fresh_its_ = its;
+  if (its > fresh_its_ + reuse_its_) rebuild_ = true;
+  PetscCall(SNESSetLagPreconditioner(snes_, rebuild_ ? -2 : -1));
+  if (rebuild_) fresh_its_ = -1, factored_this_step_ = true;
+  rebuild_ = false;
+  PetscFunctionReturn(0);
+}
+
+// SNES's own test, and with give_up_stalled (the static steps of Following::jump) Newton gives
+// up once it stalls: from the third iteration on, a residual that fell by less than half in one
+// iteration is not converging quadratically, and the step is repeated shorter or jumps anyway,
+// so the iterations up to max_iterations would be spent for nothing.
+PetscErrorCode BorderedSystem::converged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal step, PetscReal fnorm,
+                                         SNESConvergedReason* reason, void* ctx) {
+  auto* self = static_cast<BorderedSystem*>(ctx);
+  PetscFunctionBeginUser;
+  PetscCall(SNESConvergedDefault(snes, it, xnorm, step, fnorm, reason, nullptr));
+  if (*reason == SNES_CONVERGED_ITERATING && self->give_up_stalled_ && it >= 3 && fnorm > 0.5 * self->last_fnorm_)
+    *reason = SNES_DIVERGED_DTOL;
+  self->last_fnorm_ = fnorm;
+  PetscFunctionReturn(0);
+}
+
+// c(X): u - u_target, or the held entry of the deformation less its predicted value.
+PetscErrorCode BorderedSystem::constraint(Vec X, double u, double* c) {
+  PetscFunctionBeginUser;
+  if (mode_ == Mode::displacement) {
+    *c = u - held_;
+    PetscFunctionReturn(0);
+  }
+  double x_j;
+  PetscCall(layout_.component(X, control_, &x_j));
+  *c = control_ == layout_.N ? x_j - held_ : (x_j - u * g_control_) - held_;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::function(Vec X, Vec F) {
+  double u, c;
+  bool domain_error = false;
+  const PetscScalar* x;
+  PetscScalar* f;
+  PetscFunctionBeginUser;
+  PetscCall(layout_.get_u(X, &u));
+  PetscCall(constraint(X, u, &c));
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecGetArray(F, &f));
+  PetscCall(VecPlaceArray(xview_, x));
+  PetscCall(VecPlaceArray(rview_, f));
+  PetscCall(sys_.residual(xview_, u, rview_, &domain_error));
+  PetscCall(VecResetArray(xview_));
+  PetscCall(VecResetArray(rview_));
+  if (layout_.holds_u()) f[layout_.n_local] = c;
+  PetscCall(VecRestoreArray(F, &f));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  if (damping_ > 0) {
+    PetscCall(VecWAXPY(damped_, -1.0, anchor_, X));
+    PetscCall(VecPointwiseMult(damped_, damped_, damping_weights_));
+    PetscCall(VecAXPY(F, damping_, damped_));
+  }
+  if (domain_error) PetscCall(SNESSetFunctionDomainError(snes_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::jacobian(Vec X, Mat J) {
+  double u;
+  bool domain_error = false;
+  const PetscInt N = layout_.N;
+  PetscFunctionBeginUser;
+  PetscCall(layout_.get_u(X, &u));
+  PetscCall(MatZeroEntries(J));
+  PetscCall(viewing_x(X, xview_, [&] { return sys_.jacobian(xview_, u, J, N, &domain_error); }));
+  PetscCall(constraint_row(J, N, metric_.weights(), mode_ == Mode::displacement ? N : control_, g_control_, true));
+  PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  if (damping_ > 0) {
+    PetscCall(VecAXPBY(damped_, damping_, 0.0, damping_weights_));
+    PetscCall(MatDiagonalSet(J, damped_, ADD_VALUES));
+  }
+  if (domain_error) PetscCall(SNESSetJacobianDomainError(snes_));
+  PetscFunctionReturn(0);
+}
+
+// The Jacobian's pattern from the contact pairs of the first state; pairs that appear later add
+// their entries as they come (the factorisation's symbolic phase reruns only then).
+PetscErrorCode BorderedSystem::build_matrix(Vec X) {
+  double u;
+  OwnedMat pre;
+  PetscInt n;
+  const PetscInt N = layout_.N;
+  PetscFunctionBeginUser;
+  PetscCall(layout_.get_u(X, &u));
+  PetscCall(VecGetLocalSize(X, &n));
+  PetscCall(MatCreate(layout_.comm, pre.address()));
+  PetscCall(MatSetType(pre, MATPREALLOCATOR));
+  PetscCall(MatSetSizes(pre, n, n, N + 1, N + 1));
+  PetscCall(MatSetUp(pre));
+  PetscCall(viewing_x(X, xview_, [&] { return sys_.pattern(xview_, u, pre, N); }));
+  PetscCall(constraint_row(pre, N, metric_.weights(), N, 0.0, false));
+  PetscCall(MatAssemblyBegin(pre, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(pre, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatCreate(layout_.comm, J_.address()));
+  PetscCall(MatSetType(J_, MATAIJ));
+  PetscCall(MatSetSizes(J_, n, n, N + 1, N + 1));
+  PetscCall(MatPreallocatorPreallocate(pre, PETSC_TRUE, J_));
+  PetscCall(MatSetOption(J_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
+  PetscCall(SNESSetJacobian(snes_, J_, J_, form_jacobian, this));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::solve(int* its, bool* ok) {
+  SNESConvergedReason reason;
+  PetscInt n;
+  PetscFunctionBeginUser;
+  if (!J_) PetscCall(build_matrix(X_));
+  factored_this_step_ = reuse_its_ == 0;
+  if (reuse_its_ > 0) PetscCall(VecCopy(X_, retry_));
+  PetscCall(SNESSolve(snes_, nullptr, X_));
+  PetscCall(SNESGetConvergedReason(snes_, &reason));
+  if (reason == SNES_DIVERGED_LINEAR_SOLVE && reuse_its_ > 0) {
+    // The kept preconditioner no longer serves this Jacobian: once more with a fresh one.
+    rebuild_ = true;
+    PetscCall(VecCopy(retry_, X_));
+    PetscCall(SNESSolve(snes_, nullptr, X_));
+    PetscCall(SNESGetConvergedReason(snes_, &reason));
+  }
+  PetscCall(SNESGetIterationNumber(snes_, &n));
+  *its = static_cast<int>(n);
+  *ok = reason > 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::control_displacement(double u, Vec guess) {
+  PetscFunctionBeginUser;
+  mode_ = Mode::displacement;
+  held_ = u;
+  control_ = layout_.N;
+  g_control_ = 0;
+  PetscCall(VecCopy(guess, X_));
+  PetscCall(layout_.set_u(X_, u));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::control_locally(Vec t, Vec prediction) {
+  double pred_j, pred_u;
+  PetscFunctionBeginUser;
+  mode_ = Mode::local;
+  PetscCall(metric_.fastest_entry(t, &control_, &g_control_));
+  PetscCall(layout_.component(prediction, control_, &pred_j));
+  PetscCall(layout_.component(prediction, layout_.N, &pred_u));
+  held_ = control_ == layout_.N ? pred_j : pred_j - pred_u * g_control_;
+  PetscCall(VecCopy(prediction, X_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::solve_at_u(double u, Vec guess, int* its, bool* ok) {
+  PetscFunctionBeginUser;
+  PetscCall(control_displacement(u, guess));
+  PetscCall(solve(its, ok));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::initial_state(double u, Vec X) {
+  PetscScalar* g;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArray(X, &g));
+  PetscCall(VecPlaceArray(xview_, g));
+  PetscCall(sys_.initial_guess(u, xview_));
+  PetscCall(VecResetArray(xview_));
+  PetscCall(VecRestoreArray(X, &g));
+  PetscCall(layout_.set_u(X, u));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::observe(Vec X, double* u, assembly::Observation* obs) {
+  PetscFunctionBeginUser;
+  PetscCall(layout_.get_u(X, u));
+  PetscCall(viewing_x(X, xview_, [&] { return sys_.observe(xview_, *u, obs); }));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::tangent(Vec t, bool* ok) {
+  PetscFunctionBeginUser;
+  PetscCall(VecZeroEntries(e_N_));
+  PetscCall(layout_.set_u(e_N_, 1.0));
+  PetscCall(apply_inverse(e_N_, t, ok));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::apply_inverse(Vec b, Vec x, bool* ok) {
+  KSP ksp;
+  KSPConvergedReason reason;
+  PetscReal norm;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogStagePush(stages_.tangent));
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(KSPSolve(ksp, b, x));
+  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  PetscCall(VecNorm(x, NORM_2, &norm));
+  *ok = reason > 0 && std::isfinite(norm);
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+// MUMPS computes the determinant (ICNTL(33)) from the factorisations after the first.
+PetscErrorCode BorderedSystem::determinant_sign(double* sign) {
+  KSP ksp;
+  PC pc;
+  PetscBool lu;
+  MatSolverType type;
+  Mat F;
+  PetscInt wanted;
+  PetscFunctionBeginUser;
+  *sign = 0;
+  if (!factored_this_step_) PetscFunctionReturn(0);  // a kept factorisation: another state's sign
+  PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCLU, &lu));
+  if (!lu) PetscFunctionReturn(0);
+  PetscCall(PCFactorGetMatSolverType(pc, &type));
+  if (!type || std::string(type) != MATSOLVERMUMPS) PetscFunctionReturn(0);
+  PetscCall(PCFactorGetMatrix(pc, &F));
+  PetscCall(MatMumpsGetIcntl(F, 33, &wanted));
+  if (wanted) {
+    PetscReal mantissa;
+    PetscCall(MatMumpsGetRinfog(F, 12, &mantissa));
+    *sign = mantissa > 0 ? 1.0 : mantissa < 0 ? -1.0 : 0.0;
+  } else {
+    PetscCall(MatMumpsSetIcntl(F, 33, 1));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::stable(bool* stable) {
+  double sign;
+  PetscFunctionBeginUser;
+  PetscCall(determinant_sign(&sign));
+  *stable = sign >= 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::stiffness_diagonal(double u, Vec at, Vec diagonal) {
+  PetscFunctionBeginUser;
+  if (!J_) PetscCall(build_matrix(at));
+  PetscCall(control_displacement(u, at));
+  PetscCall(jacobian(at, J_));
+  PetscCall(MatGetDiagonal(J_, diagonal));
+  PetscFunctionReturn(0);
+}
+
+void BorderedSystem::damp(double coefficient, Vec weights, Vec anchor) {
+  damping_ = coefficient;
+  damping_weights_ = weights;
+  anchor_ = anchor;
+}
+
+PetscErrorCode BorderedSystem::limit_iterations(PetscInt max_its) {
+  PetscFunctionBeginUser;
+  PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, snes_rtol_, PETSC_DEFAULT, max_its, PETSC_DEFAULT));
+  PetscFunctionReturn(0);
+}
+
+}  // namespace cgc::path

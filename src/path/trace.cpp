@@ -1,0 +1,272 @@
+#include "cgc/path/trace.hpp"
+
+#include <petsctime.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace cgc::path {
+
+PetscErrorCode TraceStrategy::setup() {
+  PetscFunctionBeginUser;
+  PetscCall(Strategy::setup());
+  PetscCall(b_.duplicate(&Tc_));
+  PetscCall(b_.duplicate(&secant_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode TraceStrategy::save(PathCheckpoint* cp) const {
+  cp->orientation = orientation_;
+  return 0;
+}
+
+PetscErrorCode TraceStrategy::restore(const PathCheckpoint& cp) {
+  orientation_ = cp.orientation;
+  return 0;
+}
+
+PetscErrorCode TraceStrategy::minimum_direction(Vec dir) {
+  double t_u;
+  PetscFunctionBeginUser;
+  PetscCall(b_.layout().get_u(T_, &t_u));
+  PetscCall(VecAXPBY(dir, 1.0 / t_u, 0.0, T_));  // (t_u != 0: u is monotone here)
+  PetscFunctionReturn(0);
+}
+
+// One step of length step_ from the last accepted state: accepted (and recorded where it lands
+// on a target), or to be repeated shorter, or the end of the run (the step fell below ds_min).
+PetscErrorCode TraceStrategy::advance(Outcome* outcome) {
+  double& ds = step_;
+  Candidate c;
+  bool ok;
+  PetscFunctionBeginUser;
+  *outcome = Outcome::retry;
+  PetscCall(try_step(ds, &c, &ok));
+  if (!ok) {
+    ds *= 0.5;
+    if (ds < opt_.ds_min) {
+      diagnosis_ = "step size fell below ds_min = " + std::to_string(opt_.ds_min) +
+                   " after u = " + std::to_string(path_.back().u) + ": no converged state beyond it";
+      PetscCall(VecCopy(Xk_, b_.state()));
+      *outcome = Outcome::stop;
+    }
+    PetscFunctionReturn(0);
+  }
+  if (crosses_limit(c) && ds > opt_.limit_ds) {
+    PetscCall(PetscInfo(b_.snes(), "step ds %g crosses a limit point: shortened\n", ds));
+    ds = std::max(0.25 * ds, opt_.limit_ds);
+    PetscFunctionReturn(0);
+  }
+  bool landed = false;
+  const RecordTarget* target = crossed_target(c);
+  if (target) {
+    PetscCall(land_on(*target, ds, [this](double s, Candidate* cs, bool* conv) { return try_step(s, cs, conv); }, &c,
+                      &landed));
+    if (!landed) {  // no landing: retry from a shorter step
+      PetscCall(PetscInfo(b_.snes(), "landing on %s failed from ds %g\n", target->label.c_str(), ds));
+      ds *= 0.5;
+      PetscFunctionReturn(0);
+    }
+  }
+  PetscCall(accept_traced(c));
+  PetscCall(record(landed ? target : nullptr));
+  ds = next_step(ds, c.its, opt_.ds_min);
+  PetscCall(locate_minimum());
+  *outcome = Outcome::accepted;
+  PetscFunctionReturn(0);
+}
+
+// After an accepted state: the turn at a_turn (or u_turn), the end at u_stop.
+PetscErrorCode TraceStrategy::after_state(bool* done) {
+  const PathPoint& p = path_.back();
+  PetscFunctionBeginUser;
+  *done = true;
+  // Back below the start on the approach: the corrector turned onto the part already traced
+  // (a tangent oriented the wrong way at a sharp limit point). Stop rather than retrace it.
+  if (!retracting_ && p.u < u_started_) {
+    diagnosis_ = "the path turned back below its start (u = " + std::to_string(p.u) +
+                 ") before reaching the turn: a limit point too sharp for the step control";
+    PetscFunctionReturn(0);
+  }
+  if (turn_reached(p)) {
+    retracting_ = true;
+    PetscCall(VecScale(T_, -1.0));
+    orientation_ = -orientation_;
+  } else if (retracting_ && p.stable && p.u <= opt_.u_stop) {
+    completed_ = true;
+    PetscFunctionReturn(0);
+  }
+  *done = false;
+  PetscFunctionReturn(0);
+}
+
+// Two states at fixed u start the path; their secant is the first tangent, its length the first
+// step. The first one backs off from u_start while no equilibrium is found there
+// (start_backoff > 0).
+PetscErrorCode TraceStrategy::start(bool* ok) {
+  const MPI_Comm comm = b_.layout().comm;
+  OwnedVec guess;
+  PetscFunctionBeginUser;
+  PetscCall(b_.duplicate(&guess));
+  const int tries = opt_.start_backoff > 0 ? opt_.max_backoff + 1 : 1;
+  *ok = false;
+  for (int k = 0; k < tries && !*ok; ++k) {
+    u_started_ = opt_.u_start - k * opt_.start_backoff;
+    PetscCall(solve_from_guess(u_started_, guess, ok));
+    if (!*ok && k + 1 < tries)
+      PetscCall(PetscPrintf(comm, "path: no equilibrium at u = %g, starting further back\n", u_started_));
+  }
+  if (*ok && u_started_ != opt_.u_start)
+    PetscCall(PetscPrintf(comm, "path: the state at u = %g jumps at once; the path starts at u = %g\n", opt_.u_start,
+                          u_started_));
+  if (*ok) PetscCall(solve_from_guess(u_started_ + opt_.du_first, guess, ok));
+  if (!*ok)
+    diagnosis_ = "no equilibrium found at the starting displacement u = " + std::to_string(u_started_) +
+                 " (start further apart: a larger negative u_start)";
+  step_ = last_ds_;
+  PetscFunctionReturn(0);
+}
+
+// A state at fixed u from the system's initial guess; accepted (and reported) if it converges.
+PetscErrorCode TraceStrategy::solve_from_guess(double u, Vec guess, bool* ok) {
+  Candidate c;
+  double t0, t1;
+  PetscFunctionBeginUser;
+  PetscCall(b_.initial_state(u, guess));
+  PetscCall(PetscTime(&t0));
+  PetscCall(b_.solve_at_u(u, guess, &c.its, ok));
+  PetscCall(PetscTime(&t1));
+  if (!*ok) PetscFunctionReturn(0);
+  c.seconds = t1 - t0;
+  PetscCall(b_.observe(b_.state(), &c.u, &c.obs));
+  PetscCall(accept_traced(c));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode TraceStrategy::try_step(double ds, Candidate* c, bool* ok) {
+  double t0, t1;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogStagePush(b_.stages().step));
+  PetscCall(PetscTime(&t0));
+  PetscCall(parametrised_step(ds, &c->its, ok));
+  if (*ok) PetscCall(b_.observe(b_.state(), &c->u, &c->obs));
+  // The tangent at the end of the step must agree with the secant as the one at its start does
+  // (parametrised_step): otherwise the path turned sharply near the end, and the secant would
+  // not orient the new tangent. Steps already at limit_ds go through (orient_tangent copes).
+  if (*ok && c->its > 0) {
+    PetscCall(raw_tangent(c));
+    if (c->tangent && std::abs(c->cos_secant) < opt_.turn_cos && ds > opt_.limit_ds) {
+      PetscCall(PetscInfo(b_.snes(), "step ds %g rejected: the tangent at its end turns %g from it\n", ds,
+                          c->cos_secant));
+      *ok = false;
+    }
+  }
+  PetscCall(PetscTime(&t1));
+  c->seconds = t1 - t0;
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+// One step of length ds from the last accepted state Xk along T, with the fastest-changing
+// entry of T held at its predicted value.
+PetscErrorCode TraceStrategy::parametrised_step(double ds, int* its, bool* ok) {
+  double norm, along;
+  PetscFunctionBeginUser;
+  PetscCall(VecWAXPY(Xpred_, ds, T_, Xk_));
+  PetscCall(b_.control_locally(T_, Xpred_));
+  PetscCall(b_.solve(its, ok));
+  // A corrector that needs many iterations has usually left the branch it started on.
+  if (!*ok || *its > opt_.max_iterations) {
+    PetscCall(PetscInfo(b_.snes(), "step ds %g failed: converged %d after %d iterations\n", ds, (int)*ok, *its));
+    *ok = false;
+    PetscFunctionReturn(0);
+  }
+  PetscCall(VecWAXPY(secant_, -1.0, Xk_, b_.state()));
+  PetscCall(b_.metric().norm(secant_, &norm));
+  PetscCall(b_.metric().dot(secant_, T_, &along));
+  // along/norm is the cosine of the turn from the tangent at Xk: it goes to 1 with ds on a
+  // smooth path, so a large turn means the step was too long for the path's curvature there
+  // (a sharp limit point), and a corrector that fell onto another part of the path turns it
+  // even further or lands far from the predictor.
+  *ok = norm > 0 && along > opt_.turn_cos * norm && norm < 3 * ds;
+  if (!*ok)
+    PetscCall(PetscInfo(b_.snes(), "step ds %g rejected: length %g, along the tangent %g\n", ds, norm, along));
+  PetscFunctionReturn(0);
+}
+
+// The tangent of the path at the converged state, unoriented, into Tc_ (the border solve),
+// scaled to unit length in the metric. Also the sign of det A when this step factored A, and
+// the cosine of t with the secant from the last accepted state. False in c->tangent if the
+// solve fails.
+PetscErrorCode TraceStrategy::raw_tangent(Candidate* c) {
+  bool solved;
+  double norm = 0, along, secant_norm;
+  Metric& metric = b_.metric();
+  PetscFunctionBeginUser;
+  c->tangent = false;
+  PetscCall(b_.tangent(Tc_, &solved));
+  if (solved) PetscCall(metric.norm(Tc_, &norm));
+  if (!(solved && norm > 0)) PetscFunctionReturn(0);
+  PetscCall(VecScale(Tc_, 1.0 / norm));
+  PetscCall(b_.determinant_sign(&c->det_sign));
+  PetscCall(VecWAXPY(secant_, -1.0, Xk_, b_.state()));
+  PetscCall(metric.norm(secant_, &secant_norm));
+  PetscCall(metric.dot(Tc_, secant_, &along));
+  c->cos_secant = secant_norm > 0 ? along / secant_norm : 0.0;
+  c->tangent = secant_norm > 0;
+  PetscFunctionReturn(0);
+}
+
+// Orients the candidate's tangent Tc_ into T_ (which holds the unit secant): like the secant,
+// which steps ending at a tangent that turns from it (rejected in try_step) make reliable,
+// except in a step already at limit_ds with the tangent nearly perpendicular to the secant. Then
+// by the determinant: det[J; t^T] = det(A) |t|^2 (matrix determinant lemma), and the sign of
+// det[J; t^T] is constant along the path between bifurcation points, so the sign of t follows
+// sign(det A) (MUMPS reports it). Without it, the way the last controlled entry was driven.
+PetscErrorCode TraceStrategy::orient_tangent(const Candidate& c) {
+  double sign;
+  PetscFunctionBeginUser;
+  if (std::abs(c.cos_secant) > 0.2) {
+    sign = c.cos_secant < 0 ? -1.0 : 1.0;
+  } else if (c.det_sign != 0 && orientation_ != 0) {
+    sign = orientation_ * c.det_sign;
+  } else {
+    double t_j, secant_j;
+    PetscCall(b_.metric().deformation_entry(Tc_, b_.control(), &t_j));
+    PetscCall(b_.metric().deformation_entry(T_, b_.control(), &secant_j));
+    sign = t_j * secant_j < 0 ? -1.0 : 1.0;
+  }
+  orientation_ = c.det_sign * sign;
+  PetscCall(VecAXPBY(T_, sign, 0.0, Tc_));
+  PetscFunctionReturn(0);
+}
+
+// Accepts c, and turns the secant from the last state into the new tangent, oriented.
+// Under displacement control a branch is stable where u moves in the direction of travel;
+// stability changes at every limit point of u.
+PetscErrorCode TraceStrategy::accept_traced(const Candidate& c) {
+  PetscFunctionBeginUser;
+  const bool stable = path_.empty() || (retracting_ ? c.u < path_.back().u : c.u > path_.back().u);
+  if (!path_.empty()) {
+    double norm;
+    PetscCall(VecWAXPY(T_, -1.0, Xk_, b_.state()));
+    PetscCall(b_.metric().norm(T_, &norm));
+    PetscCall(VecScale(T_, 1.0 / norm));
+    last_ds_ = norm;
+    Candidate t = c;
+    if (c.its > 0 && !c.tangent) PetscCall(raw_tangent(&t));  // states not reached by try_step
+    if (t.tangent) PetscCall(orient_tangent(t));
+  }
+  PetscCall(accept(c, stable));
+  PetscFunctionReturn(0);
+}
+
+// Whether accepting c would leave the stable part for an unstable one (a limit point of u).
+bool TraceStrategy::crosses_limit(const Candidate& c) const {
+  if (path_.size() < 2) return false;
+  const PathPoint& p = path_.back();
+  const bool stable = retracting_ ? c.u < p.u : c.u > p.u;
+  return stable != p.stable;
+}
+
+}  // namespace cgc::path
