@@ -28,7 +28,7 @@ add_test(NAME "install: downstream find_package(cgc)"
            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream
            -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
 
-# Bad input is refused with a message naming the parameter and a non-zero exit, before any result.
+# Bad input is refused in one line naming the parameter, with a non-zero exit, before any result.
 function(cgc_refusal_test app name message)
   add_test(NAME "cli: ${app} refuses ${name}"
            COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:${app}> "-DARGS=${ARGN}" "-DMESSAGE=${message}"
@@ -39,9 +39,28 @@ cgc_refusal_test(indent incompressible_nu "-nu must be in (-1, 0.5)" "-nu|0.5")
 cgc_refusal_test(indent unknown_option "unknown option -bogus" "-bogus|1")
 cgc_refusal_test(indent one_element_mesh "-mesh must be coarse, fine or a number" "-mesh|1")
 cgc_refusal_test(indent unknown_indenter "-indenter must be pyramid or cone" "-indenter|sphere")
+cgc_refusal_test(indent non_numeric_gamma_w "-gamma_w: Input string ten has no numeric value" "-gamma_w|ten")
+cgc_refusal_test(indent unreadable_options_file "Unable to open YAML option file" "-options_file|missing.yaml")
+cgc_refusal_test(indent resume_without_checkpoint "cannot read the checkpoint" "-resume")
 cgc_refusal_test(sphere negative_gamma_w "-gamma_w (E/w0) must be > 0" "-gamma_w|-1")
 cgc_refusal_test(sphere incompressible_nu1 "-nu1" "-nu1|0.5")
 cgc_refusal_test(sphere unknown_option "unknown option -bogus" "-bogus|1")
 cgc_refusal_test(sphere mesh_not_resolving_r0 "-h (element size at contact) must be <= 2 r0" "-h|3")
 cgc_refusal_test(sphere quadrature_not_resolving_r0 "-h / -quadrature (contact point spacing) must be <= 0.5 r0" "-h|2|-quadrature|1")
+cgc_refusal_test(sphere unknown_formulation "-formulation must be SF or BF, got sf" "-formulation|sf")
+cgc_refusal_test(sphere unknown_partitioner "-partitioner must be metis, ptscotch or simple" "-partitioner|parmetis")
+cgc_refusal_test(sphere unreadable_options_file "Unable to open options file missing.txt" "-options_file|missing.txt")
 cgc_refusal_test(maugis negative_lambda "-lambda must be > 0" "-lambda|-1")
+cgc_refusal_test(maugis unknown_option "unknown option -bogus" "-bogus|1")
+cgc_refusal_test(maugis infinite_stress_unit "-E1 must be > 0 and finite" "-E1|inf")
+cgc_refusal_test(maugis radius_twice "give -R or -gamma_l, not both" "-R|10|-gamma_l|10")
+
+# -help lists the options with their defaults and stops before the case runs.
+function(cgc_help_test app option)
+  add_test(NAME "cli: ${app} -help lists its options and stops"
+           COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:${app}> "-DOPTION=${option}"
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/${app}_help -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_help.cmake)
+endfunction()
+cgc_help_test(indent "-gamma_w <1000.")
+cgc_help_test(sphere "-gamma_w <11.55")
+cgc_help_test(maugis "-lambda <1.3")

@@ -5,7 +5,6 @@
 
 #include "cgc/core/interrupt.hpp"
 #include "cgc/core/options.hpp"
-#include "cgc/io/output.hpp"
 #include "cgc/scene/sphere_report.hpp"
 #include "cgc/scene/sphere_scene.hpp"
 
@@ -14,28 +13,27 @@ static const char help[] =
     "Writes curve.csv, maugis.csv, states.csv, summary.json to -output_dir.\n\n";
 
 static PetscErrorCode run() {
-  PetscLogDouble t0, t1;
   MPI_Comm comm = PETSC_COMM_WORLD;
+  PetscLogDouble t0, t1;
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&t0));
+  cgc::catch_stop_signals();
   cgc::scene::SphereSceneOptions opt;
   PetscCall(cgc::scene::read_sphere_options(comm, &opt));
-  PetscCall(cgc::io::make_directory(comm, opt.output_dir));
 
-  cgc::mesh::CellMesh mesh;
-  PetscCall(cgc::guard(comm, [&] { mesh = cgc::scene::sphere_mesh(opt); }));
   std::unique_ptr<cgc::assembly::Problem> problem;
-  PetscCall(cgc::assembly::make_problem(comm, mesh, cgc::mesh::partitioner_from_name(opt.partitioner), cgc::scene::sphere_problem_spec(opt), &problem));
-
+  PetscCall(cgc::scene::make_sphere_problem(comm, opt, &problem));  // mesh and problem spec
   const cgc::model::maugis::Model model = cgc::scene::sphere_maugis(opt);
+
   cgc::path::PathFollower path(*problem, cgc::scene::sphere_path_options(opt, model));
   PetscCall(path.setup());
   PetscCall(cgc::reject_unknown_options(comm));  // (after the solvers have read theirs)
+  if (cgc::help_requested()) PetscFunctionReturn(0);
+
   // Opened once the options are accepted: a mistyped one leaves an earlier run's results as
   // they were.
   cgc::scene::SphereReport report(comm, opt, model);
   PetscCall(report.open());
-
   PetscCall(path.run([&](const cgc::path::PathPoint& p) { return report.point(p); },
                      [&](const cgc::path::RecordTarget& t, const cgc::path::PathPoint& p, Vec x) {
                        return report.state(*problem, t, p, x);
@@ -46,11 +44,4 @@ static PetscErrorCode run() {
   PetscFunctionReturn(0);
 }
 
-int main(int argc, char** argv) {
-  PetscCall(PetscInitialize(&argc, &argv, nullptr, help));
-  PetscCall(cgc::accept_cgc_prefix());
-  cgc::catch_stop_signals();
-  PetscCall(run());
-  PetscCall(PetscFinalize());
-  return 0;
-}
+int main(int argc, char** argv) { return cgc::app_main(argc, argv, help, run); }

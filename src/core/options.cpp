@@ -1,6 +1,9 @@
 #include "cgc/core/options.hpp"
 
+#include <cstdio>
 #include <cstring>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,7 +22,45 @@ bool petsc_family(const char* name) {
     if (std::strncmp(name, p, std::strlen(p)) == 0) return true;
   return false;
 }
+
+// "pyramid or cone", "metis, ptscotch or simple".
+std::string listing(const std::vector<const char*>& names) {
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i)
+    out += (i == 0 ? "" : i + 1 < names.size() ? ", " : " or ") + std::string(names[i]);
+  return out;
+}
 }  // namespace
+
+void need(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+
+void need(bool ok, const std::string& message, double value) {
+  if (ok) return;
+  char given[64];
+  std::snprintf(given, sizeof given, ", got %g", value);
+  throw std::invalid_argument(message + given);
+}
+
+PetscErrorCode read_choice_index(PetscOptionItems* PetscOptionsObject, const char* name, const char* help,
+                                 const std::vector<const char*>& names, PetscInt* index) {
+  char given[256];
+  PetscBool set;
+  PetscFunctionBeginUser;
+  // PETSc matches regardless of case and names no choices when none matches: checked here first.
+  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, name, given, sizeof given, &set));
+  if (set) {
+    PetscInt found = -1;
+    for (size_t i = 0; i < names.size(); ++i)
+      if (std::strcmp(given, names[i]) == 0) found = static_cast<PetscInt>(i);
+    PetscCheck(found >= 0, PetscOptionsObject->comm, PETSC_ERR_USER_INPUT, "%s must be %s, got %s", name,
+               listing(names).c_str(), given);
+  }
+  PetscCall(PetscOptionsEList(name, help, "", names.data(), static_cast<PetscInt>(names.size()), names[*index], index,
+                              nullptr));
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode accept_cgc_prefix() {
   struct Renamed {
@@ -67,6 +108,91 @@ PetscErrorCode warn_unused_options(MPI_Comm comm) {
       PetscCall(PetscPrintf(comm, "warning: option -%s was never used (misspelled?)\n", names[i]));
   PetscCall(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
   PetscFunctionReturn(0);
+}
+
+bool help_requested() {
+  PetscBool help = PETSC_FALSE;
+  return PetscOptionsHasHelp(nullptr, &help) == 0 && help;
+}
+
+namespace {
+// What the error handler learnt of the error being raised, for app_main's exit.
+struct ErrorReport {
+  std::string app;
+  bool user = false;        // a user's mistake: reported in one line
+  bool everywhere = false;  // raised on every rank (on a communicator of them all)
+};
+
+// PETSc's own errors while it reads the options database or an options file.
+bool reading_options(const char* function) { return function && std::strncmp(function, "PetscOptions", 12) == 0; }
+
+// PETSc's messages on a value that is no number or no truth value name the value only: the
+// option given it, found in the database ("" if none).
+std::string option_of(const std::string& message) {
+  std::string value;
+  for (const std::string lead : {"Input string ", "Unknown logical value: "})
+    if (message.compare(0, lead.size(), lead) == 0) value = message.substr(lead.size(), message.find(' ', lead.size()) - lead.size());
+  char* all = nullptr;
+  if (value.empty() || PetscOptionsGetAll(nullptr, &all) || !all) return "";
+  std::istringstream words(all);
+  std::string before, word, option;
+  while (words >> word && option.empty()) {
+    if (before.size() > 1 && before[0] == '-' && (word == value || ("," + word + ",").find("," + value + ",") != std::string::npos))
+      option = before;  // (a list's entry too)
+    before = word;
+  }
+  PetscFree(all);
+  return option;
+}
+
+PetscErrorCode one_line_errors(MPI_Comm comm, int line, const char* function, const char* file, PetscErrorCode n,
+                               PetscErrorType p, const char* message, void* ctx) {
+  ErrorReport& report = *static_cast<ErrorReport*>(ctx);
+  if (p == PETSC_ERROR_INITIAL) {
+    const bool options = reading_options(function);
+    int size = 1, world = 1, rank = 0, world_rank = 0;
+    MPI_Comm_size(comm, &size);
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &world);
+    MPI_Comm_rank(MPI_COMM_WORLD, &world_rank);
+    // (A file that cannot be opened, an options file or a checkpoint, is named by the user.)
+    report.user = n == PETSC_ERR_USER_INPUT || n == PETSC_ERR_FILE_OPEN || options;
+    // Every rank reads the same options database, but rank 0 alone a plain options file.
+    const bool database = options && std::strncmp(function, "PetscOptionsInsertFile", 22) != 0;
+    report.everywhere = size == world || database;
+    const bool speak = options && size != world ? world_rank == 0 : rank == 0;  // one rank for all
+    const std::string text = message ? message : "", option = options ? option_of(text) : "";
+    if (report.user && speak)
+      std::fprintf(stderr, "%s: %s%s\n", report.app.c_str(), option.empty() ? "" : (option + ": ").c_str(), text.c_str());
+  }
+  if (report.user) return n;  // (the callers' PETSC_ERROR_REPEAT calls: nothing more to say)
+  return PetscTraceBackErrorHandler(comm, line, function, file, n, p, message, nullptr);
+}
+}  // namespace
+
+int app_main(int argc, char** argv, const char* help, PetscErrorCode (*run)()) {
+  static ErrorReport report;  // PETSc keeps the pointer as long as the process runs
+  report.app = argc > 0 ? argv[0] : "cgc";
+  report.app = report.app.substr(report.app.find_last_of('/') + 1);
+  // Pushed before PetscInitialize, which reads the options files, and never popped: the
+  // allocator may change inside PetscInitialize (-malloc_debug).
+  if (PetscPushErrorHandler(one_line_errors, &report)) return 1;
+  PetscErrorCode ierr = PetscInitialize(&argc, &argv, nullptr, help);
+  if (!ierr) ierr = accept_cgc_prefix();
+  if (!ierr) ierr = run();
+  if (!ierr) return PetscFinalize() ? 1 : 0;
+  if (!report.user || !report.everywhere) {  // the other ranks may wait for this one: end them all
+    MPI_Abort(MPI_COMM_WORLD, ierr);
+    return ierr;
+  }
+  PetscBool petsc = PETSC_FALSE;
+  int mpi = 0, mpi_done = 0;
+  PetscInitialized(&petsc);
+  if (petsc) PetscFinalize();
+  MPI_Initialized(&mpi);
+  MPI_Finalized(&mpi_done);
+  if (mpi && !mpi_done) MPI_Finalize();  // (PetscInitialize failed after starting MPI)
+  return 1;
 }
 
 }  // namespace cgc

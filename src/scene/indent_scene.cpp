@@ -3,88 +3,91 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <stdexcept>
 
 #include "cgc/model/obstacle.hpp"
 #include "cgc/core/options.hpp"
 
 namespace cgc::scene {
 
-namespace {
-void need(bool ok, const std::string& msg) {
-  if (!ok) throw std::invalid_argument(msg);
-}
-}  // namespace
-
 void IndentSceneOptions::validate() const {
-  need(gamma_L >= 5 && gamma_L <= 1e4, "-gamma_l (R0/r0) must be in [5, 1e4]");
-  need(gamma_W > 0 && std::isfinite(gamma_W), "-gamma_w (E/w0) must be > 0");
-  need(E > 0, "-E must be > 0");
-  need(nu > -1 && nu < 0.5, "-nu must be in (-1, 0.5)");
+  numbers.validate();
+  need(numbers.gamma_L >= 5 && numbers.gamma_L <= 1e4, "-gamma_l (R0/r0) must be in [5, 1e4]", numbers.gamma_L);
+  film.validate("");
   IndentMeshOptions m = mesh;
   m.R0 = R0();
   m.validate();
   need(quadrature >= 1 && quadrature <= element::max_contact_gauss,
-       "-quadrature must be in [1, " + std::to_string(element::max_contact_gauss) + "]");
+       "-quadrature must be in [1, " + std::to_string(element::max_contact_gauss) + "]", quadrature);
   // The traction changes over a fraction of r0: the contact points must be closer than that.
   need(R0() / mesh.elements_per_R0 / quadrature <= 0.5,
-       "-mesh / -quadrature: contact point spacing R0/(N q) must be <= 0.5 r0 to resolve the law");
-  need(gap > 0 && gap < 0.5, "-gap (initial gap, R0) must be in (0, 0.5)");
-  need(u_max > gap && u_max < 0.9, "-u_max (indenter travel, R0) must be in (gap, 0.9)");
-  need(u_end < gap, "-u_end must lie below the initial gap (the indenter ends apart)");
-  need(cutoff > 2, "-cutoff must be > 2 r0");
-  need(checkpoint_interval >= 0, "-checkpoint_interval (seconds) must be >= 0");
-  mesh::partitioner_from_name(partitioner);
+       "-mesh / -quadrature: contact point spacing R0/(N q) must be <= 0.5 r0 to resolve the law",
+       R0() / mesh.elements_per_R0 / quadrature);
+  need(gap > 0 && gap < 0.5, "-gap (initial gap, R0) must be in (0, 0.5)", gap);
+  need(u_max > gap && u_max < 0.9, "-u_max (indenter travel, R0) must be in (gap, 0.9)", u_max);
+  need(u_end < gap, "-u_end must lie below the initial gap (the indenter ends apart)", u_end);
+  need(cutoff > 2, "-cutoff (law cut-off, in r0) must be > 2", cutoff);
+  need(checkpoint_interval >= 0, "-checkpoint_interval (seconds) must be >= 0", checkpoint_interval);
   path.validate();
 }
 
-PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
-  char mesh[32] = "coarse", indenter[32] = "pyramid", kin[32] = "finite", part[32] = "metis", dir[PETSC_MAX_PATH_LEN];
+namespace {
+// -mesh: coarse (10 elements along R0), fine (25) or their number.
+PetscErrorCode read_mesh_size(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, int* elements_per_R0) {
+  char mesh[32] = "coarse";
   PetscFunctionBeginUser;
-  PetscCall(PetscStrncpy(dir, o->output_dir.c_str(), sizeof dir));
-  PetscOptionsBegin(comm, nullptr, "Indent scene (MODEL.md 4); lengths in r0 or R0 as stated, moduli in E", "");
-  PetscCall(PetscOptionsString("-indenter", "pyramid (Vickers, quarter model, 3D) or cone (its equal-area cone, axisymmetric)",
-                               "", indenter, indenter, sizeof indenter, nullptr));
-  PetscCall(PetscOptionsReal("-gamma_l", "film thickness R0/r0, [5, 1e4]", "", o->gamma_L, &o->gamma_L, nullptr));
-  PetscCall(PetscOptionsReal("-gamma_w", "adhesion strength E/w0, > 0 (cases 1000, 10, 2.17)", "", o->gamma_W, &o->gamma_W, nullptr));
-  PetscCall(PetscOptionsReal("-E", "film Young's modulus, > 0", "", o->E, &o->E, nullptr));
-  PetscCall(PetscOptionsReal("-nu", "film Poisson ratio, (-1, 0.5)", "", o->nu, &o->nu, nullptr));
-  PetscCall(PetscOptionsString("-mesh", "coarse (10 elements along R0), fine (25) or a number", "", mesh, mesh, sizeof mesh, nullptr));
+  if (*elements_per_R0 != 10) PetscCall(PetscSNPrintf(mesh, sizeof mesh, "%d", *elements_per_R0));
+  PetscCall(PetscOptionsString("-mesh", "coarse (10 elements along R0), fine (25) or a number in [2, 200]", "", mesh, mesh, sizeof mesh, nullptr));
+  const std::string m = mesh;
+  char* end = nullptr;
+  const long n = m == "coarse" ? 10 : m == "fine" ? 25 : std::strtol(mesh, &end, 10);
+  PetscCheck(!end || (*end == '\0' && n >= 2 && n <= 200), comm, PETSC_ERR_USER_INPUT,
+             "-mesh must be coarse, fine or a number of elements along R0 in [2, 200], got %s", mesh);
+  *elements_per_R0 = static_cast<int>(n);
+  PetscFunctionReturn(0);
+}
+
+// The film, its mesh and the indenter: -indenter, -gamma_l, -gamma_w, -E, -nu, -mesh, ...
+PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, IndentSceneOptions* o) {
+  using Indenter = IndentSceneOptions::Indenter;
+  PetscFunctionBeginUser;
+  PetscCall(read_choice<Indenter>(PetscOptionsObject, "-indenter",
+                                  "pyramid (Vickers, quarter model, 3D) or cone (its equal-area cone, axisymmetric)",
+                                  {{"pyramid", Indenter::pyramid}, {"cone", Indenter::cone}}, &o->indenter));
+  PetscCall(read_model_numbers(PetscOptionsObject, "film thickness R0/r0, [5, 1e4]", &o->numbers));
+  PetscCall(read_elastic_body(PetscOptionsObject, "", "film", &o->film));
+  PetscCall(read_mesh_size(PetscOptionsObject, comm, &o->mesh.elements_per_R0));
   PetscCall(PetscOptionsReal("-fine_extent", "half-width of the uniform zone under the indenter, R0", "", o->mesh.fine_extent, &o->mesh.fine_extent, nullptr));
   PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", o->mesh.growth, &o->mesh.growth, nullptr));
-  PetscCall(PetscOptionsReal("-gap", "initial tip-film gap, R0", "", o->gap, &o->gap, nullptr));
-  PetscCall(PetscOptionsReal("-u_max", "indenter travel at the turn, R0", "", o->u_max, &o->u_max, nullptr));
-  PetscCall(PetscOptionsReal("-u_end", "travel where unloading ends, R0", "", o->u_end, &o->u_end, nullptr));
-  PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per direction", "", o->quadrature, &o->quadrature, nullptr));
-  PetscCall(PetscOptionsString("-kinematics", "finite or small", "", kin, kin, sizeof kin, nullptr));
-  PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
+  PetscFunctionReturn(0);
+}
+
+// The travel, the contact's integration and law, the path, the run: -gap, -u_max, ..., -resume.
+PetscErrorCode read_experiment(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, IndentSceneOptions* o) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsReal("-gap", "initial tip-film gap, R0, (0, 0.5)", "", o->gap, &o->gap, nullptr));
+  PetscCall(PetscOptionsReal("-u_max", "indenter travel at the turn, R0, (gap, 0.9)", "", o->u_max, &o->u_max, nullptr));
+  PetscCall(PetscOptionsReal("-u_end", "travel where unloading ends, R0, < gap", "", o->u_end, &o->u_end, nullptr));
+  PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per direction, R0/(mesh quadrature) <= 0.5 r0", "", o->quadrature, &o->quadrature, nullptr));
+  PetscCall(read_kinematics(PetscOptionsObject, &o->kinematics));
+  PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0, > 2 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
   PetscCall(PetscOptionsBool("-attraction", "false: repulsive wall only (adhesion switched off)", "", o->attraction, &o->attraction, nullptr));
   PetscCall(PetscOptionsReal("-azimuth", "pyramid rotation about its axis, degrees", "", o->azimuth, &o->azimuth, nullptr));
   PetscCall(path::read_path_options(PetscOptionsObject, comm, &o->path));
-  PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
-  PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
+  PetscCall(read_partitioner(PetscOptionsObject, &o->partitioner));
+  PetscCall(read_output_dir(PetscOptionsObject, &o->output_dir));
   PetscCall(PetscOptionsBool("-resume", "go on from the checkpoint in -output_dir", "", o->resume, &o->resume, nullptr));
   PetscCall(PetscOptionsReal("-checkpoint_interval", "seconds between checkpoints, >= 0 (0: every state)", "",
                              o->checkpoint_interval, &o->checkpoint_interval, nullptr));
+  PetscFunctionReturn(0);
+}
+}  // namespace
+
+PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, nullptr, "Indent scene (MODEL.md 4); lengths in r0 or R0 as stated, moduli in E", "");
+  PetscCall(read_geometry(PetscOptionsObject, comm, o));
+  PetscCall(read_experiment(PetscOptionsObject, comm, o));
   PetscOptionsEnd();
-  const std::string m = mesh;
-  if (m == "coarse") o->mesh.elements_per_R0 = 10;
-  else if (m == "fine") o->mesh.elements_per_R0 = 25;
-  else {
-    char* end = nullptr;
-    const long n = std::strtol(mesh, &end, 10);
-    PetscCheck(end && *end == '\0' && n >= 2 && n <= 200, comm, PETSC_ERR_USER_INPUT,
-               "-mesh must be coarse, fine or a number of elements along R0 in [2, 200], got %s", mesh);
-    o->mesh.elements_per_R0 = static_cast<int>(n);
-  }
-  PetscCheck(std::string(indenter) == "pyramid" || std::string(indenter) == "cone", comm, PETSC_ERR_USER_INPUT,
-             "-indenter must be pyramid or cone, got %s", indenter);
-  o->indenter = std::string(indenter) == "cone" ? IndentSceneOptions::Indenter::cone : IndentSceneOptions::Indenter::pyramid;
-  PetscCheck(std::string(kin) == "finite" || std::string(kin) == "small", comm, PETSC_ERR_USER_INPUT,
-             "-kinematics must be finite or small, got %s", kin);
-  o->kinematics = std::string(kin) == "small" ? element::Kinematics::small : element::Kinematics::finite;
-  o->partitioner = part;
-  o->output_dir = dir;
   o->mesh.R0 = o->R0();
   PetscCall(guard(comm, [&] { o->validate(); }));
   PetscFunctionReturn(0);
@@ -97,9 +100,17 @@ mesh::CellMesh indent_mesh(const IndentSceneOptions& o) {
   return indent_scene_mesh(m);
 }
 
+PetscErrorCode make_indent_problem(MPI_Comm comm, const IndentSceneOptions& o, std::unique_ptr<assembly::Problem>* problem) {
+  mesh::CellMesh mesh;
+  PetscFunctionBeginUser;
+  PetscCall(guard(comm, [&] { mesh = indent_mesh(o); }));
+  PetscCall(assembly::make_problem(comm, mesh, o.partitioner, indent_problem_spec(o), problem));
+  PetscFunctionReturn(0);
+}
+
 assembly::ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
   assembly::ProblemSpec spec;
-  spec.materials = {model::NeoHookean{o.E, o.nu}};
+  spec.materials = {model::NeoHookean{o.film.E, o.film.nu}};
   spec.kinematics = o.kinematics;
   spec.law = model::scene_law(o.w0(), o.cutoff);
   spec.law.attraction = o.attraction;
@@ -142,7 +153,7 @@ std::string indent_scene_name(const IndentSceneOptions& o) {
                 "indent gamma_l %.15g gamma_w %.15g E %.15g nu %.15g mesh %d fine_extent %.15g width %.15g "
                 "growth %.15g grade_depth %d gap %.15g u_max %.15g u_end %.15g quadrature %d kinematics %s "
                 "cutoff %.15g attraction %d azimuth %.15g path %s",
-                o.gamma_L, o.gamma_W, o.E, o.nu, m.elements_per_R0, m.fine_extent, m.width, m.growth,
+                o.numbers.gamma_L, o.numbers.gamma_W, o.film.E, o.film.nu, m.elements_per_R0, m.fine_extent, m.width, m.growth,
                 static_cast<int>(m.grade_depth), o.gap, o.u_max, o.u_end, o.quadrature,
                 o.kinematics == element::Kinematics::small ? "small" : "finite", o.cutoff, static_cast<int>(o.attraction),
                 o.azimuth, o.path.following == path::PathOptions::Following::jump ? "jump" : "trace");

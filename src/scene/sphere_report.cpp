@@ -68,6 +68,7 @@ SphereReport::SphereReport(MPI_Comm comm, const SphereSceneOptions& opt, const m
 
 PetscErrorCode SphereReport::open() {
   PetscFunctionBeginUser;
+  PetscCall(io::make_directory(comm_, opt_.output_dir));
   PetscCall(curve_.open(comm_, dir_ + "curve.csv", "u_over_R0,P_over_ER02,a_over_R0,branch,newton_its,seconds"));
   PetscCall(states_.open(comm_, dir_ + "states.csv", "state,r_over_R0,p_over_E,p_maugis_over_E"));
   PetscCall(write_maugis_curve());
@@ -77,7 +78,7 @@ PetscErrorCode SphereReport::open() {
 // Maugis' curve over all branches, in the CGC approach u = delta - 15^(-1/6) r0.
 PetscErrorCode SphereReport::write_maugis_curve() {
   io::CsvFile f;
-  const double R = opt_.R(), E = opt_.E1;
+  const double R = opt_.R(), E = opt_.sphere.E;
   PetscFunctionBeginUser;
   PetscCall(f.open(comm_, dir_ + "maugis.csv", "u_over_R0,P_over_ER02,a_over_R0,rs_over_R0"));
   const model::maugis::ContactState edge = model_.dimensional(model::maugis::contact_edge(model_.lambda()));
@@ -91,7 +92,7 @@ PetscErrorCode SphereReport::write_maugis_curve() {
 }
 
 PetscErrorCode SphereReport::point(const path::PathPoint& p) {
-  const double R = opt_.R(), E = opt_.E1;
+  const double R = opt_.R(), E = opt_.sphere.E;
   PetscFunctionBeginUser;
   PetscCall(curve_.row(io::csv_values({p.u / R, p.P / (E * R * R), p.a / R}) + "," + p.branch() + "," +
                        std::to_string(p.newton_its) + "," + io::csv_values({p.seconds})));
@@ -100,7 +101,7 @@ PetscErrorCode SphereReport::point(const path::PathPoint& p) {
 
 // The traction along the sphere's surface beside Maugis' pressure of the paired state.
 PetscErrorCode SphereReport::state(assembly::Problem& problem, const path::RecordTarget& target, const path::PathPoint& p, Vec x) {
-  const double R = opt_.R(), E = opt_.E1;
+  const double R = opt_.R(), E = opt_.sphere.E;
   const double a_maugis = std::atof(target.label.substr(2).c_str()) * R;
   std::vector<assembly::PressureSample> samples;
   PetscFunctionBeginUser;
@@ -134,7 +135,7 @@ PetscErrorCode SphereReport::state(assembly::Problem& problem, const path::Recor
 }
 
 PetscErrorCode SphereReport::finish(assembly::Problem& problem, const path::PathFollower& path, double wall_seconds) {
-  const double R = opt_.R(), E = opt_.E1, F = E * R * R;
+  const double R = opt_.R(), E = opt_.sphere.E, F = E * R * R;
   PetscMPIInt size;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm_, &size));

@@ -1,39 +1,34 @@
 #include "cgc/scene/sphere_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "cgc/model/obstacle.hpp"
 #include "cgc/core/options.hpp"
 
 namespace cgc::scene {
 
-namespace {
-void need(bool ok, const std::string& msg) {
-  if (!ok) throw std::invalid_argument(msg);
-}
-}  // namespace
-
 void SphereSceneOptions::validate() const {
-  need(gamma_L >= 5 && gamma_L <= 1e4, "-gamma_l (R0/r0) must be in [5, 1e4]");
-  need(gamma_W > 0 && std::isfinite(gamma_W), "-gamma_w (E/w0) must be > 0");
-  need(E1 > 0 && std::isfinite(E1), "-E1 (sphere Young's modulus) must be > 0");
-  need(nu1 > -1 && nu1 < 0.5, "-nu1 (sphere Poisson ratio) must be in (-1, 0.5)");
-  need(E2 > 0 && std::isfinite(E2), "-E2 (half-space Young's modulus) must be > 0");
-  need(nu2 > -1 && nu2 < 0.5, "-nu2 (half-space Poisson ratio) must be in (-1, 0.5)");
+  numbers.validate();
+  need(numbers.gamma_L >= 5 && numbers.gamma_L <= 1e4, "-gamma_l (R0/r0) must be in [5, 1e4]", numbers.gamma_L);
+  sphere.validate("1");
+  block.validate("2");
   need(quadrature >= 1 && quadrature <= element::max_contact_gauss,
-       "-quadrature (contact Gauss points per element) must be in [1, " + std::to_string(element::max_contact_gauss) + "]");
+       "-quadrature (contact Gauss points per element) must be in [1, " + std::to_string(element::max_contact_gauss) + "]",
+       quadrature);
   // The traction changes over a fraction of r0 (MODEL.md §2): elements and quadrature spacing
   // coarser than that cannot resolve the law.
-  need(mesh.h <= 2.0, "-h (element size at contact) must be <= 2 r0 to resolve the interaction law");
-  need(mesh.h / quadrature <= 0.5, "-h / -quadrature (contact point spacing) must be <= 0.5 r0 to resolve the law");
-  need(lambda > 0, "-lambda (Maugis parameter of the comparison) must be > 0");
-  need(cutoff > 2.0, "-cutoff (law cut-off, in r0) must be > 2");
-  need(formulation == assembly::Formulation::SF || cutoff <= 100, "-formulation BF integrates every cell within the cut-off: -cutoff must be <= 100 r0");
-  need(body_quadrature >= 1 && body_quadrature <= element::max_body_gauss, "-body_quadrature must be in [1, 16]");
-  need(u_start < -1.0, "-u_start (first approach, in r0) must be < -1: the bodies start apart");
-  for (double a : record_a) need(a > 0 && a < 0.6, "-record_a values (Maugis contact radii) must be in (0, 0.6) R0");
-  mesh::partitioner_from_name(partitioner);
+  need(mesh.h <= 2.0, "-h (element size at contact) must be <= 2 r0 to resolve the interaction law", mesh.h);
+  need(mesh.h / quadrature <= 0.5, "-h / -quadrature (contact point spacing) must be <= 0.5 r0 to resolve the law",
+       mesh.h / quadrature);
+  need(lambda > 0, "-lambda (Maugis parameter of the comparison) must be > 0", lambda);
+  need(cutoff > 2.0, "-cutoff (law cut-off, in r0) must be > 2", cutoff);
+  need(formulation == assembly::Formulation::SF || cutoff <= 100,
+       "-formulation BF integrates every cell within the cut-off: -cutoff must be <= 100 r0", cutoff);
+  need(body_quadrature >= 1 && body_quadrature <= element::max_body_gauss,
+       "-body_quadrature must be in [1, " + std::to_string(element::max_body_gauss) + "]", body_quadrature);
+  need(u_start < -1.0, "-u_start (first approach, in r0) must be < -1: the bodies start apart", u_start);
+  for (double a : record_a) need(a > 0 && a < 0.6, "-record_a values (Maugis contact radii) must be in (0, 0.6) R0", a);
   SphereMeshOptions m = mesh;
   m.R = R();
   m.validate();
@@ -41,57 +36,69 @@ void SphereSceneOptions::validate() const {
 }
 
 double SphereSceneOptions::sphere_modulus() const {
-  if (!rigid_flat) return E1;
-  const double E_star = model::maugis::effective_modulus(E1, nu1, E2, nu2);
-  return E_star * (1 - nu1 * nu1);
+  if (!rigid_flat) return sphere.E;
+  const double E_star = model::maugis::effective_modulus(sphere.E, sphere.nu, block.E, block.nu);
+  return E_star * (1 - sphere.nu * sphere.nu);
 }
 
-PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
-  char kin[32] = "finite", part[32] = "metis", form[8] = "SF", dir[PETSC_MAX_PATH_LEN];
-  PetscInt nrec = 8;
-  double rec[8];
-  PetscBool set;
-  PetscFunctionBeginUser;
-  PetscCall(PetscStrncpy(dir, o->output_dir.c_str(), sizeof dir));
-  PetscOptionsBegin(comm, nullptr, "Sphere scene (MODEL.md 3); lengths in r0, moduli in E", "");
-  PetscCall(PetscOptionsReal("-gamma_l", "size R0/r0, [5, 1e4]", "", o->gamma_L, &o->gamma_L, nullptr));
-  PetscCall(PetscOptionsReal("-gamma_w", "adhesion strength E/w0, > 0", "", o->gamma_W, &o->gamma_W, nullptr));
-  PetscCall(PetscOptionsReal("-E1", "sphere Young's modulus, > 0", "", o->E1, &o->E1, nullptr));
-  PetscCall(PetscOptionsReal("-nu1", "sphere Poisson ratio, (-1, 0.5)", "", o->nu1, &o->nu1, nullptr));
-  PetscCall(PetscOptionsReal("-E2", "half-space Young's modulus, > 0", "", o->E2, &o->E2, nullptr));
-  PetscCall(PetscOptionsReal("-nu2", "half-space Poisson ratio, (-1, 0.5)", "", o->nu2, &o->nu2, nullptr));
+namespace {
+// The sphere's geometry and mesh: -gamma_l, -rigid_flat, -h, -fine_extent, -growth, -block_*.
+PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, SphereSceneOptions* o) {
+  SphereMeshOptions& m = o->mesh;
   PetscBool rigid = o->rigid_flat ? PETSC_TRUE : PETSC_FALSE;
+  PetscFunctionBeginUser;
   PetscCall(PetscOptionsBool("-rigid_flat", "rigid flat instead of the block (same E*)", "", rigid, &rigid, nullptr));
   o->rigid_flat = rigid;
-  PetscCall(PetscOptionsReal("-h", "element size at the contact, r0, (0, 2]", "", o->mesh.h, &o->mesh.h, nullptr));
-  PetscCall(PetscOptionsReal("-fine_extent", "radius of the zone of size h, R0, (0, 0.75]", "", o->mesh.fine_extent, &o->mesh.fine_extent, nullptr));
-  PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", o->mesh.growth, &o->mesh.growth, nullptr));
-  PetscCall(PetscOptionsReal("-block_width", "half-space block width, R0, >= 1", "", o->mesh.block_width, &o->mesh.block_width, nullptr));
-  PetscCall(PetscOptionsReal("-block_depth", "half-space block depth, R0, >= 1", "", o->mesh.block_depth, &o->mesh.block_depth, nullptr));
+  PetscCall(PetscOptionsReal("-h", "element size at the contact, r0, (0, 2]", "", m.h, &m.h, nullptr));
+  PetscCall(PetscOptionsReal("-fine_extent", "radius of the zone of size h, R0, (0, 0.75]", "", m.fine_extent, &m.fine_extent, nullptr));
+  PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", m.growth, &m.growth, nullptr));
+  PetscCall(PetscOptionsReal("-block_width", "half-space block width, R0, >= 1", "", m.block_width, &m.block_width, nullptr));
+  PetscCall(PetscOptionsReal("-block_depth", "half-space block depth, R0, >= 1", "", m.block_depth, &m.block_depth, nullptr));
+  PetscFunctionReturn(0);
+}
+
+// How the contact is integrated: -quadrature, -formulation, -body_quadrature, -kinematics, -cutoff.
+PetscErrorCode read_discretisation(PetscOptionItems* PetscOptionsObject, SphereSceneOptions* o) {
+  PetscFunctionBeginUser;
   PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per element, [1, 32], h/quadrature <= 0.5 r0", "", o->quadrature, &o->quadrature, nullptr));
-  PetscCall(PetscOptionsString("-formulation", "SF (surface force) or BF (body force, needs a cut-off: 20 r0 unless -cutoff)", "", form, form, sizeof form, nullptr));
+  PetscCall(read_choice<assembly::Formulation>(PetscOptionsObject, "-formulation",
+                                               "SF (surface force) or BF (body force, needs a cut-off: 20 r0 unless -cutoff)",
+                                               {{"SF", assembly::Formulation::SF}, {"BF", assembly::Formulation::BF}}, &o->formulation));
   PetscCall(PetscOptionsInt("-body_quadrature", "BF: Gauss points per direction in a cell, [1, 16]", "", o->body_quadrature, &o->body_quadrature, nullptr));
-  PetscCall(PetscOptionsString("-kinematics", "finite or small", "", kin, kin, sizeof kin, nullptr));
+  PetscCall(read_kinematics(PetscOptionsObject, &o->kinematics));
   PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0, > 2 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
+  PetscFunctionReturn(0);
+}
+
+// The comparison with Maugis and the path: -lambda, -record_a, -u_start, the path's options.
+PetscErrorCode read_experiment(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, SphereSceneOptions* o) {
+  double rec[8];
+  PetscInt nrec = static_cast<PetscInt>(std::min<size_t>(o->record_a.size(), 8));  // (at most as many as the default)
+  PetscBool set;
+  PetscFunctionBeginUser;
   PetscCall(PetscOptionsReal("-lambda", "Maugis parameter of the comparison, > 0", "", o->lambda, &o->lambda, nullptr));
-  for (size_t i = 0; i < o->record_a.size(); ++i) rec[i] = o->record_a[i];
-  nrec = static_cast<PetscInt>(o->record_a.size());
-  PetscCall(PetscOptionsRealArray("-record_a", "Maugis contact radii of the recorded states, R0", "", rec, &nrec, &set));
+  std::copy(o->record_a.begin(), o->record_a.begin() + nrec, rec);
+  PetscCall(PetscOptionsRealArray("-record_a", "Maugis contact radii of the recorded states, R0, in (0, 0.6)", "", rec, &nrec, &set));
   if (set) o->record_a.assign(rec, rec + nrec);
   PetscCall(PetscOptionsReal("-u_start", "first approach (apart), r0, < -1", "", o->u_start, &o->u_start, nullptr));
   PetscCall(path::read_path_options(PetscOptionsObject, comm, &o->path));
-  PetscCall(PetscOptionsString("-partitioner", "metis, ptscotch or simple", "", part, part, sizeof part, nullptr));
-  PetscCall(PetscOptionsString("-output_dir", "directory of the results", "", dir, dir, sizeof dir, nullptr));
+  PetscFunctionReturn(0);
+}
+}  // namespace
+
+PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, nullptr, "Sphere scene (MODEL.md 3); lengths in r0, moduli in E", "");
+  PetscCall(read_model_numbers(PetscOptionsObject, "size R0/r0 (the sphere radius), [5, 1e4]", &o->numbers));
+  PetscCall(read_elastic_body(PetscOptionsObject, "1", "sphere", &o->sphere));
+  PetscCall(read_elastic_body(PetscOptionsObject, "2", "half-space", &o->block));
+  PetscCall(read_geometry(PetscOptionsObject, o));
+  PetscCall(read_discretisation(PetscOptionsObject, o));
+  PetscCall(read_experiment(PetscOptionsObject, comm, o));
+  PetscCall(read_partitioner(PetscOptionsObject, &o->partitioner));
+  PetscCall(read_output_dir(PetscOptionsObject, &o->output_dir));
   PetscOptionsEnd();
-  PetscCheck(std::string(form) == "SF" || std::string(form) == "BF", comm, PETSC_ERR_USER_INPUT,
-             "-formulation must be SF or BF, got %s", form);
-  o->formulation = std::string(form) == "BF" ? assembly::Formulation::BF : assembly::Formulation::SF;
   if (o->formulation == assembly::Formulation::BF && o->cutoff >= 1e299) o->cutoff = 20.0;
-  PetscCheck(std::string(kin) == "finite" || std::string(kin) == "small", comm, PETSC_ERR_USER_INPUT,
-             "-kinematics must be finite or small, got %s", kin);
-  o->kinematics = std::string(kin) == "small" ? element::Kinematics::small : element::Kinematics::finite;
-  o->partitioner = part;
-  o->output_dir = dir;
   o->mesh.R = o->R();
   o->path.u_start = o->u_start;
   o->path.u_stop = o->u_start;
@@ -106,9 +113,17 @@ mesh::CellMesh sphere_mesh(const SphereSceneOptions& o) {
   return sphere_scene_mesh(m);
 }
 
+PetscErrorCode make_sphere_problem(MPI_Comm comm, const SphereSceneOptions& o, std::unique_ptr<assembly::Problem>* problem) {
+  mesh::CellMesh mesh;
+  PetscFunctionBeginUser;
+  PetscCall(guard(comm, [&] { mesh = sphere_mesh(o); }));
+  PetscCall(assembly::make_problem(comm, mesh, o.partitioner, sphere_problem_spec(o), problem));
+  PetscFunctionReturn(0);
+}
+
 assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {
   assembly::ProblemSpec spec;
-  spec.materials = {model::NeoHookean{o.sphere_modulus(), o.nu1}, model::NeoHookean{o.E2, o.nu2}};
+  spec.materials = {model::NeoHookean{o.sphere_modulus(), o.sphere.nu}, model::NeoHookean{o.block.E, o.block.nu}};
   spec.kinematics = o.kinematics;
   spec.law = model::scene_law(o.w0(), o.cutoff);
   spec.contact_gauss = o.quadrature;
@@ -128,10 +143,10 @@ assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {
 model::maugis::Model sphere_maugis(const SphereSceneOptions& o) {
   model::maugis::Parameters p;
   p.R = o.R();
-  p.E1 = o.E1;
-  p.nu1 = o.nu1;
-  p.E2 = o.E2;
-  p.nu2 = o.nu2;
+  p.E1 = o.sphere.E;
+  p.nu1 = o.sphere.nu;
+  p.E2 = o.block.E;
+  p.nu2 = o.block.nu;
   model::InteractionLaw law;
   law.w0 = o.w0();
   p.dgamma = model::work_of_adhesion(law);

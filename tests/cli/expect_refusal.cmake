@@ -1,5 +1,6 @@
-# Runs APP with ARGS ("|"-separated) in WORK_DIR and passes when it refuses: a non-zero exit and
-# MESSAGE (the parameter's name and what is wrong with it) in its output, and no result written.
+# Runs APP with ARGS ("|"-separated) in WORK_DIR and passes when it refuses as a user's mistake
+# should be refused: a non-zero exit, MESSAGE (the parameter's name and what is wrong with it)
+# in its output, that output one line (no PETSc error report), and nothing written.
 string(REPLACE "|" ";" args "${ARGS}")
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
@@ -12,6 +13,11 @@ string(FIND "${out}${err}" "${MESSAGE}" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "${APP} ${args}: exit ${rc} without \"${MESSAGE}\" in:\n${out}${err}")
 endif()
-if(EXISTS "${WORK_DIR}/out/curve.csv")
-  message(FATAL_ERROR "${APP} ${args}: refused but wrote a curve")
+string(REGEX MATCHALL "\n" newlines "${out}${err}")
+list(LENGTH newlines lines)
+if(NOT lines EQUAL 1)
+  message(FATAL_ERROR "${APP} ${args}: refused in ${lines} lines, expected one:\n${out}${err}")
+endif()
+if(EXISTS "${WORK_DIR}/out")
+  message(FATAL_ERROR "${APP} ${args}: refused but created its output directory")
 endif()

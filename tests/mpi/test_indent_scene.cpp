@@ -39,7 +39,7 @@ std::vector<cgc::path::PathPoint> indent(MPI_Comm comm, double gamma_W = 1000, d
                                    std::vector<cgc::path::PathPoint>* minima = nullptr) {
   cgc::scene::IndentSceneOptions o = small_indent(25);
   if (jumps) o.path.following = cgc::path::PathOptions::Following::jump;
-  o.gamma_W = gamma_W;
+  o.numbers.gamma_W = gamma_W;
   o.azimuth = azimuth;
   o.attraction = attraction ? PETSC_TRUE : PETSC_FALSE;
   auto problem = indent_problem(comm, o);
@@ -246,7 +246,7 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
   // Not read into another scene, another mesh, or from a file that is not there.
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
   cgc::scene::IndentSceneOptions other = o10;
-  other.gamma_W = 10;
+  other.numbers.gamma_W = 10;
   saved.scene = cgc::scene::indent_scene_name(other);  // (the scene asked for may be the one read into)
   CHECK(cgc::path::read_checkpoint(file, saved.scene, *serial, &saved) != 0);
   auto finer = indent_problem(PETSC_COMM_SELF, small_indent(10, 5));

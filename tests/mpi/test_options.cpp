@@ -1,8 +1,33 @@
-// The options' two spellings: the apps' -<name> and DESIGN.md's -cgc_<name>.
+// The options' two spellings (the apps' -<name> and DESIGN.md's -cgc_<name>), and choices by name.
 #include <catch2/catch.hpp>
 
-#include "cgc/scene/indent_scene.hpp"
+#include <string>
+
 #include "cgc/core/options.hpp"
+#include "cgc/scene/indent_scene.hpp"
+#include "cgc/scene/sphere_scene.hpp"
+
+using Catch::Contains;
+
+namespace {
+std::string raised;  // the message of the last error raised
+
+PetscErrorCode remember(MPI_Comm, int, const char*, const char*, PetscErrorCode n, PetscErrorType p,
+                        const char* message, void*) {
+  if (p == PETSC_ERROR_INITIAL) raised = message ? message : "";
+  return n;
+}
+
+// The message f fails with ("" if it succeeds).
+template <class F>
+std::string failure_of(F&& f) {
+  raised.clear();
+  PetscPushErrorHandler(remember, nullptr);
+  const PetscErrorCode e = f();
+  PetscPopErrorHandler();
+  return e ? raised : "";
+}
+}  // namespace
 
 TEST_CASE("options spelled -cgc_<name> are the apps' -<name>; the -cgc_ spelling wins over the other") {
   PetscOptionsInsertString(nullptr, "-cgc_gamma_w 10 -cgc_attraction false -gamma_l 30 -cgc_gamma_l 40 -cgc_path jump");
@@ -12,9 +37,39 @@ TEST_CASE("options spelled -cgc_<name> are the apps' -<name>; the -cgc_ spelling
   CHECK_FALSE(left);  // renamed, not left behind as an unknown option
   cgc::scene::IndentSceneOptions opt;
   REQUIRE(cgc::scene::read_indent_options(PETSC_COMM_WORLD, &opt) == 0);
-  CHECK(opt.gamma_W == 10);
+  CHECK(opt.numbers.gamma_W == 10);
   CHECK_FALSE(opt.attraction);
-  CHECK(opt.gamma_L == 40);
+  CHECK(opt.numbers.gamma_L == 40);
   CHECK(opt.path.following == cgc::path::PathOptions::Following::jump);
   for (const char* name : {"-gamma_w", "-attraction", "-gamma_l", "-path"}) PetscOptionsClearValue(nullptr, name);
+}
+
+TEST_CASE("choices are read by name; any other name is refused naming the option and the choices") {
+  PetscOptionsInsertString(nullptr, "-kinematics small -formulation BF -partitioner simple");
+  cgc::scene::SphereSceneOptions opt;
+  REQUIRE(cgc::scene::read_sphere_options(PETSC_COMM_WORLD, &opt) == 0);
+  CHECK(opt.kinematics == cgc::element::Kinematics::small);
+  CHECK(opt.formulation == cgc::assembly::Formulation::BF);
+  CHECK(opt.partitioner == cgc::mesh::Partitioner::simple);
+  CHECK(opt.cutoff == 20.0);  // BF's cut-off unless -cutoff
+  PetscOptionsClearValue(nullptr, "-formulation");
+  PetscOptionsClearValue(nullptr, "-kinematics");
+
+  PetscOptionsSetValue(nullptr, "-partitioner", "parmetis");
+  cgc::scene::SphereSceneOptions sphere;
+  CHECK_THAT(failure_of([&] { return cgc::scene::read_sphere_options(PETSC_COMM_WORLD, &sphere); }),
+             Contains("-partitioner must be metis, ptscotch or simple, got parmetis"));
+  PetscOptionsSetValue(nullptr, "-partitioner", "metis");
+  PetscOptionsSetValue(nullptr, "-indenter", "Cone");  // (names are matched exactly)
+  cgc::scene::IndentSceneOptions indent;
+  CHECK_THAT(failure_of([&] { return cgc::scene::read_indent_options(PETSC_COMM_WORLD, &indent); }),
+             Contains("-indenter must be pyramid or cone, got Cone"));
+  PetscOptionsClearValue(nullptr, "-indenter");
+  PetscOptionsClearValue(nullptr, "-partitioner");
+}
+
+TEST_CASE("need: a user's value checked, the message naming the option, its range and the value given") {
+  CHECK_NOTHROW(cgc::need(true, "-x must be > 0", -1.0));
+  CHECK_THROWS_WITH(cgc::need(false, "-x must be > 0", -1.0), "-x must be > 0, got -1");
+  CHECK_THROWS_WITH(cgc::need(false, "-x must be > 0"), "-x must be > 0");
 }

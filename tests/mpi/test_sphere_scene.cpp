@@ -237,7 +237,7 @@ TEST_CASE("coarse sphere scene: body-force and surface-force formulations agree 
   // P by different paths. Measured: 0.13 %; tolerance 0.5 %.
   auto run = [](cgc::assembly::Formulation f) {
     cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
-    o.gamma_W = 1155;
+    o.numbers.gamma_W = 1155;
     o.lambda = 0.1;
     o.cutoff = 20;
     o.formulation = f;

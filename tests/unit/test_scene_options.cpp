@@ -15,17 +15,16 @@ TEST_CASE("sphere scene options: defaults valid, bad values named", "[options]")
     CAPTURE(name);
     REQUIRE_THROWS_WITH(o.validate(), Contains(name));
   };
-  bad([](auto& o) { o.nu1 = 0.5; }, "-nu1");
-  bad([](auto& o) { o.nu2 = 0.7; }, "-nu2");
-  bad([](auto& o) { o.E1 = 0; }, "-E1");
-  bad([](auto& o) { o.gamma_W = -11.55; }, "-gamma_w");
-  bad([](auto& o) { o.gamma_L = 0; }, "-gamma_l");
+  bad([](auto& o) { o.sphere.nu = 0.5; }, "-nu1");
+  bad([](auto& o) { o.block.nu = 0.7; }, "-nu2");
+  bad([](auto& o) { o.sphere.E = 0; }, "-E1");
+  bad([](auto& o) { o.numbers.gamma_W = -11.55; }, "-gamma_w");
+  bad([](auto& o) { o.numbers.gamma_L = 0; }, "-gamma_l");
   bad([](auto& o) { o.mesh.h = 2.5; }, "-h");                       // cannot resolve r0
   bad([](auto& o) { o.mesh.h = 1.0, o.quadrature = 1; }, "-quadrature");  // points 1 r0 apart
   bad([](auto& o) { o.quadrature = 99; }, "-quadrature");
   bad([](auto& o) { o.u_start = 0; }, "-u_start");
   bad([](auto& o) { o.lambda = 0; }, "-lambda");
-  bad([](auto& o) { o.partitioner = "parmetis"; }, "partitioner");
   bad([](auto& o) { o.mesh.growth = 3; }, "growth");
   bad([](auto& o) { o.mesh.fine_extent = 0; }, "fine_extent");
   bad([](auto& o) { o.mesh.block_width = 0.5; }, "block_width");
@@ -43,8 +42,8 @@ TEST_CASE("indent scene options: defaults valid, bad values named", "[options]")
     CAPTURE(name);
     REQUIRE_THROWS_WITH(o.validate(), Contains(name));
   };
-  bad([](auto& o) { o.nu = 0.5; }, "-nu");
-  bad([](auto& o) { o.gamma_W = 0; }, "-gamma_w");
+  bad([](auto& o) { o.film.nu = 0.5; }, "-nu");
+  bad([](auto& o) { o.numbers.gamma_W = 0; }, "-gamma_w");
   bad([](auto& o) { o.mesh.elements_per_R0 = 4; }, "-mesh / -quadrature");  // 6 r0 elements, 8 points
   bad([](auto& o) { o.mesh.elements_per_R0 = 1; }, "elements along R0");
   bad([](auto& o) { o.u_max = 0.01; }, "-u_max");

@@ -11,6 +11,7 @@
 
 #include "cgc/element/q1p0.hpp"
 #include "cgc/scene/scene_mesh.hpp"
+#include "cgc/scene/scene_options.hpp"
 #include "cgc/path/follower.hpp"
 #include "cgc/mesh/plex.hpp"
 #include "cgc/assembly/problem.hpp"
@@ -20,9 +21,9 @@ namespace cgc::scene {
 struct IndentSceneOptions {
   enum class Indenter { pyramid, cone };
   Indenter indenter = Indenter::pyramid;
-  double gamma_L = 25.0;     // R0 / r0, the film thickness
-  double gamma_W = 1000.0;   // E / w0 (reference cases 1000, 10, 2.17)
-  double E = 1.0, nu = 0.499;
+  ModelNumbers numbers{25.0, 1000.0};  // gamma_L = R0 / r0 (R0 the film thickness), gamma_W = E / w0
+                                       // (reference cases 1000, 10, 2.17)
+  ElasticBody film{1.0, 0.499};  // -E, -nu
   IndentMeshOptions mesh;    // R0 set from gamma_L; elements_per_R0 from -mesh
   double gap = 0.06;         // initial gap between tip and film, in R0
   double u_max = 0.5;        // indenter travel at the turn, in R0
@@ -32,7 +33,7 @@ struct IndentSceneOptions {
   double cutoff = 1e300;
   double azimuth = 0.0;      // pyramid rotation about its axis, degrees
   PetscBool attraction = PETSC_TRUE;  // PETSC_FALSE: adhesion switched off (repulsive wall only)
-  std::string partitioner = "metis";
+  mesh::Partitioner partitioner = mesh::Partitioner::metis;
   std::string output_dir = "results/indent";
   PetscBool resume = PETSC_FALSE;   // go on from output_dir/checkpoint.bin (cgc/checkpoint.hpp)
   double checkpoint_interval = 60;  // seconds between checkpoints (0: after every state)
@@ -48,13 +49,15 @@ struct IndentSceneOptions {
   }();
 
   void validate() const;
-  double R0() const { return gamma_L; }
-  double w0() const { return E / gamma_W; }
+  double R0() const { return numbers.gamma_L; }
+  double w0() const { return film.E / numbers.gamma_W; }
 };
 
 PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* opt);
 mesh::CellMesh indent_mesh(const IndentSceneOptions& opt);
 assembly::ProblemSpec indent_problem_spec(const IndentSceneOptions& opt);
+// Collective: the mesh and the problem spec as a distributed problem.
+PetscErrorCode make_indent_problem(MPI_Comm comm, const IndentSceneOptions& opt, std::unique_ptr<assembly::Problem>* problem);
 path::PathOptions indent_path_options(const IndentSceneOptions& opt);
 // The options that define the problem and its path (not how it is solved), in one line: what a
 // checkpoint must agree with to be resumed.

@@ -41,7 +41,7 @@ MaugisComparison compare_with_maugis(const std::vector<path::PathPoint>& path, c
 class SphereReport {
 public:
   SphereReport(MPI_Comm comm, const SphereSceneOptions& opt, const model::maugis::Model& model);
-  PetscErrorCode open();
+  PetscErrorCode open();  // creates the output directory and the files that grow as the path does
   PetscErrorCode point(const path::PathPoint& p);
   PetscErrorCode state(assembly::Problem& problem, const path::RecordTarget& target, const path::PathPoint& p, Vec x);
   PetscErrorCode finish(assembly::Problem& problem, const path::PathFollower& path, double wall_seconds);

@@ -9,6 +9,7 @@
 #include "cgc/element/q1p0.hpp"
 #include "cgc/model/maugis.hpp"
 #include "cgc/scene/scene_mesh.hpp"
+#include "cgc/scene/scene_options.hpp"
 #include "cgc/path/follower.hpp"
 #include "cgc/mesh/plex.hpp"
 #include "cgc/assembly/problem.hpp"
@@ -16,10 +17,9 @@
 namespace cgc::scene {
 
 struct SphereSceneOptions {
-  double gamma_L = 52.5;     // R0 / r0
-  double gamma_W = 11.55;    // E / w0
-  double E1 = 1.0, nu1 = 0.0;  // sphere
-  double E2 = 1.0, nu2 = 0.0;  // block (or the rigid flat's equivalent, see rigid_flat)
+  ModelNumbers numbers{52.5, 11.55};  // gamma_L = R0 / r0 (R0 the sphere radius), gamma_W = E / w0
+  ElasticBody sphere;        // -E1, -nu1
+  ElasticBody block;         // -E2, -nu2 (or the rigid flat's equivalent, see rigid_flat)
   // The reduced model: a rigid flat instead of the block, with the sphere's modulus set so that
   // E* (linear theory) is the same as the two deformable bodies'.
   bool rigid_flat = false;
@@ -32,13 +32,13 @@ struct SphereSceneOptions {
   double lambda = 1.3;       // Maugis parameter of the comparison
   std::vector<double> record_a = {0.050, 0.186, 0.329, 0.420};  // Maugis contact radii, in R0
   double u_start = -5.0;     // first approach (bodies apart, before the jump-in), in r0
-  std::string partitioner = "metis";
+  mesh::Partitioner partitioner = mesh::Partitioner::metis;
   std::string output_dir = "results/sphere";
   path::PathOptions path;
 
   void validate() const;     // throws std::invalid_argument naming the option and its range
-  double R() const { return gamma_L; }
-  double w0() const { return E1 / gamma_W; }
+  double R() const { return numbers.gamma_L; }
+  double w0() const { return sphere.E / numbers.gamma_W; }
   double sphere_modulus() const;  // E1, or the equivalent one with a rigid flat
 };
 
@@ -47,6 +47,8 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* opt);
 
 mesh::CellMesh sphere_mesh(const SphereSceneOptions& opt);
 assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& opt);
+// Collective: the mesh and the problem spec as a distributed problem.
+PetscErrorCode make_sphere_problem(MPI_Comm comm, const SphereSceneOptions& opt, std::unique_ptr<assembly::Problem>* problem);
 // The Maugis-Dugdale model of the scene: R, E* of the two bodies, dgamma of the law, lambda.
 model::maugis::Model sphere_maugis(const SphereSceneOptions& opt);
 // Path options: record states where the CGC contact radius equals Maugis' r_s at record_a

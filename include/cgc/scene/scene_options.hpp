@@ -1,0 +1,41 @@
+#pragma once
+// The options the scenes and the Maugis oracle share, each read and checked in one place: the
+// model's two numbers (MODEL.md §2), an elastic body, the kinematics, the partitioner and the
+// output directory. Inside the caller's PetscOptionsBegin/End block; the values passed in are
+// the defaults that -help shows.
+#include <petscsys.h>
+
+#include <string>
+
+#include "cgc/element/q1p0.hpp"
+#include "cgc/mesh/plex.hpp"
+
+namespace cgc::scene {
+
+// Size gamma_L = R0 / r0 and strength gamma_W = E / w0 (-gamma_l, -gamma_w).
+struct ModelNumbers {
+  double gamma_L = 52.5;
+  double gamma_W = 11.55;
+  void validate() const;  // both > 0 (the scenes bound gamma_L further); throws naming the option
+};
+// `size_help`: -gamma_l's help (what R0 is in the scene, its range). `size_set`, if given: whether
+// -gamma_l was given.
+PetscErrorCode read_model_numbers(PetscOptionItems* PetscOptionsObject, const char* size_help, ModelNumbers* n,
+                                  PetscBool* size_set = nullptr);
+
+// A linear-elastic (or Neo-Hookean) body's moduli: -E<suffix>, -nu<suffix>.
+struct ElasticBody {
+  double E = 1.0;
+  double nu = 0.0;
+  // Throws naming -E<suffix> or -nu<suffix>; `may_be_rigid`: E = inf allowed.
+  void validate(const std::string& suffix, bool may_be_rigid = false) const;
+};
+// `body`: what the body is, for the help ("sphere", "film").
+PetscErrorCode read_elastic_body(PetscOptionItems* PetscOptionsObject, const std::string& suffix, const char* body,
+                                 ElasticBody* b);
+
+PetscErrorCode read_kinematics(PetscOptionItems* PetscOptionsObject, element::Kinematics* k);    // -kinematics
+PetscErrorCode read_partitioner(PetscOptionItems* PetscOptionsObject, mesh::Partitioner* p);     // -partitioner
+PetscErrorCode read_output_dir(PetscOptionItems* PetscOptionsObject, std::string* dir);          // -output_dir
+
+}  // namespace cgc::scene
