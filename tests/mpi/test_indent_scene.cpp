@@ -6,7 +6,13 @@
 #include <iterator>
 #include <vector>
 
+#include <petsctime.h>
+
+#include <sstream>
+
 #include "cgc/path/checkpoint.hpp"
+#include "cgc/scene/checkpointed_run.hpp"
+#include "cgc/scene/indent_report.hpp"
 #include "cgc/scene/indent_scene.hpp"
 
 namespace {
@@ -267,6 +273,51 @@ TEST_CASE("coarse indent: a checkpoint written on all ranks goes on on one") {
   }
   CHECK(cgc::path::read_checkpoint(cut, scene, *serial, &saved) != 0);
   PetscPopErrorHandler();
+}
+
+namespace {
+// One piece of an indent run as the app runs it: the states up to opt's max_steps, saved after
+// each; resumed from the piece before when `resume`.
+void indent_piece(const cgc::scene::IndentSceneOptions& opt, bool resume) {
+  PetscLogDouble started = 0;
+  REQUIRE(PetscTime(&started) == 0);
+  auto problem = indent_problem(PETSC_COMM_WORLD, opt);
+  cgc::path::PathFollower path(*problem, cgc::scene::indent_path_options(opt));
+  REQUIRE(path.setup() == 0);
+  cgc::scene::CheckpointedRun pieces(*problem, opt.output_dir, cgc::scene::indent_scene_name(opt), 0, started);
+  if (resume) REQUIRE(pieces.resume(path) == 0);
+  CHECK(pieces.resumed() == resume);
+  cgc::scene::IndentReport report(PETSC_COMM_WORLD, opt);
+  REQUIRE(report.open(pieces) == 0);
+  REQUIRE(path.run([&](const cgc::path::PathPoint& p) { return report.point(p); },
+                   [&](const cgc::path::RecordTarget& t, const cgc::path::PathPoint& p, Vec x) {
+                     return report.state(*problem, t, p, x);
+                   },
+                   [&] { return pieces.settled(path); }) == 0);
+  REQUIRE(pieces.save(path) == 0);
+  REQUIRE(report.finish(*problem, path, pieces) == 0);
+}
+
+std::string text_of(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream all;
+  all << in.rdbuf();
+  return all.str();
+}
+}  // namespace
+
+TEST_CASE("coarse indent in two pieces: the resumed run reports as one run") {
+  PetscMPIInt size;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  cgc::scene::IndentSceneOptions o = small_indent(6);
+  o.output_dir = "indent_pieces_" + std::to_string(size);
+  indent_piece(o, false);
+  o.path.max_steps = 9;
+  indent_piece(o, true);
+  const std::string curve = text_of(o.output_dir + "/curve.csv"), summary = text_of(o.output_dir + "/summary.json");
+  CHECK(std::count(curve.begin(), curve.end(), '\n') == 1 + 9);  // header, the first piece's 6, the second's 3
+  CHECK_THAT(summary, Catch::Contains("\"runs\": 2") && Catch::Contains("\"steps\": 9"));
+  CHECK_THAT(summary, Catch::Contains("\"completed\": \"no: "));  // (stopped at max_steps)
 }
 
 namespace {
