@@ -13,9 +13,11 @@ catch_discover_tests(cgc_unit TEST_PREFIX "unit: ")
 file(GLOB CGC_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
 add_executable(cgc_mpi ${CGC_MPI_SOURCES})
 target_link_libraries(cgc_mpi PRIVATE cgc::cgc Catch2::Catch2 cgc_warnings)
+# (Run from the build directory: with ccache's CCACHE_BASEDIR, __FILE__ is relative to it, and
+# test_gmsh.cpp finds data/meshes/ from __FILE__.)
 foreach(np 1 2)
   add_test(NAME "mpi: ${np} rank(s)"
-           COMMAND ${CGC_MPIEXEC} -n ${np} $<TARGET_FILE:cgc_mpi>)
+           COMMAND ${CGC_MPIEXEC} -n ${np} $<TARGET_FILE:cgc_mpi> WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties("mpi: ${np} rank(s)" PROPERTIES PROCESSORS ${np}
                        ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
 endforeach()

@@ -100,14 +100,6 @@ mesh::CellMesh indent_mesh(const IndentSceneOptions& o) {
   return indent_scene_mesh(m);
 }
 
-PetscErrorCode make_indent_problem(MPI_Comm comm, const IndentSceneOptions& o, std::unique_ptr<assembly::Problem>* problem) {
-  mesh::CellMesh mesh;
-  PetscFunctionBeginUser;
-  PetscCall(guard(comm, [&] { mesh = indent_mesh(o); }));
-  PetscCall(assembly::make_problem(comm, mesh, o.partitioner, indent_problem_spec(o), problem));
-  PetscFunctionReturn(0);
-}
-
 assembly::ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
   assembly::ProblemSpec spec;
   spec.materials = {model::NeoHookean{o.film.E, o.film.nu}};
@@ -127,6 +119,14 @@ assembly::ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
     spec.load_direction = Vec3(0, 0, -4);  // ... of which the quarter model carries a quarter
   }
   return spec;
+}
+
+PetscErrorCode make_indent_problem(MPI_Comm comm, const IndentSceneOptions& o, std::unique_ptr<assembly::Problem>* problem) {
+  mesh::CellMesh mesh;
+  PetscFunctionBeginUser;
+  PetscCall(guard(comm, [&] { mesh = indent_mesh(o); }));
+  PetscCall(assembly::make_problem(comm, mesh, o.partitioner, indent_problem_spec(o), problem));
+  PetscFunctionReturn(0);
 }
 
 path::PathOptions indent_path_options(const IndentSceneOptions& o) {

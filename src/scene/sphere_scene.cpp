@@ -113,14 +113,6 @@ mesh::CellMesh sphere_mesh(const SphereSceneOptions& o) {
   return sphere_scene_mesh(m);
 }
 
-PetscErrorCode make_sphere_problem(MPI_Comm comm, const SphereSceneOptions& o, std::unique_ptr<assembly::Problem>* problem) {
-  mesh::CellMesh mesh;
-  PetscFunctionBeginUser;
-  PetscCall(guard(comm, [&] { mesh = sphere_mesh(o); }));
-  PetscCall(assembly::make_problem(comm, mesh, o.partitioner, sphere_problem_spec(o), problem));
-  PetscFunctionReturn(0);
-}
-
 assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {
   assembly::ProblemSpec spec;
   spec.materials = {model::NeoHookean{o.sphere_modulus(), o.sphere.nu}, model::NeoHookean{o.block.E, o.block.nu}};
@@ -138,6 +130,14 @@ assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {
   spec.load_body = sphere_body;
   spec.load_direction = Vec3(0, 0, 1);  // the block pushes the sphere up when compressive
   return spec;
+}
+
+PetscErrorCode make_sphere_problem(MPI_Comm comm, const SphereSceneOptions& o, std::unique_ptr<assembly::Problem>* problem) {
+  mesh::CellMesh mesh;
+  PetscFunctionBeginUser;
+  PetscCall(guard(comm, [&] { mesh = sphere_mesh(o); }));
+  PetscCall(assembly::make_problem(comm, mesh, o.partitioner, sphere_problem_spec(o), problem));
+  PetscFunctionReturn(0);
 }
 
 model::maugis::Model sphere_maugis(const SphereSceneOptions& o) {
