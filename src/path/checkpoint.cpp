@@ -198,21 +198,22 @@ PetscErrorCode write_checkpoint(const std::string& file, const assembly::Problem
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene, const assembly::Problem& problem,
-                               SavedRun* run) {
-  MPI_Comm comm = problem.comm();
+namespace {
+
+// Rank 0 reads the whole file and every rank gets its bytes, so that the checks on them fail
+// alike everywhere.
+PetscErrorCode broadcast_file(MPI_Comm comm, const std::string& file, std::string* bytes) {
   PetscMPIInt rank;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  std::string bytes;
   long long size = -1;
   if (rank == 0) {
     if (FILE* f = std::fopen(file.c_str(), "rb")) {
       if (std::fseek(f, 0, SEEK_END) == 0) size = std::ftell(f);
       if (size >= 0 && size < INT_MAX) {
-        bytes.resize(size);
+        bytes->resize(size);
         std::rewind(f);
-        if (std::fread(&bytes[0], 1, size, f) != static_cast<size_t>(size)) size = -1;
+        if (std::fread(&(*bytes)[0], 1, size, f) != static_cast<size_t>(size)) size = -1;
       }
       std::fclose(f);
     }
@@ -220,8 +221,19 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   PetscCallMPI(MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, comm));
   PetscCheck(size >= 0 && size < INT_MAX, comm, PETSC_ERR_FILE_OPEN,
              "cannot read the checkpoint %s (a run writes it into its -output_dir)", file.c_str());
-  bytes.resize(size);
-  PetscCallMPI(MPI_Bcast(&bytes[0], static_cast<int>(size), MPI_BYTE, 0, comm));
+  bytes->resize(size);
+  PetscCallMPI(MPI_Bcast(&(*bytes)[0], static_cast<int>(size), MPI_BYTE, 0, comm));
+  PetscFunctionReturn(0);
+}
+
+}  // namespace
+
+PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene, const assembly::Problem& problem,
+                               SavedRun* run) {
+  MPI_Comm comm = problem.comm();
+  PetscFunctionBeginUser;
+  std::string bytes;
+  PetscCall(broadcast_file(comm, file, &bytes));
 
   // Every rank has the same bytes: the checks below fail alike on all of them.
   uint64_t scene_size = 0, body_size = 0;

@@ -11,6 +11,7 @@
 #include <petscis.h>
 #include <petscksp.h>
 #include <petscmat.h>
+#include <petscsection.h>
 #include <petscsf.h>
 #include <petscsnes.h>
 #include <petscvec.h>
