@@ -34,7 +34,7 @@ void locate(const typename Cell::Nodes& xe, CellPoint<Cell>& p) {
 
 // Hexahedron: dv = w det(j), j = dx/dxi; d det(j) / d j = cof(j), so d dv / d x_b = w cof(j) dN_b.
 void measure(const HexCell::Nodes& xe, bool derivative, CellPoint<HexCell>& p) {
-  const Eigen::Matrix<double, 3, 8> dN = TrilinearHex::gradients(p.xi);
+  const TrilinearHex::Gradients dN = TrilinearHex::gradients(p.xi);
   const Mat3 j = xe * dN.transpose();
   Mat3 cof;
   cof.col(0) = j.col(1).cross(j.col(2));
@@ -47,7 +47,7 @@ void measure(const HexCell::Nodes& xe, bool derivative, CellPoint<HexCell>& p) {
 // Ring: det F = det(j) / det(J0) * r / R and dV = 2 pi R det(J0) dxi give dv = w 2 pi r det(j),
 // j = d(r, z)/dxi; the derivative has the hoop part via r = N . r_e.
 void measure(const AxisymCell::Nodes& xe, bool derivative, CellPoint<AxisymCell>& p) {
-  const Eigen::Matrix<double, 2, 4> dN = BilinearQuad::gradients(p.xi);
+  const BilinearQuad::Gradients dN = BilinearQuad::gradients(p.xi);
   const Eigen::Matrix2d j = xe * dN.transpose();
   const double det = j.determinant(), r = p.x(0);
   p.dv = p.w * 2 * pi * r * det;
