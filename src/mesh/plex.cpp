@@ -86,13 +86,6 @@ PetscErrorCode label_serial(DM dm, const CellMesh& mesh) {
 
 }  // namespace
 
-Partitioner partitioner_from_name(const std::string& name) {
-  if (name == "metis") return Partitioner::metis;
-  if (name == "ptscotch") return Partitioner::ptscotch;
-  if (name == "simple") return Partitioner::simple;
-  throw std::invalid_argument("partitioner must be one of metis, ptscotch, simple; got '" + name + "'");
-}
-
 PetscErrorCode owned_points(DM dm, std::vector<char>* owned) {
   PetscInt pStart, pEnd, nleaves;
   const PetscInt* leaves;

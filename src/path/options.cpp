@@ -5,6 +5,8 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "cgc/core/options.hpp"
+
 namespace cgc::path {
 
 namespace {
@@ -41,12 +43,6 @@ void PathOptions::validate() const {
   need(reuse_its >= 0, "-reuse_its must be >= 0 (0: factor at every Newton iteration)");
 }
 
-PathOptions::Following following_from_name(const std::string& name) {
-  for (size_t i = 0; i < std::size(following_names); ++i)
-    if (name == following_names[i]) return static_cast<PathOptions::Following>(i);
-  throw std::invalid_argument("-path must be trace or jump, got " + name);
-}
-
 PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm, PathOptions* p) {
   PetscInt following = static_cast<PetscInt>(p->following);
   PetscFunctionBeginUser;
@@ -54,9 +50,7 @@ PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm,
   PetscCall(PetscOptionsReal("-ds_min", "smallest path step before the run stops", "", p->ds_min, &p->ds_min, nullptr));
   PetscCall(PetscOptionsInt("-max_steps", "most path steps, >= 2", "", p->max_steps, &p->max_steps, nullptr));
   PetscCall(PetscOptionsInt("-reuse_its", "keep the factorisation while GMRES needs at most this many iterations more than after it (0: factor at every Newton iteration)", "", p->reuse_its, &p->reuse_its, nullptr));
-  PetscCall(PetscOptionsEList("-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", "",
-                              following_names, static_cast<PetscInt>(std::size(following_names)),
-                              following_names[following], &following, nullptr));
+  PetscCall(read_choice_index(PetscOptionsObject, "-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", {std::begin(following_names), std::end(following_names)}, &following));
   PetscCall(PetscOptionsReal("-jump_du", "path jump: limit points located to this step in u, r0", "", p->jump_du, &p->jump_du, nullptr));
   PetscCall(PetscOptionsReal("-minimum_du", "local minima of P (pull-off, attraction) located to this tolerance in u, r0 (0: off)", "", p->minimum_du, &p->minimum_du, nullptr));
   p->following = static_cast<PathOptions::Following>(following);

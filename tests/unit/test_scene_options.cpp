@@ -51,9 +51,3 @@ TEST_CASE("indent scene options: defaults valid, bad values named", "[options]")
   bad([](auto& o) { o.path.reuse_its = -1; }, "-reuse_its");
   bad([](auto& o) { o.path.jump_du = 0; }, "-jump_du");
 }
-
-TEST_CASE("path option: trace or jump, and nothing else") {
-  CHECK(cgc::path::following_from_name("trace") == cgc::path::PathOptions::Following::trace);
-  CHECK(cgc::path::following_from_name("jump") == cgc::path::PathOptions::Following::jump);
-  CHECK_THROWS_WITH(cgc::path::following_from_name("jumps"), Catch::Contains("-path"));
-}

@@ -18,7 +18,6 @@ namespace cgc::mesh {
 // How the serial mesh is cut across ranks.
 enum class Partitioner { metis, ptscotch, simple };
 
-Partitioner partitioner_from_name(const std::string& name);  // throws, naming the choices
 
 // Collective. `mesh` is read on rank 0 only (other ranks may pass an empty one). On return `dm`
 // is distributed with `partitioner`, its coordinates and labels in place.

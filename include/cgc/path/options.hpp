@@ -69,9 +69,6 @@ struct PathOptions {
   void validate() const;      // throws std::invalid_argument naming the option
 };
 
-// "trace" or "jump" (the option -path); throws std::invalid_argument naming -path otherwise.
-PathOptions::Following following_from_name(const std::string& name);
-
 // Reads the path options every app offers (-ds_max, -ds_min, -max_steps, -reuse_its, -path,
 // -jump_du, -minimum_du) into p, inside the caller's PetscOptionsBegin/End block; p's values
 // are the defaults. (PETSc itself refuses a -path outside its list; comm is the block's.)
