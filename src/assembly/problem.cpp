@@ -114,6 +114,22 @@ PetscErrorCode Problem::assemble_bulk(const Request& q, const PetscScalar* xl, P
   PetscFunctionReturn(0);
 }
 
+template <int N, class Dofs, class Result>
+PetscErrorCode Problem::add_interaction(const Request& q, const Dofs& e, const Result& res, int body, PetscScalar* rl,
+                                        bool* added) const {
+  PetscFunctionBeginUser;
+  *added = res.force.allFinite() && res.tangent.allFinite();
+  if (!*added) {
+    *q.domain_error = true;  // a penetration the law cannot represent
+    PetscFunctionReturn(0);
+  }
+  if (rl)
+    for (int i = 0; i < N; ++i) rl[e.dof[i]] += res.force(i);
+  if (q.J) PetscCall((add_block<N, N>(q.J, e.gidx, e.gidx, res.tangent, e.drive, q.col_u)));
+  if (q.load_force && body == spec_.load_body) *q.load_force += res.total_force;
+  PetscFunctionReturn(0);
+}
+
 template <int D>
 PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl, PetscScalar* rl) {
   using FaceT = typename KernelsOf<D>::Face;
@@ -139,14 +155,9 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
       PetscCall(coupling.error);
     }
     if (bf) continue;
-    if (!res.force.allFinite() || !res.tangent.allFinite()) {
-      *q.domain_error = true;  // a penetration the law cannot represent
-      continue;
-    }
-    if (rl)
-      for (int i = 0; i < nf; ++i) rl[e.dof[i]] += res.force(i);
-    if (q.J) PetscCall((add_block<nf, nf>(q.J, e.gidx, e.gidx, res.tangent, e.drive, q.col_u)));
-    if (q.load_force && face.body == spec_.load_body) *q.load_force += res.total_force;
+    bool added;
+    PetscCall(add_interaction<nf>(q, e, res, face.body, rl, &added));
+    if (!added) continue;
     if (q.contact_force)
       for (int i = 0; i < nf; ++i) (*q.contact_force)[e.dof[i]] += res.force(i);
     if (q.contact_area) {
@@ -181,14 +192,8 @@ PetscErrorCode Problem::assemble_body_force(const Request& q, const PetscScalar*
         res = element::body_contact<CellT>(e.x, spec_.law, *s.mesh, spec_.body_gauss, lin, q.J ? &coupling : nullptr);
         PetscCall(coupling.error);
       }
-      if (!res.force.allFinite() || !res.tangent.allFinite()) {
-        *q.domain_error = true;
-        continue;
-      }
-      if (rl)
-        for (int i = 0; i < nd; ++i) rl[e.dof[i]] += res.force(i);
-      if (q.J) PetscCall((add_block<nd, nd>(q.J, e.gidx, e.gidx, res.tangent, e.drive, q.col_u)));
-      if (q.load_force && cs.body == spec_.load_body) *q.load_force += res.total_force;
+      bool added;
+      PetscCall(add_interaction<nd>(q, e, res, cs.body, rl, &added));
     }
   PetscFunctionReturn(0);
 }

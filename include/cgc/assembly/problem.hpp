@@ -115,6 +115,12 @@ private:
   PetscErrorCode assemble_contact(const Request& q, const PetscScalar* xl, PetscScalar* rl);
   template <int D>
   PetscErrorCode assemble_body_force(const Request& q, const PetscScalar* xl, PetscScalar* rl);
+  // An interaction element's (SF face or BF cell of `body`) force and tangent into the residual,
+  // the Jacobian and the load; a state the law cannot represent is a domain error instead
+  // (*added false).
+  template <int N, class Dofs, class Result>
+  PetscErrorCode add_interaction(const Request& q, const Dofs& e, const Result& res, int body, PetscScalar* rl,
+                                 bool* added) const;
 
   OwnedDM dm_;
   ProblemSpec spec_;
