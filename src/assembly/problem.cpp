@@ -5,6 +5,7 @@
 #include "cgc/assembly/element_matrix.hpp"
 #include "cgc/assembly/log_events.hpp"
 #include "cgc/assembly/solver_aids.hpp"
+#include "cgc/core/options.hpp"
 #include "cgc/mesh/faces.hpp"
 
 namespace cgc::assembly {
@@ -42,6 +43,36 @@ PetscErrorCode Problem::setup() {
   for (const ContactSpec& cs : spec_.contacts)
     if (cs.neighbour > 0) neighbours.push_back(cs.neighbour);
   PetscCall(neighbours_.setup(dm_, dofs_, cells_, neighbours));
+  if (spec_.kinematics == element::Kinematics::small) {
+    PetscCheck(spec_.formulation == Formulation::SF, comm(), PETSC_ERR_SUP,
+               "the linear theory (-kinematics small) is built for the surface force (-formulation SF) only");
+    if (dim_ == 2) PetscCall(pair_faces<2>());
+    else PetscCall(pair_faces<3>());
+  }
+  PetscFunctionReturn(0);
+}
+
+template <int D>
+PetscErrorCode Problem::pair_faces() {
+  using FaceT = typename KernelsOf<D>::Face;
+  PetscFunctionBeginUser;
+  for (const ContactSpec& cs : spec_.contacts)
+    if (cs.neighbour > 0 && !reference_surfaces_.count(cs.neighbour))  // set up at the reference positions
+      reference_surfaces_[cs.neighbour] = std::make_unique<element::NeighbourSurface>(*neighbours_.surface(cs.neighbour).mesh);
+  PetscCall(VecZeroEntries(x_local_));
+  const PetscScalar* xl;
+  PetscCall(VecGetArrayRead(x_local_, &xl));
+  face_pairs_.assign(faces_.size(), {});
+  for (std::size_t i = 0; i < faces_.size(); ++i) {
+    if (faces_[i].contact->obstacle) continue;
+    ElementDofs<D, FaceT::nodes> e;
+    dofs_.element<D, FaceT::nodes>(first<FaceT::nodes>(faces_[i].nodes), xl, &e);
+    PetscCall(guard(comm(), [&] {
+      face_pairs_[i] = element::pair_face<FaceT>(e.X, *reference_surfaces_.at(faces_[i].contact->neighbour),
+                                                 spec_.load_direction, spec_.contact_gauss);
+    }));
+  }
+  PetscCall(VecRestoreArrayRead(x_local_, &xl));
   PetscFunctionReturn(0);
 }
 
@@ -139,32 +170,53 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
   const bool bf = spec_.formulation == Formulation::BF;
   if (bf && !q.samples) PetscFunctionReturn(0);
   const element::Linearise lin = q.J && !bf ? element::Linearise::yes : element::Linearise::no;
-  for (const Face& face : faces_) {
+  for (std::size_t i = 0; i < faces_.size(); ++i) {
+    const Face& face = faces_[i];
     ElementDofs<D, FaceT::nodes> e;
     dofs_.element<D, FaceT::nodes>(first<FaceT::nodes>(face.nodes), xl, &e);
     SampleSink sink(D, q.samples);
     element::PointSink* points = q.samples && face.body == q.sample_body ? &sink : nullptr;
     element::FaceContact<FaceT> res;
-    if (face.contact->obstacle) {
-      res = element::face_contact<FaceT>(e.x, spec_.law, *face.contact->obstacle, spec_.contact_gauss, lin, points);
-    } else {
-      const GatheredSurface& s = neighbours_.surface(face.contact->neighbour);
-      CouplingToMatrix<nf, FaceT> coupling(q.J, e.gidx, s, q.col_u);
-      res = element::face_contact<FaceT>(e.x, spec_.law, *s.mesh, spec_.contact_gauss, lin, q.J && !bf ? &coupling : nullptr,
-                                         points);
-      PetscCall(coupling.error);
-    }
+    PetscCall(face_force<D>(i, e, q, lin, points, &res));
     if (bf) continue;
     bool added;
     PetscCall(add_interaction<nf>(q, e, res, face.body, rl, &added));
     if (!added) continue;
     if (q.contact_force)
-      for (int i = 0; i < nf; ++i) (*q.contact_force)[e.dof[i]] += res.force(i);
+      for (int k = 0; k < nf; ++k) (*q.contact_force)[e.dof[k]] += res.force(k);
     if (q.contact_area) {
       const double area = face_area<FaceT>(e.x);
       for (int a = 0; a < FaceT::nodes; ++a) (*q.contact_area)[face.nodes[a]] += area / FaceT::nodes;
     }
   }
+  PetscFunctionReturn(0);
+}
+
+template <int D, class FaceT, class Dofs>
+PetscErrorCode Problem::face_force(std::size_t i, const Dofs& e, const Request& q, element::Linearise lin,
+                                   element::PointSink* points, element::FaceContact<FaceT>* res) {
+  constexpr int nf = FaceT::ndof;
+  const Face& face = faces_[i];
+  const bool small = spec_.kinematics == element::Kinematics::small;
+  const bool linearise = lin == element::Linearise::yes;
+  PetscFunctionBeginUser;
+  if (face.contact->obstacle) {
+    const model::RigidObstacle& obstacle = *face.contact->obstacle;
+    *res = small ? element::linear_face_contact<FaceT>(e.X, e.x, spec_.law, obstacle, spec_.load_direction,
+                                                       spec_.contact_gauss, lin, points)
+                 : element::face_contact<FaceT>(e.x, spec_.law, obstacle, spec_.contact_gauss, lin, points);
+    PetscFunctionReturn(0);
+  }
+  const GatheredSurface& s = neighbours_.surface(face.contact->neighbour);
+  CouplingToMatrix<nf, FaceT> coupling(q.J, e.gidx, s, q.col_u);
+  element::FaceCouplingSink<FaceT>* sink = linearise ? &coupling : nullptr;
+  if (small)
+    *res = element::linear_face_contact<FaceT>(e.X, e.x, spec_.law, face_pairs_[i],
+                                               *reference_surfaces_.at(face.contact->neighbour), *s.mesh,
+                                               spec_.contact_gauss, lin, sink, points);
+  else
+    *res = element::face_contact<FaceT>(e.x, spec_.law, *s.mesh, spec_.contact_gauss, lin, sink, points);
+  PetscCall(coupling.error);
   PetscFunctionReturn(0);
 }
 

@@ -25,6 +25,8 @@ void SphereSceneOptions::validate() const {
   need(cutoff > 2.0, "-cutoff (law cut-off, in r0) must be > 2", cutoff);
   need(formulation == assembly::Formulation::SF || cutoff <= 100,
        "-formulation BF integrates every cell within the cut-off: -cutoff must be <= 100 r0", cutoff);
+  need(kinematics == element::Kinematics::finite || formulation == assembly::Formulation::SF,
+       "-kinematics small (the linear theory) is built for -formulation SF only");
   need(body_quadrature >= 1 && body_quadrature <= element::max_body_gauss,
        "-body_quadrature must be in [1, " + std::to_string(element::max_body_gauss) + "]", body_quadrature);
   need(u_start < -1.0, "-u_start (first approach, in r0) must be < -1: the bodies start apart", u_start);

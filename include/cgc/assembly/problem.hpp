@@ -7,6 +7,7 @@
 // (the whole mesh with its fields) is field_sampler.hpp; the path's solver aids solver_aids.hpp.
 #include <petscdmplex.h>
 
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "cgc/core/owned.hpp"
 #include "cgc/element/bodyforce.hpp"
 #include "cgc/element/contact.hpp"
+#include "cgc/element/linear_contact.hpp"
 #include "cgc/element/q1p0.hpp"
 #include "cgc/mesh/cell_mesh.hpp"
 #include "cgc/mesh/plex.hpp"
@@ -113,6 +115,15 @@ private:
   PetscErrorCode assemble_bulk(const Request& q, const PetscScalar* xl, PetscScalar* rl);
   template <int D>
   PetscErrorCode assemble_contact(const Request& q, const PetscScalar* xl, PetscScalar* rl);
+  // Face i's contact force by the kinematics' kernel (finite: E6 on the current surfaces;
+  // small: the linear theory, linear_contact.hpp).
+  template <int D, class FaceT, class Dofs>
+  PetscErrorCode face_force(std::size_t i, const Dofs& e, const Request& q, element::Linearise lin,
+                            element::PointSink* points, element::FaceContact<FaceT>* res);
+  // -kinematics small: each contact face's quadrature points paired along the load axis with
+  // the neighbour's reference surface, once (the pairing of the linear theory never changes).
+  template <int D>
+  PetscErrorCode pair_faces();
   template <int D>
   PetscErrorCode assemble_body_force(const Request& q, const PetscScalar* xl, PetscScalar* rl);
   // An interaction element's (SF face or BF cell of `body`) force and tangent into the residual,
@@ -130,6 +141,9 @@ private:
   std::vector<mesh::PlexCell> cells_;
   std::vector<Face> faces_;
   NeighbourExchange neighbours_;
+  // -kinematics small: the neighbours' reference surfaces (by body) and each face's pairs.
+  std::map<int, std::unique_ptr<element::NeighbourSurface>> reference_surfaces_;
+  std::vector<std::vector<element::AxialPair>> face_pairs_;
 };
 
 // The usual way in: `mesh` (read on rank 0) distributed by `partitioner`, assembled with

@@ -41,6 +41,8 @@ public:
   int n_nodes() const { return static_cast<int>(nodes_.size()); }
   int n_elements() const { return static_cast<int>(elements_.size()); }
   const std::vector<double>& coordinates() const { return coords_; }
+  // Local node indices of element e (the first nodes_per_element() entries are used).
+  const std::array<int, 4>& element_nodes(int e) const { return elements_[e]; }
 
   // Moves the nodes to the current configuration (same layout as the constructor) and rebuilds
   // the search grid, O(number of elements).
