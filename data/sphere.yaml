@@ -3,9 +3,9 @@
 gamma_l: 52.5        # R0 / r0 (R0 = 21 nm, r0 = 0.4 nm)
 gamma_w: 11.55       # E / w0, adhesion strength
 E1: 1.0              # sphere
-nu1: 0.0
+nu1: 0.499           # rubber (MODEL.md §3); 0 is the compressible variant
 E2: 1.0              # half-space block
-nu2: 0.0
+nu2: 0.499
 rigid_flat: false    # true: the reduced model, a sphere on a rigid flat with the same E*
 h: 0.5               # element size at the contact, r0
 fine_extent: 0.6     # radius of the zone of size h, R0

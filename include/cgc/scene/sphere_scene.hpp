@@ -18,8 +18,9 @@ namespace cgc::scene {
 
 struct SphereSceneOptions {
   ModelNumbers numbers{52.5, 11.55};  // gamma_L = R0 / r0 (R0 the sphere radius), gamma_W = E / w0
-  ElasticBody sphere;        // -E1, -nu1
-  ElasticBody block;         // -E2, -nu2 (or the rigid flat's equivalent, see rigid_flat)
+  // MODEL.md §3: both bodies the film's rubber (nu = 0.499); nu = 0 is a studied variant.
+  ElasticBody sphere{1.0, 0.499};  // -E1, -nu1
+  ElasticBody block{1.0, 0.499};   // -E2, -nu2 (or the rigid flat's equivalent, see rigid_flat)
   // The reduced model: a rigid flat instead of the block, with the sphere's modulus set so that
   // E* (linear theory) is the same as the two deformable bodies'.
   bool rigid_flat = false;
