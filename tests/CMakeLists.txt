@@ -57,6 +57,9 @@ cgc_refusal_test(maugis negative_lambda "-lambda must be > 0" "-lambda|-1")
 cgc_refusal_test(maugis unknown_option "unknown option -bogus" "-bogus|1")
 cgc_refusal_test(maugis infinite_stress_unit "-E1 must be > 0 and finite" "-E1|inf")
 cgc_refusal_test(maugis radius_twice "give -R or -gamma_l, not both" "-R|10|-gamma_l|10")
+cgc_refusal_test(halfspace too_few_rings "-rings must be in [50, 4000]" "-rings|10")
+cgc_refusal_test(halfspace unknown_profile "-profile must be sphere or paraboloid, got cone" "-profile|cone")
+cgc_refusal_test(halfspace sphere_option_checked "-nu1" "-nu1|0.5")
 
 # -help lists the options with their defaults and stops before the case runs.
 function(cgc_help_test app option)
@@ -67,6 +70,7 @@ endfunction()
 cgc_help_test(indent "-gamma_w <1000.")
 cgc_help_test(sphere "-gamma_w <11.55")
 cgc_help_test(maugis "-lambda <1.3")
+cgc_help_test(halfspace "-rings <now 400")
 
 # The layering rule of docs/architecture.md: a layer includes only the layers below it.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -18,16 +18,40 @@ struct Constraint {
 // The path metric's weight of a gap component (halfspace_path.hpp).
 double gap_weight(const HalfSpace& s) { return 1.0 / s.size(); }
 
-// [J 1; c_h^T c_u]: the Jacobian of F bordered by the constraint, factored.
-Eigen::PartialPivLU<Eigen::MatrixXd> bordered(const HalfSpace& s, const Eigen::VectorXd& h, const Constraint& c) {
+// [J 1; c_h^T c_u]: the Jacobian of F bordered by the constraint.
+Eigen::MatrixXd bordered(const HalfSpace& s, const Eigen::VectorXd& h, const Constraint& c) {
   const int n = s.size();
   Eigen::MatrixXd M(n + 1, n + 1);
   M.topLeftCorner(n, n) = s.jacobian(h);
   M.topRightCorner(n, 1).setOnes();
   M.bottomLeftCorner(1, n) = c.c_h.transpose();
   M(n, n) = c.c_u;
-  return Eigen::PartialPivLU<Eigen::MatrixXd>(M);
+  return M;
 }
+
+// The product of the bordered Jacobian with z, at the cost of one product with C.
+Eigen::VectorXd bordered_times(const HalfSpace& s, const Eigen::VectorXd& h, const Constraint& c, const Eigen::VectorXd& z) {
+  const int n = s.size();
+  Eigen::VectorXd y(n + 1);
+  y.head(n) = z.head(n) - s.influence() * s.traction_slope(h).cwiseProduct(z.head(n));
+  y.head(n).array() += z(n);
+  y(n) = c.c_h.dot(z.head(n)) + c.c_u * z(n);
+  return y;
+}
+
+// The LU of the bordered Jacobian at a nearby state, kept across iterations and steps: the
+// factorisation is the cost (n^3/3 against n^2 for a product with C), and one a step old still
+// serves the corrector as a chord and the tangent as a preconditioner.
+struct Factorisation {
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  bool valid = false;
+  int count = 0;
+  void factor(const HalfSpace& s, const Eigen::VectorXd& h, const Constraint& c) {
+    lu.compute(bordered(s, h, c));
+    valid = true;
+    ++count;
+  }
+};
 
 struct Solved {
   Eigen::VectorXd h;
@@ -36,17 +60,32 @@ struct Solved {
   bool converged;
 };
 
-// Newton on [F(h, u); <c, x> - target] = 0 from (h, u). A step may lower no gap by more than
-// half: the repulsive wall grows as h^-9 and an undamped step through it lands at h <= 0.
-Solved correct(const HalfSpace& s, Eigen::VectorXd h, double u, const Constraint& c, double tolerance, int max_its) {
+// Newton on [F(h, u); <c, x> - target] = 0 from (h, u), refactoring only when the kept
+// factorisation fails to halve the residual in an iteration. A step may lower no gap by more
+// than half: the repulsive wall grows as h^-9 and an undamped step through it lands at h <= 0.
+Solved correct(const HalfSpace& s, Eigen::VectorXd h, double u, const Constraint& c, double tolerance, int max_its,
+               Factorisation* f, bool give_up = true) {
   const int n = s.size();
   Eigen::VectorXd G(n + 1);
+  double last = std::numeric_limits<double>::infinity();
+  bool fresh = false;  // factored at the last iterate
   for (int it = 0;; ++it) {
     G.head(n) = s.residual(h, u);
     G(n) = c.c_h.dot(h) + c.c_u * u - c.target;
-    if (!G.allFinite() || it > max_its) return {h, u, it, false};
+    const double norm = G.lpNorm<Eigen::Infinity>();
+    if (!std::isfinite(norm) || it > max_its) return {h, u, it, false};
     if (G.head(n).lpNorm<Eigen::Infinity>() <= tolerance && std::abs(G(n)) <= tolerance) return {h, u, it, true};
-    const Eigen::VectorXd dx = bordered(s, h, c).solve(-G);
+    if (!f->valid || norm > 0.5 * last) {
+      // A residual that doubles under a Jacobian of the last iterate: the step is too long for
+      // Newton (the trace halves it). Located events insist: their steps are within a trace's.
+      if (fresh && norm > 2 * last && give_up) return {h, u, it, false};
+      f->factor(s, h, c);
+      fresh = true;
+    } else {
+      fresh = false;
+    }
+    last = norm;
+    const Eigen::VectorXd dx = f->lu.solve(-G);
     double alpha = 1.0;
     for (int i = 0; i < n; ++i)
       if (dx(i) < 0) alpha = std::min(alpha, 0.5 * h(i) / -dx(i));
@@ -55,17 +94,40 @@ Solved correct(const HalfSpace& s, Eigen::VectorXd h, double u, const Constraint
   }
 }
 
+// The solution t of [J 1; c^T] t = e_{n+1} at h, by iterative refinement on the kept
+// factorisation (refactored at h if that does not converge): the tangent must be exact, since
+// its u component locates the limit points.
+Eigen::VectorXd tangent_direction(const HalfSpace& s, const Eigen::VectorXd& h, const Constraint& c, Factorisation* f) {
+  const int n = s.size();
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(n + 1);
+  e(n) = 1.0;
+  if (f->valid) {
+    Eigen::VectorXd t = f->lu.solve(e);
+    double last = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 60; ++k) {
+      const Eigen::VectorXd r = e - bordered_times(s, h, c, t);
+      const double norm = r.lpNorm<Eigen::Infinity>();
+      if (norm <= 1e-13 * t.lpNorm<Eigen::Infinity>()) return t;
+      if (!(norm < 0.7 * last)) break;
+      last = norm;
+      t += f->lu.solve(r);
+    }
+  }
+  f->factor(s, h, c);
+  return f->lu.solve(e);
+}
+
 double metric_dot(const HalfSpace& s, const Eigen::VectorXd& h1, double u1, const Eigen::VectorXd& h2, double u2) {
   return gap_weight(s) * h1.dot(h2) + u1 * u2;
 }
 
 // The state at a solution (h, u): the unit tangent from [J 1; c^T] t = [0; 1] (c^T t = 1 orients
 // it along the previous one, whose weighted copy c is), the load, the contact radius.
-PathState complete(const HalfSpace& s, const Solved& x, const Constraint& c, int folds_before, double du_before) {
+PathState complete(const HalfSpace& s, const Solved& x, const Constraint& c, int folds_before, double du_before,
+                   Factorisation* f) {
   const int n = s.size();
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
-  rhs(n) = 1.0;
-  Eigen::VectorXd t = bordered(s, x.h, c).solve(rhs);
+  const int count = f->count;
+  const Eigen::VectorXd t = tangent_direction(s, x.h, c, f);
   PathState st;
   st.h = x.h;
   st.u = x.u;
@@ -77,6 +139,7 @@ PathState complete(const HalfSpace& s, const Solved& x, const Constraint& c, int
   st.a = s.contact_radius(x.h);
   st.folds = folds_before + (st.du * du_before < 0 ? 1 : 0);
   st.newton_its = x.its;
+  st.factorisations = f->count - count;
   return st;
 }
 
@@ -86,26 +149,33 @@ Constraint keller(const HalfSpace& s, const PathState& from, double sigma) {
   return c;
 }
 
-// advance() with the corrector's iteration limit and its iteration count.
+// advance() with the corrector's iteration limit, the kept factorisation and the cost counts.
 std::optional<PathState> step(const HalfSpace& s, const PathState& from, double sigma, double tolerance, int max_its,
-                              int* its) {
+                              Factorisation* f, Trace* cost, bool give_up = true) {
   const Constraint c = keller(s, from, sigma);
-  const Solved x = correct(s, from.h + sigma * from.dh, from.u + sigma * from.du, c, tolerance, max_its);
-  *its += x.its;
-  if (!x.converged) return std::nullopt;
-  return complete(s, x, c, from.folds, from.du);
+  const int count = f->count;
+  const Solved x = correct(s, from.h + sigma * from.dh, from.u + sigma * from.du, c, tolerance, max_its, f, give_up);
+  cost->newton_iterations += x.its;
+  std::optional<PathState> st;
+  if (x.converged) st = complete(s, x, c, from.folds, from.du, f);
+  else f->valid = false;  // (factored at an iterate that went astray)
+  cost->factorisations += f->count - count;
+  if (st) st->factorisations = f->count - count;
+  return st;
 }
 
-PathState start(const HalfSpace& s, const TraceOptions& o, int* its) {
+PathState start(const HalfSpace& s, const TraceOptions& o, Factorisation* f, Trace* cost) {
   const Constraint fixed_u{Eigen::VectorXd::Zero(s.size()), 1.0, o.u_start};
-  const Solved x = correct(s, s.undeformed_gap(o.u_start), o.u_start, fixed_u, o.tolerance, 50);
-  *its += x.its;
+  const Solved x = correct(s, s.undeformed_gap(o.u_start), o.u_start, fixed_u, o.tolerance, 50, f);
+  cost->newton_iterations += x.its;
   if (!x.converged) {
     std::ostringstream m;
     m << "half-space oracle: no equilibrium found at u_start = " << o.u_start << " (start further apart)";
     throw std::runtime_error(m.str());
   }
-  return complete(s, x, fixed_u, 0, 1.0);
+  PathState st = complete(s, x, fixed_u, 0, 1.0, f);
+  cost->factorisations += f->count;
+  return st;
 }
 
 bool sign_changes(double f0, double f1) { return (f0 > 0) != (f1 > 0); }
@@ -118,7 +188,7 @@ void TraceOptions::validate() const {
   check(std::isfinite(u_start), "u_start must be finite");
   check(ds_min > 0 && ds_first >= ds_min && ds_max >= ds_first, "steps must satisfy 0 < ds_min <= ds_first <= ds_max");
   check(growth >= 1, "growth must be >= 1");
-  check(easy_iterations >= 1 && max_iterations >= easy_iterations, "need 1 <= easy_iterations <= max_iterations");
+  check(easy_factorisations >= 1 && max_iterations >= 1, "need easy_factorisations >= 1 and max_iterations >= 1");
   check(turn_cos > -1 && turn_cos < 1, "turn_cos must be in (-1, 1)");
   check(max_steps >= 1, "max_steps must be >= 1");
   check(tolerance > 0, "tolerance must be > 0");
@@ -127,14 +197,16 @@ void TraceOptions::validate() const {
 }
 
 std::optional<PathState> advance(const HalfSpace& system, const PathState& from, double sigma, double tolerance) {
-  int its = 0;
-  return step(system, from, sigma, tolerance, 40, &its);
+  Trace cost;
+  Factorisation f;
+  return step(system, from, sigma, tolerance, 60, &f, &cost, false);
 }
 
 Trace trace_path(const HalfSpace& s, const TraceOptions& o) {
   o.validate();
   Trace trace;
-  trace.states.push_back(start(s, o, &trace.newton_iterations));
+  Factorisation f;
+  trace.states.push_back(start(s, o, &f, &trace));
   double ds = o.ds_first;
   while (static_cast<int>(trace.states.size()) <= o.max_steps) {
     PathState& last = trace.states.back();
@@ -142,7 +214,7 @@ Trace trace_path(const HalfSpace& s, const TraceOptions& o) {
       trace.completed = true;
       return trace;
     }
-    std::optional<PathState> next = step(s, last, ds, o.tolerance, o.max_iterations, &trace.newton_iterations);
+    std::optional<PathState> next = step(s, last, ds, o.tolerance, o.max_iterations, &f, &trace);
     if (!next || metric_dot(s, next->dh, next->du, last.dh, last.du) < o.turn_cos) {
       ds *= 0.5;
       if (ds < o.ds_min) {
@@ -154,7 +226,7 @@ Trace trace_path(const HalfSpace& s, const TraceOptions& o) {
       continue;
     }
     last.ds = ds;
-    if (next->newton_its <= o.easy_iterations) ds = std::min(ds * o.growth, o.ds_max);
+    if (next->factorisations <= o.easy_factorisations) ds = std::min(ds * o.growth, o.ds_max);
     trace.states.push_back(std::move(*next));
   }
   trace.diagnosis = "max_steps reached";

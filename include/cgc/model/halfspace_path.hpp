@@ -31,7 +31,8 @@ struct PathState {
   double P = 0, dP = 0;   // load and dP/ds
   double a = 0;           // contact radius (HalfSpace::contact_radius)
   int folds = 0;          // limit points of u passed before it: odd = unstable under displacement control
-  int newton_its = 0;
+  int newton_its = 0;      // corrector iterations that reached it
+  int factorisations = 0;  // LU factorisations they and its tangent took
   double ds = 0;          // the step from it to the next state of its trace (0: the last)
   bool stable() const { return folds % 2 == 0; }
 };
@@ -41,9 +42,9 @@ struct TraceOptions {
   double ds_first = 0.05;   // first step, in the path metric (r0)
   double ds_max = 0.25;
   double ds_min = 1e-6;     // below it the trace stops with a diagnosis
-  double growth = 1.5;      // step growth after a step of at most easy_iterations
-  int easy_iterations = 4;
-  int max_iterations = 15;  // a corrector that needs more is repeated with half the step
+  double growth = 1.5;      // step growth after a step of at most easy_factorisations LUs
+  int easy_factorisations = 2;  // (the corrector's and the tangent's)
+  int max_iterations = 25;  // a corrector that needs more is repeated with half the step
   // A step is repeated shorter when the tangent turns by more than acos(turn_cos) over it, so
   // that the bends of the S-curve are resolved.
   double turn_cos = 0.9;
@@ -59,6 +60,7 @@ struct Trace {
   bool completed = false;         // reached a_end or u_end
   std::string diagnosis;          // why not, if not
   int newton_iterations = 0;      // all corrector iterations, rejected steps included
+  int factorisations = 0;         // all LU factorisations
 };
 
 // Throws std::invalid_argument on bad options, std::runtime_error if no state exists at u_start.
