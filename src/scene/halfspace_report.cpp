@@ -109,6 +109,7 @@ io::Json summary_json(const HalfSpaceScene& s, const HalfSpaceResults& r) {
   j.set("fine_radius_over_R0", s.opt.sphere.mesh.fine_extent).set("outer_radius_over_R0", sys.rings().edge.back() / U.R);
   j.set("R0_over_r0", U.R).set("E_star", sys.E_star()).set("w0", sys.law().w0).set("dgamma", model::work_of_adhesion(sys.law()));
   j.set("tabor", hs::tabor_parameter(sys.law(), U.R, sys.E_star())).set("lambda", s.maugis.lambda()).set("lambda_implied", s.implied.lambda());
+  j.set("limit_points", static_cast<long>(r.limit_points));
   j.set("pulloff_load_control", state_json(s, least));
   j.set("pulloff_displacement_control", jump_json(s, r.pulloff, r.pulloff_lands));
   j.set("jump_in", jump_json(s, r.jump_in, r.jump_in_lands));
@@ -177,6 +178,9 @@ PetscErrorCode print_summary(MPI_Comm comm, const HalfSpaceScene& s, const HalfS
   if (r.jump_in)
     PetscCall(PetscPrintf(comm, "  jump-in:                        u/R0 = %.6f, P/(E R0^2) = %.6e (Maugis: u/R0 = %.6f)\n", r.jump_in->u / U.R,
                           r.jump_in->P / U.F, (jump.delta - gap) / U.R));
+  if (r.limit_points > 2)
+    PetscCall(PetscPrintf(comm, "  WARNING: %d limit points of u, more than the S-curve's two: the rings are too coarse for the contact edge (raise -rings)\n",
+                          r.limit_points));
   if (r.at_a_report)
     PetscCall(PetscPrintf(comm, "  at a = %.2f R0:                 P/(E R0^2) = %.6e, u/R0 = %.6f\n", s.a_report / U.R, r.at_a_report->P / U.F,
                           r.at_a_report->u / U.R));

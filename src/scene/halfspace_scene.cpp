@@ -95,6 +95,7 @@ bool on_branch(path::RecordTarget::Branch b, const hs::PathState& st) {
 void locate_jumps(const HalfSpaceScene& s, HalfSpaceResults* r) {
   const double tol = s.trace.tolerance;
   const std::vector<hs::PathState> limits = hs::limit_points(s.system, r->trace, tol);
+  r->limit_points = static_cast<int>(limits.size());
   if (limits.size() < 2) return;  // (a monotonic curve: no jump either way)
   r->jump_in = limits[0];
   r->pulloff = limits[1];

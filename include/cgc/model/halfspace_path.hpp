@@ -4,7 +4,9 @@
 //   [ F(h, u)             ]       [ I - C diag(T')   1   ]
 //   [ <t, x - x_k> - sigma ] = 0,  [ t_h^T / n        t_u ]  its Jacobian,
 // with the metric <x, y> = (1/n) sum_i x_h,i y_h,i + x_u y_u (n rings: a rigid shift of every
-// gap by du counts as du). Eigen's dense LU is enough at a few hundred rings.
+// gap by du counts as du). Eigen's dense LU is enough at a few hundred rings; a factorisation
+// is kept as a chord across iterations and steps while it contracts the residual, and the
+// tangent is refined on it to round-off, so a state costs one or two LUs.
 //
 // The linear elastic problem is reversible: approach and retraction follow the same curve, so
 // one pass from the bodies apart into contact holds every state of both (jump-in, the unstable

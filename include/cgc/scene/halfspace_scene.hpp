@@ -54,6 +54,9 @@ struct HalfSpaceResults {
   // The limit points of u: jump-in on approach, pull-off on retraction (displacement control),
   // and the stable states at the same u where the experiment lands.
   std::optional<model::halfspace::PathState> jump_in, jump_in_lands, pulloff, pulloff_lands;
+  // How many limit points of u the path has: the S-curve's two, or none; more are the rings'
+  // artefact (the contact edge held at each ring: too few rings for the edge's zone).
+  int limit_points = 0;
   std::optional<model::halfspace::PathState> at_a_report;  // a = a_report on the stable contact branch
   std::vector<std::optional<model::halfspace::PathState>> recorded;  // per HalfSpaceScene::record
   double wall_seconds = 0;
