@@ -20,6 +20,7 @@
 #include "cgc/model/halfspace_path.hpp"
 #include "cgc/model/law.hpp"
 #include "cgc/model/maugis.hpp"
+#include "cgc/scene/halfspace_scene.hpp"
 #include "relative_error.hpp"
 
 namespace {
@@ -305,4 +306,54 @@ TEST_CASE("halfspace: the load is the integral of 2 pi rho p over the surface", 
   CHECK(gap[0] < 1e-3);
   CHECK(gap[1] < gap[0] / 3);
   CHECK(gap[2] < gap[1] / 3);
+}
+
+TEST_CASE("halfspace scene: the located states are what they claim", "[halfspace]") {
+  // The sphere scene's defaults at 150 rings within 0.3 R0 (rings of 0.13 r0), to a = 0.2 R0.
+  cgc::scene::HalfSpaceSceneOptions opt;
+  opt.rings = 150;
+  opt.sphere.mesh.fine_extent = 0.3;
+  opt.sphere.record_a = {0.05, 0.186};  // (the first paired by load on the unstable branch, the second by a)
+  REQUIRE_NOTHROW(opt.validate());
+  cgc::scene::HalfSpaceScene scene = cgc::scene::halfspace_scene(opt);
+  scene.trace.a_end = 0.2 * opt.sphere.R();
+  const cgc::scene::HalfSpaceResults r = cgc::scene::run_halfspace(scene);
+  REQUIRE(r.trace.completed);
+  REQUIRE(r.limit_points == 2);
+  REQUIRE(r.jump_in);
+  REQUIRE(r.jump_in_lands);
+  REQUIRE(r.pulloff);
+  REQUIRE(r.pulloff_lands);
+  REQUIRE(r.recorded.size() == 2);
+  REQUIRE(r.recorded[0]);
+  REQUIRE(r.recorded[1]);
+  const double tol = scene.trace.tolerance;
+  // Every located state is an equilibrium (to the Newton tolerance, in r0).
+  for (const hs::PathState* st : {&r.load_pulloff, &*r.jump_in, &*r.jump_in_lands, &*r.pulloff, &*r.pulloff_lands, &*r.recorded[0], &*r.recorded[1]})
+    CHECK(scene.system.residual(st->h, st->u).lpNorm<Eigen::Infinity>() <= tol);
+  // Limit points of u in order (a maximum, then a minimum), and the experiment lands at their u:
+  // from the jump-in on the stable contact branch, from the pull-off on the branch apart.
+  CHECK(std::abs(r.jump_in->du) < 1e-9);
+  CHECK(std::abs(r.pulloff->du) < 1e-9);
+  CHECK(r.pulloff->u < r.jump_in->u);
+  CHECK(std::abs(r.jump_in_lands->u - r.jump_in->u) < 1e-9);
+  CHECK(r.jump_in_lands->stable());
+  CHECK(r.jump_in_lands->folds == 2);
+  CHECK(r.jump_in_lands->P < r.jump_in->P);  // (pulled in: more attraction)
+  CHECK(std::abs(r.pulloff_lands->u - r.pulloff->u) < 1e-9);
+  CHECK(r.pulloff_lands->folds == 0);
+  CHECK(r.pulloff_lands->P > r.pulloff->P);
+  // The least load is a stationary point of P on the stable contact branch, below every state.
+  CHECK(std::abs(r.load_pulloff.dP) < 1e-9 * std::abs(r.load_pulloff.P));
+  CHECK(r.load_pulloff.folds == 2);
+  for (const hs::PathState& st : r.trace.states) CHECK(st.P >= r.load_pulloff.P);
+  // The recorded states at their targets, on their branches.
+  for (size_t k = 0; k < 2; ++k) {
+    const cgc::path::RecordTarget& t = scene.record[k];
+    const hs::PathState& st = *r.recorded[k];
+    CAPTURE(t.label);
+    const double got = t.quantity == cgc::path::RecordTarget::Quantity::a ? st.a : st.P;
+    CHECK(std::abs(got - t.value) < 1e-8 * std::max(1.0, std::abs(t.value)));
+    if (t.branch != cgc::path::RecordTarget::Branch::any) CHECK(st.stable() == (t.branch == cgc::path::RecordTarget::Branch::stable));
+  }
 }
