@@ -6,12 +6,15 @@
 #include <cmath>
 #include <vector>
 
+#include "cgc/model/law.hpp"
+#include "cgc/scene/halfspace_scene.hpp"
 #include "cgc/scene/sphere_report.hpp"
 #include "cgc/scene/sphere_scene.hpp"
 
 namespace {
 
-// The coarse CI variant: rigid flat, small-strain bulk, 1 r0 elements at the contact.
+// The coarse CI variant: rigid flat, the linear theory, 1 r0 elements at the contact; the least
+// load located between states (to 1e-3 r0 in u) rather than sampled by them.
 cgc::scene::SphereSceneOptions coarse_scene(cgc::element::Kinematics kinematics = cgc::element::Kinematics::small) {
   cgc::scene::SphereSceneOptions o;
   o.rigid_flat = true;
@@ -23,6 +26,7 @@ cgc::scene::SphereSceneOptions coarse_scene(cgc::element::Kinematics kinematics 
   o.u_start = -5.0;
   o.path.u_start = o.path.u_stop = o.u_start;
   o.path.progress = false;
+  o.path.minimum_du = 1e-3;
   o.mesh.R = o.R();
   o.validate();
   return o;
@@ -31,6 +35,7 @@ cgc::scene::SphereSceneOptions coarse_scene(cgc::element::Kinematics kinematics 
 struct Traced {
   std::vector<cgc::path::PathPoint> path;
   std::vector<cgc::path::Jump> jumps;
+  std::vector<cgc::path::PathPoint> minima;
   std::vector<double> residual;  // equilibrium residual norm at every state
   bool completed = false;
 };
@@ -64,6 +69,7 @@ Traced trace(MPI_Comm comm, const cgc::scene::SphereSceneOptions& o) {
   VecDestroy(&r);
   t.path = path.path();
   t.jumps = path.jumps();
+  t.minima = path.minima();
   t.completed = path.completed();
   return t;
 }
@@ -99,36 +105,57 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
     CAPTURE(cgc::path::to_string(j.kind), j.u, j.P_from, j.P_to, j.a_to);
     CHECK(j.landed);
   }
+  // The jump-in lands on a more adhesive state (at nu = 0.499 still without a compressive zone,
+  // as the oracle's does: a = 0 there, P = -7.2e-3 E R0^2).
   CHECK(jumps.front().kind == cgc::path::Jump::Kind::jump_in);
-  CHECK(jumps.front().a_to > 0);
+  CHECK(jumps.front().P_to < jumps.front().P_from);
   CHECK(jumps.back().kind == cgc::path::Jump::Kind::pull_off);
   CHECK(jumps.back().a_to == 0);
 
-  // Against Maugis-Dugdale (lambda = 1.3). Measured with small-strain kinematics and the rigid
-  // flat (docs/validation.md): at h = 0.25 r0 the CGC pull-off is 14.3 % stronger than Maugis'
-  // and P(a) departs from his by up to 14.3 % of |P_c| (0.05 <= a <= 0.2 R0) -- the Dugdale
-  // zone's difference from the smooth law, which does not shrink under refinement. This coarse
-  // mesh measured 13.2 % and 13.5 %: its discretisation moves them by about 1 %. The tolerance,
-  // 2.5 % of |P_c| around the refined values, holds that and the run-to-run spread of the limit
-  // points' sampling; a sign or factor error in the law, the contact force or E* moves them by
-  // far more.
-  const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, cgc::scene::sphere_maugis(o), R);
-  const double Pc = cgc::scene::sphere_maugis(o).load_control_pulloff().P;
-  CHECK((c.pulloff_load - Pc) / std::abs(Pc) == Approx(-0.143).margin(0.025));
-  CHECK(c.P_error_max == Approx(0.143).margin(0.025));
-  CHECK(c.compared_states >= 5);
+  // Against the half-space oracle (apps/halfspace: the same law, E* and sphere profile in the
+  // linear theory, converged to 1e-5 in its rings). What separates the two is the finite
+  // element discretisation and the finite body (a hemisphere driven at its equator, not a
+  // half-space). Measured (docs/validation.md): the least load at this mesh (h = 1 r0) is
+  // 0.59 % above the oracle's, at h = 0.5 r0 0.10 % below; the discretisation at h = 1 r0 is
+  // thus about 0.7 %, the finite body at the pull-off's contact radius (0.11 R0) about 0.1 %.
+  // 1.5 % holds both with margin; a factor error in the law, the contact force or E*, or the
+  // hybrid kinematics this replaced (9 % off), is far outside.
+  const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, cgc::scene::sphere_maugis(o), R, t.minima);
+  cgc::scene::HalfSpaceSceneOptions ho;
+  ho.sphere = o;
+  const cgc::scene::HalfSpaceResults oracle = cgc::scene::run_halfspace(cgc::scene::halfspace_scene(ho));
+  const double Pc = oracle.load_pulloff.P;
+  CHECK((c.pulloff_load - Pc) / std::abs(Pc) == Approx(0).margin(0.015));
+  // The state paired with Maugis' a = 0.186 R0 (r_s = 0.132 R0, near the pull-off): P within 1 %
+  // of |P_c| of the oracle's at the same contact radius (measured 0.46 %, the same sources).
+  // (At r_s = 0.30 and 0.39 R0 they differ by 7 % and 12 %: there the hemisphere is no longer a
+  // half-space -- the finite body, measured in docs/validation.md, not asserted.)
+  REQUIRE(oracle.recorded.size() > 1);
+  REQUIRE(oracle.recorded[1]);
+  // The path lands on each target contact radius to record_tol (1e-4 r0) on the approach.
+  const auto paired = std::find_if(t.path.begin(), t.path.end(), [&](const cgc::path::PathPoint& p) {
+    return std::abs(p.a - oracle.recorded[1]->a) <= o.path.record_tol;
+  });
+  REQUIRE(paired != t.path.end());
+  CHECK((paired->P - oracle.recorded[1]->P) / std::abs(Pc) == Approx(0).margin(0.01));
 }
 
-TEST_CASE("coarse sphere scene, finite strain: pull-off within its measured band") {
-  // Finite strain, same coarse mesh: at h = 0.25 r0 the pull-off is 9.9 % stronger than Maugis'
-  // (its kinematics account for 4 % of the 14 % above); this mesh measured 11.4 %. Band 2.5 % of
-  // |P_c| as above.
+TEST_CASE("coarse sphere scene, finite strain: the linear theory's pull-off to first order in the strain") {
+  // Finite strain against the same mesh in the linear theory: the two differ by the geometric
+  // nonlinearity and the densities, first order in the strain at the contact edge, whose
+  // largest value is the law's peak tension over E (0.135 at gamma_W = 11.55). Measured at
+  // this mesh: 3.0 % (nu = 0.499). A sign error in either kinematics' contact moves it by far more.
   const cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
   const Traced t = trace(PETSC_COMM_WORLD, o);
   REQUIRE(t.completed);
-  const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, cgc::scene::sphere_maugis(o), o.R());
-  const double Pc = cgc::scene::sphere_maugis(o).load_control_pulloff().P;
-  CHECK((c.pulloff_load - Pc) / std::abs(Pc) == Approx(-0.099).margin(0.025));
+  const Traced lin = trace(PETSC_COMM_WORLD, coarse_scene());
+  REQUIRE(lin.completed);
+  const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, cgc::scene::sphere_maugis(o), o.R(), t.minima);
+  const auto l = cgc::scene::compare_with_maugis(lin.path, lin.jumps, cgc::scene::sphere_maugis(o), o.R(), lin.minima);
+  cgc::model::InteractionLaw law;
+  law.w0 = o.w0();
+  const double strain = cgc::model::max_tension(law) / o.sphere.E;
+  CHECK(std::abs(c.pulloff_load - l.pulloff_load) / std::abs(l.pulloff_load) < strain);
   CHECK(c.has_jumpin);
   CHECK(c.has_pulloff_displacement);
 }
@@ -139,7 +166,7 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   // same final separation and the same load-control pull-off (the least P, on a stable part).
   // Which of the small ring-by-ring snaps of this coarse mesh it meets in between depends on
   // where each jump lands, so the two need not meet the same ones.
-  cgc::scene::SphereSceneOptions o = coarse_scene();
+  cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
   const Traced traced = trace(PETSC_COMM_WORLD, o);
   o.path.following = cgc::path::PathOptions::Following::jump;
   const Traced jumped = trace(PETSC_COMM_WORLD, o);
@@ -170,10 +197,13 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   CHECK(jj.back().a_to == 0);
   CHECK(jj.back().u == Approx(tj.back().u).margin(du));
   // At a limit point P departs from its value like the square root of the distance in u, so
-  // locating it to jump_du moves the force left there by about 0.5 % of |P_c| (measured).
+  // the last state before it, jump_du away, is off the traced force by c sqrt(jump_du): measured
+  // 1.7 % of |P_c| at the final pull-off (nu = 0.499). Extrapolated to the limit point
+  // (Jump::P_limit) it is within 1 % of |P_c| (measured 0.76 %), and nearer than that state.
   const auto model = cgc::scene::sphere_maugis(o);
   const double Pc = std::abs(model.load_control_pulloff().P);
-  CHECK(jj.back().P_from == Approx(tj.back().P_from).margin(0.01 * Pc));
+  CAPTURE(jj.back().P_from, jj.back().P_limit, tj.back().P_from);
+  CHECK(jj.back().P_limit == Approx(tj.back().P_from).margin(0.01 * Pc));
   // Extrapolated to the limit point along the softening of the last two states (Jump::P_limit),
   // the force at each jump is nearer the traced one, which is located to 1e-5 r0 (short of the
   // limit point by some 3e-4 |P_c| on the same square root). Not as much nearer as on a single
