@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "cgc/core/options.hpp"
+#include "cgc/element/dilatation.hpp"
 #include "cgc/mesh/faces.hpp"
 
 namespace cgc::assembly {
@@ -17,7 +18,7 @@ int slot(const std::vector<PetscInt>& sorted, PetscInt g) {
 }  // namespace
 
 PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::vector<mesh::PlexCell>& cells,
-                                        const std::vector<int>& bodies) {
+                                        const std::vector<int>& bodies, bool with_cells) {
   IS numbering;
   const PetscInt* gnum;
   PetscFunctionBeginUser;
@@ -37,8 +38,8 @@ PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::ve
     if (surfaces_.count(body)) continue;
     auto s = std::make_unique<GatheredSurface>();
     s->body = body;
-    std::vector<int> connectivity;
-    PetscCall(gather_faces(cells, s.get(), &connectivity));
+    Elements elements;
+    PetscCall(gather_faces(cells, with_cells, s.get(), &elements));
     PetscCall(gather_owners(s.get()));
     PetscCall(s->layout.setup(PetscObjectComm((PetscObject)dm), dim * static_cast<int>(s->owned_local.size()),
                               GatherLayout::To::all));
@@ -48,31 +49,61 @@ PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::ve
     for (size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
     PetscCall(guard(PetscObjectComm((PetscObject)dm), [&] {
       s->mesh = std::make_unique<element::NeighbourSurface>(
-          dim == 2 ? element::SurfaceKind::axisymmetric : element::SurfaceKind::quad3d, s->coords, connectivity, ids);
+          dim == 2 ? element::SurfaceKind::axisymmetric : element::SurfaceKind::quad3d, s->coords, elements.faces, ids);
+      if (with_cells) s->mesh->set_cells(elements.cells, elements.volumes);
     }));
     surfaces_[body] = std::move(s);
   }
   PetscFunctionReturn(0);
 }
 
-// Every rank's contact faces of the body as surface nodes (*connectivity), the surface's nodes
-// the sorted global vertices on them.
-PetscErrorCode NeighbourExchange::gather_faces(const std::vector<mesh::PlexCell>& cells, GatheredSurface* s,
-                                               std::vector<int>* connectivity) {
+// Every rank's contact faces of the body (and the cells under them) in surface nodes, the
+// surface's nodes the sorted global vertices on them.
+PetscErrorCode NeighbourExchange::gather_faces(const std::vector<mesh::PlexCell>& cells, bool with_cells,
+                                               GatheredSurface* s, Elements* elements) {
   std::vector<std::array<PetscInt, 4>> faces;
-  std::vector<PetscInt> mine, all;
+  std::vector<int> face_cells;
+  std::vector<PetscInt> faces_mine, faces_all, cells_mine, cells_all;
+  std::vector<double> volumes_mine;
   PetscFunctionBeginUser;
-  PetscCall(mesh::contact_faces(dm_, s->body, cells, &faces));
-  const int npf = mesh::nodes_per_face(dofs_->dim());
-  for (const auto& f : faces)
-    for (int k = 0; k < npf; ++k) mine.push_back(vertex_global_[f[k]]);
-  PetscCall(allgather(PetscObjectComm((PetscObject)dm_), mine, &all));
-  s->vertex_global = all;
+  MPI_Comm comm = PetscObjectComm((PetscObject)dm_);
+  PetscCall(mesh::contact_faces(dm_, s->body, cells, &faces, &face_cells));
+  const int npf = mesh::nodes_per_face(dofs_->dim()), npc = dofs_->dim() == 2 ? 4 : 8;
+  for (size_t f = 0; f < faces.size(); ++f) {
+    for (int k = 0; k < npf; ++k) faces_mine.push_back(vertex_global_[faces[f][k]]);
+    if (!with_cells) continue;
+    const mesh::PlexCell& cell = cells[face_cells[f]];
+    for (int k = 0; k < npc; ++k) cells_mine.push_back(vertex_global_[cell.nodes[k]]);
+    volumes_mine.push_back(reference_volume(cell));
+  }
+  PetscCall(allgather(comm, faces_mine, &faces_all));
+  PetscCall(allgather(comm, cells_mine, &cells_all));
+  PetscCall(allgather(comm, volumes_mine, &elements->volumes));
+  s->vertex_global = faces_all;
+  s->vertex_global.insert(s->vertex_global.end(), cells_all.begin(), cells_all.end());
   std::sort(s->vertex_global.begin(), s->vertex_global.end());
   s->vertex_global.erase(std::unique(s->vertex_global.begin(), s->vertex_global.end()), s->vertex_global.end());
-  connectivity->resize(all.size());
-  for (size_t i = 0; i < all.size(); ++i) (*connectivity)[i] = slot(s->vertex_global, all[i]);
+  auto slots = [&](const std::vector<PetscInt>& global, std::vector<int>* out) {
+    out->resize(global.size());
+    for (size_t i = 0; i < global.size(); ++i) (*out)[i] = slot(s->vertex_global, global[i]);
+  };
+  slots(faces_all, &elements->faces);
+  slots(cells_all, &elements->cells);
   PetscFunctionReturn(0);
+}
+
+// The volume of a local cell in the reference configuration (that of the Q1P0 element).
+double NeighbourExchange::reference_volume(const mesh::PlexCell& cell) const {
+  const int dim = dofs_->dim();
+  auto X = [&](int c, int a) { return dofs_->reference(dofs_->offset(cell.nodes[a]) + c); };
+  if (dim == 2) {
+    element::AxisymCoords x;
+    for (int a = 0; a < 4; ++a) x.col(a) << X(0, a), X(1, a);
+    return element::cell_volume(x).v;
+  }
+  element::HexCoords x;
+  for (int a = 0; a < 8; ++a) x.col(a) << X(0, a), X(1, a), X(2, a);
+  return element::cell_volume(x).v;
 }
 
 // The owners of the surface nodes contribute them, once: slot, global dofs and drives.

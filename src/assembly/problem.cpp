@@ -41,8 +41,12 @@ PetscErrorCode Problem::setup() {
   std::vector<int> neighbours;
   for (const ContactSpec& cs : spec_.contacts)
     if (cs.neighbour > 0) neighbours.push_back(cs.neighbour);
-  PetscCall(neighbours_.setup(dm_, dofs_, cells_, neighbours));
+  PetscCall(neighbours_.setup(dm_, dofs_, cells_, neighbours, current_densities()));
   PetscFunctionReturn(0);
+}
+
+bool Problem::current_densities() const {
+  return spec_.densities == Densities::current && spec_.kinematics == element::Kinematics::finite;
 }
 
 PetscErrorCode Problem::build_cells() {
@@ -56,12 +60,13 @@ PetscErrorCode Problem::build_cells() {
 
 PetscErrorCode Problem::build_faces() {
   std::vector<std::array<PetscInt, 4>> nodes;
+  std::vector<int> face_cells;
   PetscFunctionBeginUser;
   for (const ContactSpec& cs : spec_.contacts) {
     PetscCheck((cs.neighbour > 0) != (cs.obstacle != nullptr), comm(), PETSC_ERR_ARG_WRONG,
                "contact of body %d needs exactly one of a neighbour body and an obstacle", cs.body);
-    PetscCall(mesh::contact_faces(dm_, cs.body, cells_, &nodes));
-    for (const auto& f : nodes) faces_.push_back({cs.body, f, &cs});
+    PetscCall(mesh::contact_faces(dm_, cs.body, cells_, &nodes, &face_cells));
+    for (size_t f = 0; f < nodes.size(); ++f) faces_.push_back({cs.body, nodes[f], face_cells[f], &cs});
   }
   PetscFunctionReturn(0);
 }
@@ -133,39 +138,51 @@ PetscErrorCode Problem::add_interaction(const Request& q, const Dofs& e, const R
 template <int D>
 PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl, PetscScalar* rl) {
   using FaceT = typename KernelsOf<D>::Face;
-  constexpr int nf = FaceT::ndof;
+  constexpr int nf = FaceT::ndof, npc = FaceT::cell_nodes;
   PetscFunctionBeginUser;
   // With BF the faces only sample the traction for output (contact radius, pressure).
-  const bool bf = spec_.formulation == Formulation::BF;
+  const bool bf = spec_.formulation == Formulation::BF, current = current_densities();
   if (bf && !q.samples) PetscFunctionReturn(0);
   const element::Linearise lin = q.J && !bf ? element::Linearise::yes : element::Linearise::no;
   for (const Face& face : faces_) {
     ElementDofs<D, FaceT::nodes> e;
     dofs_.element<D, FaceT::nodes>(first<FaceT::nodes>(face.nodes), xl, &e);
+    ElementDofs<D, npc> cell;  // the face's cell, whose J_k the traction divides by
+    element::FaceCellDilatation<FaceT> own;
+    if (current) {
+      dofs_.element<D, npc>(first<npc>(cells_[face.cell].nodes), xl, &cell);
+      own = element::mean_dilatation(cell.X, cell.x);
+    }
     SampleSink sink(D, q.samples);
     element::PointSink* points = q.samples && face.body == q.sample_body ? &sink : nullptr;
     element::FaceContact<FaceT> res;
     if (face.contact->obstacle) {
-      res = element::face_contact<FaceT>(e.x, spec_.law, *face.contact->obstacle, spec_.contact_gauss, lin, points);
+      res = element::face_contact<FaceT>(e.x, own, spec_.law, *face.contact->obstacle, spec_.contact_gauss, lin, points);
     } else {
       const GatheredSurface& s = neighbours_.surface(face.contact->neighbour);
       CouplingToMatrix<nf, FaceT> coupling(q.J, e.gidx, s, q.col_u);
-      res = element::face_contact<FaceT>(e.x, spec_.law, *s.mesh, spec_.contact_gauss, lin, q.J && !bf ? &coupling : nullptr,
-                                         points);
+      res = element::face_contact<FaceT>(e.x, own, spec_.law, *s.mesh, spec_.contact_gauss, lin,
+                                         q.J && !bf ? &coupling : nullptr, points);
       PetscCall(coupling.error);
     }
     if (bf) continue;
     bool added;
     PetscCall(add_interaction<nf>(q, e, res, face.body, rl, &added));
     if (!added) continue;
-    if (q.contact_force)
-      for (int i = 0; i < nf; ++i) (*q.contact_force)[e.dof[i]] += res.force(i);
-    if (q.contact_area) {
-      const double area = face_area<FaceT>(e.x);
-      for (int a = 0; a < FaceT::nodes; ++a) (*q.contact_area)[face.nodes[a]] += area / FaceT::nodes;
-    }
+    if (q.J && current) PetscCall((add_block<nf, D * npc>(q.J, e.gidx, cell.gidx, res.cell_tangent, cell.drive, q.col_u)));
+    add_face_output<FaceT>(q, face, e, res);
   }
   PetscFunctionReturn(0);
+}
+
+template <class FaceT, class Dofs>
+void Problem::add_face_output(const Request& q, const Face& face, const Dofs& e, const element::FaceContact<FaceT>& res) const {
+  if (q.contact_force)
+    for (int i = 0; i < FaceT::ndof; ++i) (*q.contact_force)[e.dof[i]] += res.force(i);
+  if (q.contact_area) {
+    const double area = face_area<FaceT>(e.x);
+    for (int a = 0; a < FaceT::nodes; ++a) (*q.contact_area)[face.nodes[a]] += area / FaceT::nodes;
+  }
 }
 
 // The BF contact term (E3, E5): every cell of a contact body within the law's cut-off of its
@@ -184,18 +201,25 @@ PetscErrorCode Problem::assemble_body_force(const Request& q, const PetscScalar*
       element::BodyContact<CellT> res;
       if (cs.obstacle) {
         if (!element::cell_within<CellT>(e.x, *cs.obstacle, spec_.law.cutoff)) continue;
-        res = element::body_contact<CellT>(e.x, spec_.law, *cs.obstacle, spec_.body_gauss, lin);
+        res = element::body_contact<CellT>(e.x, own_dilatation<CellT>(e), spec_.law, *cs.obstacle, spec_.body_gauss, lin);
       } else {
         const GatheredSurface& s = neighbours_.surface(cs.neighbour);
         if (!element::cell_within<CellT>(e.x, *s.mesh, spec_.law.cutoff)) continue;
         CouplingToMatrix<nd, typename CellT::Face> coupling(q.J, e.gidx, s, q.col_u);
-        res = element::body_contact<CellT>(e.x, spec_.law, *s.mesh, spec_.body_gauss, lin, q.J ? &coupling : nullptr);
+        res = element::body_contact<CellT>(e.x, own_dilatation<CellT>(e), spec_.law, *s.mesh, spec_.body_gauss, lin,
+                                           q.J ? &coupling : nullptr);
         PetscCall(coupling.error);
       }
       bool added;
       PetscCall(add_interaction<nd>(q, e, res, cs.body, rl, &added));
     }
   PetscFunctionReturn(0);
+}
+
+template <class CellT, class Dofs>
+element::CellDilatation<CellT> Problem::own_dilatation(const Dofs& e) const {
+  if (!current_densities()) return {};
+  return element::mean_dilatation(e.X, e.x);
 }
 
 PetscErrorCode Problem::assemble(const Request& q) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cgc/element/dilatation.hpp"
 #include "cgc/element/quadrature.hpp"
 #include "cgc/element/shape.hpp"
 
@@ -32,30 +33,12 @@ void locate(const typename Cell::Nodes& xe, CellPoint<Cell>& p) {
     p.x = Vec3(y(0), 0, y(1));
 }
 
-// Hexahedron: dv = w det(j), j = dx/dxi; d det(j) / d j = cof(j), so d dv / d x_b = w cof(j) dN_b.
-void measure(const HexCell::Nodes& xe, bool derivative, CellPoint<HexCell>& p) {
-  const TrilinearHex::Gradients dN = TrilinearHex::gradients(p.xi);
-  const Mat3 j = xe * dN.transpose();
-  Mat3 cof;
-  cof.col(0) = j.col(1).cross(j.col(2));
-  cof.col(1) = j.col(2).cross(j.col(0));
-  cof.col(2) = j.col(0).cross(j.col(1));
-  p.dv = p.w * j.col(0).dot(cof.col(0));
-  if (derivative) p.ddv = p.w * cof * dN;
-}
-
-// Ring: det F = det(j) / det(J0) * r / R and dV = 2 pi R det(J0) dxi give dv = w 2 pi r det(j),
-// j = d(r, z)/dxi; the derivative has the hoop part via r = N . r_e.
-void measure(const AxisymCell::Nodes& xe, bool derivative, CellPoint<AxisymCell>& p) {
-  const BilinearQuad::Gradients dN = BilinearQuad::gradients(p.xi);
-  const Eigen::Matrix2d j = xe * dN.transpose();
-  const double det = j.determinant(), r = p.x(0);
-  p.dv = p.w * 2 * pi * r * det;
-  if (!derivative) return;
-  Eigen::Matrix2d cof;
-  cof << j(1, 1), -j(1, 0), -j(0, 1), j(0, 0);
-  p.ddv = p.w * 2 * pi * r * cof * dN;
-  p.ddv.row(0) += p.w * 2 * pi * det * p.N.transpose();
+// The weighted current volume dv = w dv/dxi at the point and its derivative (dilatation.hpp).
+template <class Cell>
+void measure(const typename Cell::Nodes& xe, bool derivative, CellPoint<Cell>& p) {
+  const VolumeDensity<Cell::dim> d = volume_density(xe, p.xi, derivative);
+  p.dv = p.w * d.dv;
+  if (derivative) p.ddv = p.w * d.gradient;
 }
 
 // The cell's own components of 3D vectors and matrices (axisymmetric: rows/columns r and z).
@@ -99,14 +82,23 @@ void for_each_point(int n_gauss, Visit&& visit) {
   }
 }
 
-// One quadrature point of f_b = - int N^T B n_p dv (E3, E5).
+// The law at r with the densities' factor 1/(J_k J_l) (MODEL.md §1).
+model::LawValue with_densities(const model::LawValue& B, double factor) {
+  return {factor * B.value, factor * B.derivative};
+}
+
+// One quadrature point of f_b = - int N^T B n_p dv (E3, E5); returns the point's share of f_b.
 template <class Cell>
-void add_force(const CellPoint<Cell>& p, const model::Closest& c, const model::LawValue& B, BodyContact<Cell>& out) {
+typename BodyContact<Cell>::Vector add_force(const CellPoint<Cell>& p, const model::Closest& c,
+                                             const model::LawValue& B, BodyContact<Cell>& out) {
   const Eigen::Matrix<double, Cell::dim, 1> g = B.value * p.dv * rows<Cell>(c.n_p);
-  for (int a = 0; a < Cell::nodes; ++a) out.force.template segment<Cell::dim>(Cell::dim * a) -= p.N(a) * g;
+  typename BodyContact<Cell>::Vector share;
+  for (int a = 0; a < Cell::nodes; ++a) share.template segment<Cell::dim>(Cell::dim * a) = -p.N(a) * g;
+  out.force += share;
   out.total_force += B.value * p.dv * c.n_p;
   out.normal_force += B.value * p.dv;
   ++out.active_points;
+  return share;
 }
 
 // d(B n_p dv)/d x_b = N_b dv (B' n_p dr_dx^T + B dn_dx) + B n_p (d dv / d x_b)^T; f_b takes -N_a of it.
@@ -134,6 +126,12 @@ void add_coupling(const CellPoint<Cell>& p, const SurfaceProjection& s, const mo
   for (int a = 0; a < Cell::nodes; ++a) block.template middleRows<Cell::dim>(Cell::dim * a) -= p.N(a) * G;
 }
 
+// J_k is one value for the whole cell: f_b = f_0 / J_k, so d f_b / d x_e gains -f_b dJ_k^T / J_k.
+template <class Cell>
+void add_own_density_tangent(const CellDilatation<Cell>& own, BodyContact<Cell>& out) {
+  out.tangent.noalias() -= (1 / own.J) * out.force * own.gradient.transpose();
+}
+
 // Centre (embedded) and half-diagonal of the nodes' bounding box, which holds the whole cell.
 template <class Cell>
 std::pair<Vec3, double> bounding_ball(const typename Cell::Nodes& x) {
@@ -149,33 +147,37 @@ std::pair<Vec3, double> bounding_ball(const typename Cell::Nodes& x) {
 }  // namespace
 
 template <class Cell>
-BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const model::InteractionLaw& law,
-                               const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise) {
+BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const CellDilatation<Cell>& own,
+                               const model::InteractionLaw& law, const model::RigidObstacle& obstacle, int n_gauss,
+                               Linearise linearise) {
   BodyContact<Cell> out;
   const bool lin = linearise == Linearise::yes;
+  const double density = density_factor(own.J);  // J_l = 1: the obstacle does not deform
   for_each_point<Cell>(n_gauss, [&](CellPoint<Cell>& p) {
     locate(x, p);
     const model::Closest c = obstacle.closest(p.x);
     if (c.r >= law.cutoff) return;  // the law is exactly zero there: skip before the geometry
     measure(x, lin, p);
-    const model::LawValue B = body_force(law, c.r);
+    const model::LawValue B = with_densities(body_force(law, c.r), density);
     add_force(p, c, B, out);
     if (lin) add_tangent(p, c, B, out);
   });
+  if (lin) add_own_density_tangent(own, out);
   return out;
 }
 
 template <class Cell>
-BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const model::InteractionLaw& law,
-                               const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
-                               CellCouplingSink<Cell>* coupling) {
+BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const CellDilatation<Cell>& own,
+                               const model::InteractionLaw& law, const NeighbourSurface& neighbour, int n_gauss,
+                               Linearise linearise, CellCouplingSink<Cell>* coupling) {
   if (neighbour.kind() != Cell::Face::neighbour_kind)
     throw std::invalid_argument("body_contact: the neighbour surface kind must match the cell "
                                 "(quad3d for HexCell, axisymmetric for AxisymCell)");
   BodyContact<Cell> out;
   const bool lin = linearise == Linearise::yes;
-  CouplingBuffer<Cell::ndof, typename Cell::Face> buffer(coupling);
+  CouplingBuffer<Cell::ndof, typename Cell::Face> buffer(coupling, neighbour);
   const bool cut = std::isfinite(law.cutoff);
+  const double own_density = density_factor(own.J);
   int hint = -1;  // neighbouring quadrature points mostly project onto the same element
   for_each_point<Cell>(n_gauss, [&](CellPoint<Cell>& p) {
     locate(x, p);
@@ -185,12 +187,17 @@ BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const model::Inter
     if (!s || s->closest.r >= law.cutoff) return;
     hint = s->element;
     measure(x, lin, p);
-    const model::LawValue B = body_force(law, s->closest.r);
-    add_force(p, s->closest, B, out);
+    const double density = own_density * density_factor(neighbour.dilatation(s->element));
+    const model::LawValue B = with_densities(body_force(law, s->closest.r), density);
+    const auto share = add_force(p, s->closest, B, out);
     if (!lin) return;
     add_tangent(p, s->closest, B, out);
-    if (coupling) add_coupling(p, *s, B, buffer.block(*s));
+    if (!coupling) return;
+    const auto terms = buffer.terms(*s);
+    add_coupling(p, *s, B, terms.block);
+    terms.force += share;
   });
+  if (lin) add_own_density_tangent(own, out);
   if (coupling) buffer.flush();
   return out;
 }
@@ -208,16 +215,18 @@ bool cell_within(const typename Cell::Nodes& x, const NeighbourSurface& neighbou
   return neighbour.project_within(centre, distance + radius).has_value();
 }
 
-template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const model::InteractionLaw&,
-                                                    const model::RigidObstacle&, int, Linearise);
-template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&, const model::InteractionLaw&,
-                                                          const model::RigidObstacle&, int, Linearise);
-template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const model::InteractionLaw&,
-                                                    const NeighbourSurface&, int, Linearise,
-                                                    CellCouplingSink<HexCell>*);
-template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&, const model::InteractionLaw&,
-                                                          const NeighbourSurface&, int, Linearise,
-                                                          CellCouplingSink<AxisymCell>*);
+template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const CellDilatation<HexCell>&,
+                                                    const model::InteractionLaw&, const model::RigidObstacle&, int,
+                                                    Linearise);
+template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&, const CellDilatation<AxisymCell>&,
+                                                          const model::InteractionLaw&, const model::RigidObstacle&,
+                                                          int, Linearise);
+template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const CellDilatation<HexCell>&,
+                                                    const model::InteractionLaw&, const NeighbourSurface&, int,
+                                                    Linearise, CellCouplingSink<HexCell>*);
+template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&, const CellDilatation<AxisymCell>&,
+                                                          const model::InteractionLaw&, const NeighbourSurface&, int,
+                                                          Linearise, CellCouplingSink<AxisymCell>*);
 template bool cell_within<HexCell>(const HexCell::Nodes&, const model::RigidObstacle&, double);
 template bool cell_within<AxisymCell>(const AxisymCell::Nodes&, const model::RigidObstacle&, double);
 template bool cell_within<HexCell>(const HexCell::Nodes&, const NeighbourSurface&, double);

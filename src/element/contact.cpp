@@ -76,17 +76,25 @@ void for_each_point(const typename Face::Nodes& xe, int n_gauss, Visit&& visit) 
   }
 }
 
+// The law at r with the densities' factor 1/(J_k J_l) (MODEL.md §1).
+model::LawValue with_densities(const model::LawValue& T, double factor) {
+  return {factor * T.value, factor * T.derivative};
+}
+
 // One quadrature point of E6: f_c += w N^T g, g = T(r) (n_p . A) n_p = -t_k cos(alpha) da / (w dxi).
+// Returns the point's share of f_c.
 template <class Face>
-void add_force(const FacePoint<Face>& p, double w, const model::Closest& c, const model::LawValue& T,
-               FaceContact<Face>& out, PointSink* points) {
+typename FaceContact<Face>::Vector add_force(const FacePoint<Face>& p, double w, const model::Closest& c,
+                                             const model::LawValue& T, FaceContact<Face>& out, PointSink* points) {
   const double nA = c.n_p.dot(p.A);
   const Vec3 g = T.value * nA * c.n_p;
-  out.force.noalias() += w * p.dx.transpose() * g;
+  const typename FaceContact<Face>::Vector share = w * p.dx.transpose() * g;
+  out.force += share;
   out.total_force -= w * g;
   out.normal_force -= w * T.value * nA;
   ++out.active_points;
   if (points) points->add({p.x, c.r, T.value, c.n_p, -w * nA});
+  return share;
 }
 
 // dg/dx_e = [T' nA n dr_dx^T + T n (A^T dn_dx) + T nA dn_dx] dx/dx_e + T n n^T dA/dx_e.
@@ -114,33 +122,42 @@ void add_coupling(const FacePoint<Face>& p, double w, const SurfaceProjection& s
   block.noalias() += w * p.dx.transpose() * dg;
 }
 
+// J_k is one value for the whole face: f_c = f_0 / J_k, so d f_c / d x_cell = -f_c dJ_k^T / J_k.
+template <class Face>
+void add_own_density_tangent(const FaceCellDilatation<Face>& own, FaceContact<Face>& out) {
+  out.cell_tangent.noalias() = (-1 / own.J) * out.force * own.gradient.transpose();
+}
+
 }  // namespace
 
 template <class Face>
-FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::InteractionLaw& law,
-                               const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise,
-                               PointSink* points) {
+FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDilatation<Face>& own,
+                               const model::InteractionLaw& law, const model::RigidObstacle& obstacle, int n_gauss,
+                               Linearise linearise, PointSink* points) {
   FaceContact<Face> out;
+  const double density = density_factor(own.J);  // J_l = 1: the obstacle does not deform
   for_each_point<Face>(x, n_gauss, [&](const FacePoint<Face>& p, double w) {
     const model::Closest c = obstacle.closest(p.x);
     if (c.r >= law.cutoff) return;  // the law is exactly zero there
-    const model::LawValue T = model::surface_traction(law, c.r);
+    const model::LawValue T = with_densities(model::surface_traction(law, c.r), density);
     add_force(p, w, c, T, out, points);
     if (linearise == Linearise::yes) add_tangent(p, w, c, T, out);
   });
+  if (linearise == Linearise::yes) add_own_density_tangent(own, out);
   return out;
 }
 
 template <class Face>
-FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::InteractionLaw& law,
-                               const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
-                               FaceCouplingSink<Face>* coupling, PointSink* points) {
+FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDilatation<Face>& own,
+                               const model::InteractionLaw& law, const NeighbourSurface& neighbour, int n_gauss,
+                               Linearise linearise, FaceCouplingSink<Face>* coupling, PointSink* points) {
   if (neighbour.kind() != Face::neighbour_kind)
     throw std::invalid_argument("face_contact: the neighbour surface kind must match the face "
                                 "(quad3d for QuadFace, axisymmetric for AxisymEdge)");
   FaceContact<Face> out;
-  CouplingBuffer<Face::ndof, Face> buffer(coupling);
+  CouplingBuffer<Face::ndof, Face> buffer(coupling, neighbour);
   const bool cut = std::isfinite(law.cutoff);
+  const double own_density = density_factor(own.J);
   int hint = -1;  // neighbouring quadrature points mostly project onto the same element
   for_each_point<Face>(x, n_gauss, [&](const FacePoint<Face>& p, double w) {
     // With a cut-off the search stops at it: points beyond cost one near-empty grid look-up.
@@ -148,25 +165,32 @@ FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::Inter
         cut ? neighbour.project_within(p.x, law.cutoff, hint) : neighbour.project(p.x, hint);
     if (!s || s->closest.r >= law.cutoff) return;
     hint = s->element;
-    const model::LawValue T = model::surface_traction(law, s->closest.r);
-    add_force(p, w, s->closest, T, out, points);
+    const double density = own_density * density_factor(neighbour.dilatation(s->element));
+    const model::LawValue T = with_densities(model::surface_traction(law, s->closest.r), density);
+    const auto share = add_force(p, w, s->closest, T, out, points);
     if (linearise == Linearise::no) return;
     add_tangent(p, w, s->closest, T, out);
-    if (coupling) add_coupling(p, w, *s, T, buffer.block(*s));
+    if (!coupling) return;
+    const auto terms = buffer.terms(*s);
+    add_coupling(p, w, *s, T, terms.block);
+    terms.force += share;
   });
+  if (linearise == Linearise::yes) add_own_density_tangent(own, out);
   if (coupling) buffer.flush();
   return out;
 }
 
-template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const model::InteractionLaw&,
-                                                      const model::RigidObstacle&, int, Linearise, PointSink*);
-template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const model::InteractionLaw&,
-                                                          const model::RigidObstacle&, int, Linearise, PointSink*);
-template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const model::InteractionLaw&,
-                                                      const NeighbourSurface&, int, Linearise,
-                                                      FaceCouplingSink<QuadFace>*, PointSink*);
-template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const model::InteractionLaw&,
-                                                          const NeighbourSurface&, int, Linearise,
-                                                          FaceCouplingSink<AxisymEdge>*, PointSink*);
+template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const FaceCellDilatation<QuadFace>&,
+                                                      const model::InteractionLaw&, const model::RigidObstacle&, int,
+                                                      Linearise, PointSink*);
+template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const FaceCellDilatation<AxisymEdge>&,
+                                                          const model::InteractionLaw&, const model::RigidObstacle&,
+                                                          int, Linearise, PointSink*);
+template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const FaceCellDilatation<QuadFace>&,
+                                                      const model::InteractionLaw&, const NeighbourSurface&, int,
+                                                      Linearise, FaceCouplingSink<QuadFace>*, PointSink*);
+template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const FaceCellDilatation<AxisymEdge>&,
+                                                          const model::InteractionLaw&, const NeighbourSurface&, int,
+                                                          Linearise, FaceCouplingSink<AxisymEdge>*, PointSink*);
 
 }  // namespace cgc::element

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cgc/element/dilatation.hpp"
+
 namespace cgc::element {
 
 namespace {
@@ -55,6 +57,46 @@ void NeighbourSurface::update(const std::vector<double>& coords) {
     nodes_[i] = dpn == 2 ? Vec3(coords[2 * i], 0.0, coords[2 * i + 1])
                          : Vec3(coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]);
   build_grid();
+  measure_cells();
+}
+
+void NeighbourSurface::set_cells(std::vector<int> cells, std::vector<double> reference_volumes) {
+  const std::size_t npc = nodes_per_cell();
+  if (cells.size() != npc * elements_.size() || reference_volumes.size() != elements_.size())
+    throw std::invalid_argument("NeighbourSurface::set_cells: one cell of " + std::to_string(npc) +
+                                " nodes and one volume per element (" + std::to_string(elements_.size()) + ")");
+  for (int v : cells)
+    if (v < 0 || v >= n_nodes())
+      throw std::invalid_argument("NeighbourSurface::set_cells: node indices must be in [0, " +
+                                  std::to_string(n_nodes()) + "), got " + std::to_string(v));
+  for (double V : reference_volumes)
+    if (!(V > 0)) throw std::invalid_argument("NeighbourSurface::set_cells: reference volumes must be > 0");
+  cell_nodes_ = std::move(cells);
+  cell_volumes_ = std::move(reference_volumes);
+  cells_.resize(elements_.size());
+  measure_cells();
+}
+
+void NeighbourSurface::measure_cells() {
+  const int npc = nodes_per_cell(), dpn = dofs_per_node();
+  for (std::size_t e = 0; e < cells_.size(); ++e) {
+    const int* node = &cell_nodes_[npc * e];
+    NeighbourCell& c = cells_[e];
+    for (int a = 0; a < npc; ++a) c.node_ids[a] = global_ids_[node[a]];
+    if (kind_ == SurfaceKind::axisymmetric) {
+      AxisymCoords x;
+      for (int a = 0; a < npc; ++a) x.col(a) << coords_[dpn * node[a]], coords_[dpn * node[a] + 1];
+      const Dilatation<8> d = mean_dilatation(cell_volumes_[e], x);
+      c.J = d.J;
+      c.gradient.head<8>() = d.gradient;
+    } else {
+      HexCoords x;
+      for (int a = 0; a < npc; ++a) x.col(a) = nodes_[node[a]];
+      const Dilatation<24> d = mean_dilatation(cell_volumes_[e], x);
+      c.J = d.J;
+      c.gradient = d.gradient;
+    }
+  }
 }
 
 // A uniform grid of cells about one element across; each element is listed once, in the cell of

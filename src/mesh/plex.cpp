@@ -155,7 +155,7 @@ PetscErrorCode kernel_cells(DM dm, std::vector<PlexCell>* cells) {
 }
 
 PetscErrorCode contact_faces(DM dm, int body, const std::vector<PlexCell>& cells,
-                             std::vector<std::array<PetscInt, 4>>* faces) {
+                             std::vector<std::array<PetscInt, 4>>* faces, std::vector<int>* face_cells) {
   PetscInt dim, cStart, cEnd, ns;
   const PetscInt* supp;
   std::vector<PetscInt> points, closure;
@@ -164,6 +164,7 @@ PetscErrorCode contact_faces(DM dm, int body, const std::vector<PlexCell>& cells
   PetscCall(DMPlexGetHeightStratum(dm, 0, &cStart, &cEnd));
   PetscCall(stratum_points(dm, "contact", body, &points));
   faces->clear();
+  if (face_cells) face_cells->clear();
   for (PetscInt f : points) {
     PetscCall(closure_vertices(dm, f, &closure));
     PetscCheck(closure.size() == (size_t)nodes_per_face(dim), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
@@ -176,6 +177,7 @@ PetscErrorCode contact_faces(DM dm, int body, const std::vector<PlexCell>& cells
     PetscCheck(orient_outward(dim, cells[supp[0] - cStart].nodes.data(), v.data()), PETSC_COMM_SELF, PETSC_ERR_PLIB,
                "contact face %d is not a face of its cell", (int)f);
     faces->push_back(v);
+    if (face_cells) face_cells->push_back(static_cast<int>(supp[0] - cStart));
   }
   PetscFunctionReturn(0);
 }

@@ -69,6 +69,7 @@ PetscErrorCode read_experiment(PetscOptionItems* PetscOptionsObject, MPI_Comm co
   PetscCall(PetscOptionsReal("-u_end", "travel where unloading ends, R0, < gap", "", o->u_end, &o->u_end, nullptr));
   PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per direction, R0/(mesh quadrature) <= 0.5 r0", "", o->quadrature, &o->quadrature, nullptr));
   PetscCall(read_kinematics(PetscOptionsObject, &o->kinematics));
+  PetscCall(read_densities(PetscOptionsObject, &o->densities));
   PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0, > 2 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
   PetscCall(PetscOptionsBool("-attraction", "false: repulsive wall only (adhesion switched off)", "", o->attraction, &o->attraction, nullptr));
   PetscCall(PetscOptionsReal("-azimuth", "pyramid rotation about its axis, degrees", "", o->azimuth, &o->azimuth, nullptr));
@@ -104,6 +105,7 @@ assembly::ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
   assembly::ProblemSpec spec;
   spec.materials = {model::NeoHookean{o.film.E, o.film.nu}};
   spec.kinematics = o.kinematics;
+  spec.densities = o.densities;
   spec.law = model::scene_law(o.w0(), o.cutoff);
   spec.law.attraction = o.attraction;
   spec.contact_gauss = o.quadrature;
@@ -157,8 +159,12 @@ std::string indent_scene_name(const IndentSceneOptions& o) {
                 static_cast<int>(m.grade_depth), o.gap, o.u_max, o.u_end, o.quadrature,
                 o.kinematics == element::Kinematics::small ? "small" : "finite", o.cutoff, static_cast<int>(o.attraction),
                 o.azimuth, o.path.following == path::PathOptions::Following::jump ? "jump" : "trace");
-  // (The pyramid's name is the one earlier checkpoints carry.)
-  return o.indenter == IndentSceneOptions::Indenter::cone ? std::string(line) + " indenter cone" : line;
+  // (The pyramid's name with the reference densities is the one earlier checkpoints carry: they
+  // were computed with them.)
+  std::string name = line;
+  if (o.indenter == IndentSceneOptions::Indenter::cone) name += " indenter cone";
+  if (o.densities == assembly::Densities::current && o.kinematics == element::Kinematics::finite) name += " densities current";
+  return name;
 }
 
 }  // namespace cgc::scene

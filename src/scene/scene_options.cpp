@@ -43,6 +43,15 @@ PetscErrorCode read_kinematics(PetscOptionItems* PetscOptionsObject, element::Ki
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode read_densities(PetscOptionItems* PetscOptionsObject, assembly::Densities* d) {
+  PetscFunctionBeginUser;
+  PetscCall(read_choice<assembly::Densities>(
+      PetscOptionsObject, "-densities",
+      "molecular densities in the contact term: current (beta_0/J, MODEL.md 1) or reference (J = 1); small kinematics: reference",
+      {{"current", assembly::Densities::current}, {"reference", assembly::Densities::reference}}, d));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode read_partitioner(PetscOptionItems* PetscOptionsObject, mesh::Partitioner* p) {
   PetscFunctionBeginUser;
   PetscCall(read_choice<mesh::Partitioner>(PetscOptionsObject, "-partitioner", "how the mesh is cut across ranks",

@@ -57,7 +57,8 @@ PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, SphereSceneOp
   PetscFunctionReturn(0);
 }
 
-// How the contact is integrated: -quadrature, -formulation, -body_quadrature, -kinematics, -cutoff.
+// How the contact is integrated: -quadrature, -formulation, -body_quadrature, -kinematics,
+// -densities, -cutoff.
 PetscErrorCode read_discretisation(PetscOptionItems* PetscOptionsObject, SphereSceneOptions* o) {
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsInt("-quadrature", "contact Gauss points per element, [1, 32], h/quadrature <= 0.5 r0", "", o->quadrature, &o->quadrature, nullptr));
@@ -66,6 +67,7 @@ PetscErrorCode read_discretisation(PetscOptionItems* PetscOptionsObject, SphereS
                                                {{"SF", assembly::Formulation::SF}, {"BF", assembly::Formulation::BF}}, &o->formulation));
   PetscCall(PetscOptionsInt("-body_quadrature", "BF: Gauss points per direction in a cell, [1, 16]", "", o->body_quadrature, &o->body_quadrature, nullptr));
   PetscCall(read_kinematics(PetscOptionsObject, &o->kinematics));
+  PetscCall(read_densities(PetscOptionsObject, &o->densities));
   PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0, > 2 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
   PetscFunctionReturn(0);
 }
@@ -120,6 +122,7 @@ assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {
   spec.law = model::scene_law(o.w0(), o.cutoff);
   spec.contact_gauss = o.quadrature;
   spec.formulation = o.formulation;
+  spec.densities = o.densities;
   spec.body_gauss = o.body_quadrature;
   if (o.rigid_flat) {
     // (r, 0, z) embedding: the flat z = 0 with normal +z.

@@ -9,11 +9,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
 #include <vector>
 
 #include <Eigen/Dense>
 
 #include "cgc/element/coupling.hpp"
+#include "cgc/element/dilatation.hpp"
 #include "cgc/model/law.hpp"
 #include "cgc/model/obstacle.hpp"
 #include "cgc/element/surface.hpp"
@@ -78,10 +80,11 @@ inline double rel_error(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& 
 constexpr double fd_h = 1e-6;
 constexpr double fd_tol = 1e-6;
 
-// FD of an element's force (eval(x).force) in the element's own dofs, node-major.
+// FD of an element's force (eval(x).force) in the dofs of x, node-major: the element's own, or
+// (an SF face's force in its cell's nodes) those of the cell it belongs to.
 template <class Element, class Eval>
 Eigen::MatrixXd fd_tangent(const typename Element::Nodes& x, Eval eval) {
-  Eigen::MatrixXd K(Element::ndof, Element::ndof);
+  Eigen::MatrixXd K(eval(x).force.size(), Element::ndof);
   for (int a = 0; a < Element::nodes; ++a)
     for (int c = 0; c < Element::dim; ++c) {
       typename Element::Nodes xp = x, xm = x;
@@ -136,6 +139,86 @@ NeighbourSurface bent_polyline(Bump bump, std::map<int, int>* index) {
   return NeighbourSurface(SurfaceKind::axisymmetric, coords, conn, ids);
 }
 
+// A neighbour body of cells under its surface (NeighbourSurface::set_cells): the surface nodes
+// `top`, a second layer `bottom` below them, and between them one cell per surface element whose
+// reference volume is its volume now divided by J0(e): cell e's dilatation J0(e). Node ids are
+// 500 + 3 k with their index in *index.
+struct LayeredNeighbour {
+  std::vector<double> coords;
+  std::vector<int> faces, cells, ids;
+  std::map<int, int> index;
+  std::vector<double> volumes;
+  NeighbourSurface surface(SurfaceKind kind) const {
+    NeighbourSurface s(kind, coords, faces, ids);
+    s.set_cells(cells, volumes);
+    return s;
+  }
+};
+
+inline void number_nodes(LayeredNeighbour* m, int count) {
+  for (int k = 0; k < count; ++k) {
+    m->ids.push_back(500 + 3 * k);
+    m->index[500 + 3 * k] = k;
+  }
+}
+
+// Hexahedra under an nx x ny quad grid over [0, lx] x [0, ly]: top(x, y) and bottom(x, y) the
+// heights of the two layers, outward normal about +z.
+template <class Top, class Bottom, class Stretch>
+NeighbourSurface quad_layer(int nx, int ny, double lx, double ly, Top top, Bottom bottom, Stretch J0,
+                            std::map<int, int>* index) {
+  LayeredNeighbour m;
+  const int nt = (nx + 1) * (ny + 1);
+  for (int layer = 0; layer < 2; ++layer)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        const double x = lx * i / nx, y = ly * j / ny;
+        m.coords.insert(m.coords.end(), {x, y, layer == 0 ? top(x, y) : bottom(x, y)});
+      }
+  number_nodes(&m, 2 * nt);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int n0 = j * (nx + 1) + i;
+      const std::array<int, 4> q{n0, n0 + 1, n0 + nx + 2, n0 + nx + 1};  // counterclockwise from +z
+      m.faces.insert(m.faces.end(), q.begin(), q.end());
+      HexCoords x;
+      for (int a = 0; a < 8; ++a) {
+        const int node = q[a % 4] + (a < 4 ? nt : 0);  // kernel order: the bottom quad first
+        m.cells.push_back(node);
+        x.col(a) << m.coords[3 * node], m.coords[3 * node + 1], m.coords[3 * node + 2];
+      }
+      m.volumes.push_back(cell_volume(x).v / J0(static_cast<int>(m.volumes.size())));
+    }
+  *index = m.index;
+  return m.surface(SurfaceKind::quad3d);
+}
+
+// Axisymmetric quadrilaterals under a polyline of n segments from r = r_max down to r = 0 (the
+// body below), the surface at height top(r), the second layer at bottom(r).
+template <class Top, class Bottom, class Stretch>
+NeighbourSurface ring_layer(int n, double r_max, Top top, Bottom bottom, Stretch J0, std::map<int, int>* index) {
+  LayeredNeighbour m;
+  for (int layer = 0; layer < 2; ++layer)
+    for (int i = 0; i <= n; ++i) {
+      const double r = r_max * (n - i) / n;
+      m.coords.insert(m.coords.end(), {r, layer == 0 ? top(r) : bottom(r)});
+    }
+  number_nodes(&m, 2 * (n + 1));
+  for (int i = 0; i < n; ++i) {
+    m.faces.insert(m.faces.end(), {i, i + 1});
+    // Counterclockwise in (r, z): the bottom edge outwards, then the top edge inwards.
+    const std::array<int, 4> q{n + 1 + i + 1, n + 1 + i, i, i + 1};
+    AxisymCoords x;
+    for (int a = 0; a < 4; ++a) {
+      m.cells.push_back(q[a]);
+      x.col(a) << m.coords[2 * q[a]], m.coords[2 * q[a] + 1];
+    }
+    m.volumes.push_back(cell_volume(x).v / J0(i));
+  }
+  *index = m.index;
+  return m.surface(SurfaceKind::axisymmetric);
+}
+
 // Coupling blocks collected into a dense matrix over all neighbour dofs (node index by global id).
 template <int Rows, class Face>
 class DenseCoupling : public CouplingSink<Rows, Face> {
@@ -146,12 +229,61 @@ public:
     elements.push_back(b.element);
     for (int a = 0; a < Face::nodes; ++a)
       C.middleCols(Face::dim * index_.at(b.node_ids[a]), Face::dim) += b.block.middleCols(Face::dim * a, Face::dim);
+    with_cells += b.has_cell;
+    if (b.has_cell)
+      for (int a = 0; a < Face::cell_nodes; ++a)
+        C.middleCols(Face::dim * index_.at(b.cell_node_ids[a]), Face::dim) += b.cell_block.middleCols(Face::dim * a, Face::dim);
   }
   Eigen::MatrixXd C;
   std::vector<int> elements;
+  int with_cells = 0;  // blocks that came with their cell's block
 
 private:
   std::map<int, int> index_;
 };
+
+// Flat neighbours at z = 0 over a layer of cells 1 deep, all of dilatation J: 3 x 3 hexahedra over
+// [0, 3]^2, 5 rings out to r = 3.
+inline NeighbourSurface flat_quad_layer(double J, std::map<int, int>* index) {
+  return quad_layer(3, 3, 3.0, 3.0, [](double, double) { return 0.0; }, [](double, double) { return -1.0; },
+                    [&](int) { return J; }, index);
+}
+inline NeighbourSurface flat_ring_layer(double J, std::map<int, int>* index) {
+  return ring_layer(5, 3.0, [](double) { return 0.0; }, [](double) { return -1.0; }, [&](int) { return J; }, index);
+}
+
+// The neighbours of the coupling tests with the current densities: a wavy layer of 3 x 3
+// hexahedra (surface height amplitude) and a bent layer of 5 rings, their lower nodes jiggled and
+// their cells' dilatations differing from element to element (J_l changes along the surface).
+inline double layer_J0(int e) { return 0.9 + 0.05 * (e % 5); }
+
+inline NeighbourSurface wavy_quad_layer(std::mt19937& rng, double amplitude, std::map<int, int>* index) {
+  std::uniform_real_distribution<double> u(-0.15, 0.15);
+  const double b0 = u(rng), b1 = u(rng);
+  return quad_layer(
+      3, 3, 3.0, 3.0,
+      [&](double px, double py) { return amplitude * std::sin(1.7 * px + b0) * std::cos(1.3 * py + b1); },
+      [&](double px, double py) { return -1.0 + 0.2 * std::cos(2.1 * px + py); }, layer_J0, index);
+}
+
+inline NeighbourSurface bent_ring_layer(std::mt19937& rng, std::map<int, int>* index) {
+  std::uniform_real_distribution<double> u(-0.15, 0.15);
+  std::vector<double> bump(6), dip(6);
+  for (int i = 0; i < 6; ++i) bump[i] = 0.3 * u(rng), dip[i] = -1.0 + u(rng);
+  auto at = [](const std::vector<double>& v, double r) { return v[static_cast<int>(std::lround(5 - r / 0.6))]; };
+  return ring_layer(
+      5, 3.0, [&](double r) { return at(bump, r); }, [&](double r) { return at(dip, r); }, layer_J0, index);
+}
+
+// The coupling blocks in `sink` against FD of force() over every node of s: each block came with
+// its cell's, and at least 3 neighbour elements took part.
+template <int Rows, class Face, class Force>
+void check_coupling_with_cells(DenseCoupling<Rows, Face>& sink, NeighbourSurface& s, Force force) {
+  CHECK(rel_error(sink.C, fd_neighbour_coupling(s, force)) < fd_tol);
+  CHECK(sink.with_cells == static_cast<int>(sink.elements.size()));
+  std::vector<int> elements = sink.elements;
+  std::sort(elements.begin(), elements.end());
+  CHECK(std::unique(elements.begin(), elements.end()) - elements.begin() >= 3);
+}
 
 }  // namespace cgc::fixtures

@@ -202,7 +202,7 @@ TEST_CASE("bodyforce: the axisymmetric ring equals a thin hexahedral wedge times
   }
 }
 
-TEST_CASE("bodyforce: tangent matches central FD against rigid obstacles", "[bodyforce]") {
+TEST_CASE("bodyforce: tangent matches central FD against rigid obstacles", "[bodyforce][densities]") {
   const unsigned seed = GENERATE(1u, 2u, 3u);
   const bool cut = GENERATE(false, true);
   CAPTURE(seed, cut);
@@ -216,27 +216,35 @@ TEST_CASE("bodyforce: tangent matches central FD against rigid obstacles", "[bod
     HexCell::Nodes x = box(1.2, 1.0, 0.75, 1.65);
     for (int a = 0; a < 8; ++a) x.col(a) += Vec3(u(rng), u(rng), u(rng));
     sphere.position = Vec3(0.5, 0.4, -3.0);
+    const HexCoords X = box(1.2, 1.0, 0.75, 1.45);  // as a reference, J_k about 1.3 (current densities)
     for (const RigidObstacle* ob : both(plane, sphere)) {
       const auto c = checked_tangent<HexCell>(
           x, [&](const HexCell::Nodes& y) { return body_contact<HexCell>(y, law, *ob, 5, Linearise::yes); });
       CHECK(c.active_points > (cut ? 0 : 124));
       if (cut) CHECK(c.active_points < 125);
+      checked_tangent<HexCell>(x, [&](const HexCell::Nodes& y) {
+        return body_contact<HexCell>(y, mean_dilatation(X, y), law, *ob, 5, Linearise::yes);
+      });
     }
   }
   SECTION("axisymmetric quadrilateral") {
     AxisymCell::Nodes x = ring(0.5, 1.8, 0.75, 1.7);
     for (int a = 0; a < 4; ++a) x.col(a) += Eigen::Vector2d(u(rng), u(rng));
     sphere.position = Vec3(0, 0, -3.0);
+    const AxisymCoords X = ring(0.5, 1.8, 0.75, 1.45);
     for (const RigidObstacle* ob : both(plane, sphere)) {
       const auto c = checked_tangent<AxisymCell>(
           x, [&](const AxisymCell::Nodes& y) { return body_contact<AxisymCell>(y, law, *ob, 7, Linearise::yes); });
       CHECK(c.active_points > 0);
       if (cut) CHECK(c.active_points < 49);
+      checked_tangent<AxisymCell>(x, [&](const AxisymCell::Nodes& y) {
+        return body_contact<AxisymCell>(y, mean_dilatation(X, y), law, *ob, 7, Linearise::yes);
+      });
     }
   }
 }
 
-TEST_CASE("bodyforce: tangent and coupling blocks match central FD against a deformable neighbour", "[bodyforce]") {
+TEST_CASE("bodyforce: tangent and coupling blocks match central FD against a deformable neighbour", "[bodyforce][densities]") {
   const unsigned seed = GENERATE(1u, 2u, 3u);
   const bool cut = GENERATE(false, true);
   CAPTURE(seed, cut);
@@ -273,6 +281,39 @@ TEST_CASE("bodyforce: tangent and coupling blocks match central FD against a def
     CHECK(rel_error(sink.C, fd_coupling<AxisymCell>(s, x, law, 8)) < fd_tol);
     std::sort(sink.elements.begin(), sink.elements.end());
     CHECK(std::unique(sink.elements.begin(), sink.elements.end()) - sink.elements.begin() >= 3);
+  }
+  // With the current densities: a stretched cell (J_k about 1.3) over a layer of cells whose J_l
+  // changes from element to element; the coupling's FD runs over all of the neighbour's nodes,
+  // the cells' lower ones included.
+  SECTION("hexahedron over a wavy layer of hexahedra") {
+    std::map<int, int> index;
+    NeighbourSurface s = wavy_quad_layer(rng, 0.15, &index);
+    const HexCoords X = box(1.3, 1.2, 0.8, 1.4, 0.8, 0.9);
+    HexCell::Nodes x = box(1.3, 1.2, 0.8, 1.6, 0.8, 0.9);
+    for (int a = 0; a < 8; ++a) x.col(a) += Vec3(u(rng), u(rng), u(rng));
+    const auto eval = [&](const HexCell::Nodes& y) {
+      return body_contact<HexCell>(y, mean_dilatation(X, y), law, s, 5, Linearise::no);
+    };
+    DenseCoupling<HexCell::ndof, QuadFace> sink(s.n_nodes(), index);
+    const auto c = body_contact<HexCell>(x, mean_dilatation(X, x), law, s, 5, Linearise::yes, &sink);
+    CHECK(c.active_points > 0);
+    CHECK(rel_error(c.tangent, fd_tangent<HexCell>(x, eval)) < fd_tol);
+    check_coupling_with_cells(sink, s, [&] { return eval(x).force; });
+  }
+  SECTION("axisymmetric quadrilateral over a bent layer of rings") {
+    std::map<int, int> index;
+    NeighbourSurface s = bent_ring_layer(rng, &index);
+    const AxisymCoords X = ring(0.4, 2.5, 0.8, 1.4);
+    AxisymCell::Nodes x = ring(0.4, 2.5, 0.8, 1.7);
+    for (int a = 0; a < 4; ++a) x.col(a) += Eigen::Vector2d(u(rng), u(rng));
+    const auto eval = [&](const AxisymCell::Nodes& y) {
+      return body_contact<AxisymCell>(y, mean_dilatation(X, y), law, s, 8, Linearise::no);
+    };
+    DenseCoupling<AxisymCell::ndof, AxisymEdge> sink(s.n_nodes(), index);
+    const auto c = body_contact<AxisymCell>(x, mean_dilatation(X, x), law, s, 8, Linearise::yes, &sink);
+    CHECK(c.active_points > 0);
+    CHECK(rel_error(c.tangent, fd_tangent<AxisymCell>(x, eval)) < fd_tol);
+    check_coupling_with_cells(sink, s, [&] { return eval(x).force; });
   }
 }
 
@@ -353,3 +394,34 @@ TEST_CASE("bodyforce: invalid arguments are rejected", "[bodyforce]") {
   const QuadMesh m = quad_mesh(1, 1, 1.0, 1.0, [](double, double) { return 0.0; });
   CHECK_THROWS_AS(body_contact<AxisymCell>(ring(0, 1, 1, 2), law, m.surface(), 4, Linearise::no), std::invalid_argument);
 }
+
+// ---- The current densities (MODEL.md §1): the body force divided by J_k J_l. ----
+
+TEST_CASE("bodyforce: a uniformly dilated cell carries [T(h) - T(h + H)] area / (J_k J_l)", "[bodyforce][densities]") {
+  // The cell is its reference cell scaled by lambda (J_k = lambda^3), the flat neighbour's cells
+  // by mu (J_l = mu^3): the closed forms of the first two tests divided by J_k J_l, to their
+  // quadrature error at n = 16 (below 1e-11, measured there).
+  const double lambda = GENERATE(0.9, 1.15), mu = GENERATE(1.0, 1.2), h = 0.7, H = 1.0;
+  CAPTURE(lambda, mu);
+  const double Jk = std::pow(lambda, 3), Jl = std::pow(mu, 3);
+  const InteractionLaw law = law_with(0.9);
+  const TestHalfSpace plane(Vec3(0, 0, 1));
+  std::map<int, int> index;
+  SECTION("hexahedron over a half-space and over a layer of hexahedra") {
+    const HexCell::Nodes x = box(1.3, 0.8, h, h + H, 0.9, 1.1);
+    const auto own = mean_dilatation(HexCoords(x / lambda), x);
+    const double P = 1.3 * 0.8 * (traction(0.9, h) - traction(0.9, h + H));
+    CHECK(body_contact<HexCell>(x, own, law, plane, 16, Linearise::no).total_force(2) == Approx(P / Jk).epsilon(1e-11));
+    CHECK(body_contact<HexCell>(x, own, law, flat_quad_layer(Jl, &index), 16, Linearise::no).total_force(2) ==
+          Approx(P / (Jk * Jl)).epsilon(1e-11));
+  }
+  SECTION("axisymmetric quadrilateral over a half-space and over a layer of rings") {
+    const AxisymCell::Nodes x = ring(0.3, 2.1, h, h + H);
+    const auto own = mean_dilatation(AxisymCoords(x / lambda), x);
+    const double P = pi * (2.1 * 2.1 - 0.3 * 0.3) * (traction(0.9, h) - traction(0.9, h + H));
+    CHECK(body_contact<AxisymCell>(x, own, law, plane, 16, Linearise::no).total_force(2) == Approx(P / Jk).epsilon(1e-11));
+    CHECK(body_contact<AxisymCell>(x, own, law, flat_ring_layer(Jl, &index), 16, Linearise::no).total_force(2) ==
+          Approx(P / (Jk * Jl)).epsilon(1e-11));
+  }
+}
+

@@ -1,6 +1,7 @@
 // SF contact face elements (contact.hpp, E4-E6): closed-form forces, quadrature convergence, the
 // energy they derive from against a half-space, tangents and coupling blocks against central FD,
-// action and reaction between two deformable faces.
+// action and reaction between two deformable faces; with the current densities, the closed form
+// of a dilated cell and the tangent and coupling over both bodies' cells.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -9,7 +10,9 @@
 #include <random>
 #include <vector>
 
+#include "cgc/element/bodyforce.hpp"
 #include "cgc/element/contact.hpp"
+#include "cgc/mesh/faces.hpp"
 #include "interaction_fixtures.hpp"
 
 using namespace cgc;
@@ -78,6 +81,51 @@ QuadMesh quad_mesh(int nx, int ny, double lx, double ly, bool up, Height height)
       m.faces.push_back(f);
     }
   return m;
+}
+
+
+// Face 0 of a cell, outward (faces.hpp): the hexahedron's bottom {0, 3, 2, 1}, the quadrilateral's
+// bottom edge {0, 1}; with its cell's nodes x.
+template <class Face, class CellNodes>
+typename Face::Nodes bottom_face(const CellNodes& x) {
+  typename Face::Nodes f;
+  for (int a = 0; a < Face::nodes; ++a) f.col(a) = x.col(mesh::cell_face(Face::dim, 0)[a]);
+  return f;
+}
+
+// d f_c / d x over the cell's dofs: the face's tangent in its nodes' columns, plus cell_tangent.
+template <class Face>
+Eigen::MatrixXd in_cell_dofs(const FaceContact<Face>& c) {
+  Eigen::MatrixXd K = c.cell_tangent;
+  for (int b = 0; b < Face::nodes; ++b)
+    K.middleCols(Face::dim * mesh::cell_face(Face::dim, 0)[b], Face::dim) += c.tangent.middleCols(Face::dim * b, Face::dim);
+  return K;
+}
+
+HexCoords box_cell(double a, double b, double z0, double z1, double x0 = 0, double y0 = 0) {
+  HexCoords x;
+  const double c[8][3] = {{0, 0, z0}, {a, 0, z0}, {a, b, z0}, {0, b, z0}, {0, 0, z1}, {a, 0, z1}, {a, b, z1}, {0, b, z1}};
+  for (int i = 0; i < 8; ++i) x.col(i) << x0 + c[i][0], y0 + c[i][1], c[i][2];
+  return x;
+}
+
+AxisymCoords ring_cell(double r1, double r2, double z0, double z1) {
+  AxisymCoords x;
+  x << r1, r2, r2, r1, z0, z0, z1, z1;
+  return x;
+}
+
+// The cell over face x (face 0 of it, as bottom_face reads it): its other nodes `height` above.
+HexCoords cell_over(const QuadFace::Nodes& x, double height) {
+  HexCoords c;
+  for (int k = 0; k < 4; ++k) c.col(mesh::cell_face(3, 0)[k]) = x.col(k);
+  for (int a = 0; a < 4; ++a) c.col(a + 4) = c.col(a) + Vec3(0, 0, height);
+  return c;
+}
+AxisymCoords cell_over(const AxisymEdge::Nodes& x, double height) {
+  AxisymCoords c;
+  c << x(0, 0), x(0, 1), x(0, 1), x(0, 0), x(1, 0), x(1, 1), x(1, 1) + height, x(1, 0) + height;
+  return c;
 }
 
 }  // namespace
@@ -191,7 +239,7 @@ TEST_CASE("contact: against a half-space f_c is the gradient of the projected-ar
   }
 }
 
-TEST_CASE("contact: tangent matches central FD against rigid obstacles", "[contact]") {
+TEST_CASE("contact: tangent matches central FD against rigid obstacles", "[contact][densities]") {
   const unsigned seed = GENERATE(1u, 2u, 3u, 4u);
   const bool cut = GENERATE(false, true);
   CAPTURE(seed, cut);
@@ -205,25 +253,37 @@ TEST_CASE("contact: tangent matches central FD against rigid obstacles", "[conta
   SECTION("quad face") {
     QuadFace::Nodes x = flat_face_down(1.6, 1.3, 0.0);
     for (int a = 0; a < 4; ++a) x.col(a) += Vec3(u(rng), u(rng), 0.8 + 3 * u(rng) + 0.5 * a);
+    // The same face of a stretched cell (J_k about 1.3, the current densities): f_c depends on
+    // all of the cell's nodes through J_k, and the FD runs over the cell.
+    const HexCoords cell = cell_over(x, 1.3), X = cell_over(x, 1.0);
     for (const RigidObstacle* ob : both(plane, sphere)) {
       const auto c = checked_tangent<QuadFace>(
           x, [&](const QuadFace::Nodes& y) { return face_contact<QuadFace>(y, law, *ob, 6, Linearise::yes); });
       CHECK(c.active_points > 0);
+      const auto eval = [&](const HexCoords& y) {
+        return face_contact<QuadFace>(bottom_face<QuadFace>(y), mean_dilatation(X, y), law, *ob, 6, Linearise::yes);
+      };
+      CHECK(rel_error(in_cell_dofs(eval(cell)), fd_tangent<HexCell>(cell, eval)) < fd_tol);
     }
   }
   SECTION("axisymmetric edge") {
     AxisymEdge::Nodes x;  // body above, normal about -z, a sphere on the axis below
     x << 0.3 + u(rng), 1.9 + u(rng), 0.8 + u(rng), 1.2 + 2 * u(rng);
     sphere.position = Vec3(0, 0, -3.0);
+    const AxisymCoords cell = cell_over(x, 1.3), X = cell_over(x, 1.0);
     for (const RigidObstacle* ob : both(plane, sphere)) {
       const auto c = checked_tangent<AxisymEdge>(
           x, [&](const AxisymEdge::Nodes& y) { return face_contact<AxisymEdge>(y, law, *ob, 6, Linearise::yes); });
       CHECK(c.active_points > 0);
+      const auto eval = [&](const AxisymCoords& y) {
+        return face_contact<AxisymEdge>(bottom_face<AxisymEdge>(y), mean_dilatation(X, y), law, *ob, 6, Linearise::yes);
+      };
+      CHECK(rel_error(in_cell_dofs(eval(cell)), fd_tangent<AxisymCell>(cell, eval)) < fd_tol);
     }
   }
 }
 
-TEST_CASE("contact: tangent and coupling blocks match central FD against a deformable neighbour", "[contact]") {
+TEST_CASE("contact: tangent and coupling blocks match central FD against a deformable neighbour", "[contact][densities]") {
   const unsigned seed = GENERATE(1u, 2u, 3u);
   const bool cut = GENERATE(false, true);
   CAPTURE(seed, cut);
@@ -258,6 +318,38 @@ TEST_CASE("contact: tangent and coupling blocks match central FD against a defor
     CHECK(rel_error(sink.C, fd_coupling<AxisymEdge>(s, x, law, 8)) < fd_tol);
     std::sort(sink.elements.begin(), sink.elements.end());
     CHECK(std::unique(sink.elements.begin(), sink.elements.end()) - sink.elements.begin() >= 3);
+  }
+  // With the current densities: the face of a stretched cell (J_k about 1.3) over a layer of
+  // cells whose J_l changes from element to element. The FD runs over the face's cell and over
+  // all of the neighbour's nodes, the cells' lower ones included.
+  SECTION("face of a hexahedron over a wavy layer of hexahedra") {
+    std::map<int, int> index;
+    NeighbourSurface s = wavy_quad_layer(rng, 0.25, &index);
+    const HexCoords X = box_cell(2.0, 1.8, 0.0, 1.0);
+    HexCoords x = box_cell(2.0, 1.8, 0.0, 1.3);
+    for (int a = 0; a < 8; ++a) x.col(a) += Vec3(0.5 + u(rng), 0.6 + u(rng), 0.9 + u(rng));
+    const auto eval = [&](const HexCoords& y) {
+      return face_contact<QuadFace>(bottom_face<QuadFace>(y), mean_dilatation(X, y), law, s, 6, Linearise::no);
+    };
+    DenseCoupling<QuadFace::ndof, QuadFace> sink(s.n_nodes(), index);
+    const auto c = face_contact<QuadFace>(bottom_face<QuadFace>(x), mean_dilatation(X, x), law, s, 6, Linearise::yes, &sink);
+    CHECK(rel_error(in_cell_dofs(c), fd_tangent<HexCell>(x, eval)) < fd_tol);
+    check_coupling_with_cells(sink, s, [&] { return eval(x).force; });
+  }
+  SECTION("edge of an axisymmetric quadrilateral over a bent layer of rings") {
+    std::map<int, int> index;
+    NeighbourSurface s = bent_ring_layer(rng, &index);
+    const AxisymCoords X = ring_cell(0.4, 2.5, 0.0, 1.0);
+    AxisymCoords x = ring_cell(0.4, 2.5, 0.0, 1.3);
+    for (int a = 0; a < 4; ++a) x.col(a) += Eigen::Vector2d(u(rng), 0.9 + u(rng));
+    const auto eval = [&](const AxisymCoords& y) {
+      return face_contact<AxisymEdge>(bottom_face<AxisymEdge>(y), mean_dilatation(X, y), law, s, 8, Linearise::no);
+    };
+    DenseCoupling<AxisymEdge::ndof, AxisymEdge> sink(s.n_nodes(), index);
+    const auto c =
+        face_contact<AxisymEdge>(bottom_face<AxisymEdge>(x), mean_dilatation(X, x), law, s, 8, Linearise::yes, &sink);
+    CHECK(rel_error(in_cell_dofs(c), fd_tangent<AxisymCell>(x, eval)) < fd_tol);
+    check_coupling_with_cells(sink, s, [&] { return eval(x).force; });
   }
 }
 
@@ -335,3 +427,36 @@ TEST_CASE("contact: invalid arguments are rejected", "[contact]") {
   const NeighbourSurface axi(SurfaceKind::axisymmetric, {0, 0, 1, 0}, {0, 1}, {0, 1});
   CHECK_THROWS_AS(face_contact<QuadFace>(x, law, axi, 4, Linearise::no), std::invalid_argument);
 }
+
+TEST_CASE("contact: a uniformly dilated cell's face carries T(h) da / (J_k J_l)", "[contact][densities]") {
+  // The cell is its reference cell scaled by lambda (J_k = lambda^3), the neighbour's cells by mu
+  // (J_l = mu^3); the face at gap h over a flat neighbour: the closed form of the first test,
+  // divided by J_k J_l. Constant integrand: only roundoff remains.
+  const double lambda = GENERATE(0.9, 1.15), mu = GENERATE(1.0, 1.2), h = GENERATE(0.6, 1.4);
+  CAPTURE(lambda, mu, h);
+  const double Jk = std::pow(lambda, 3), Jl = std::pow(mu, 3);
+  const InteractionLaw law = law_with(0.8);
+  const TestHalfSpace plane(Vec3(0, 0, 1));
+  std::map<int, int> index;
+  SECTION("hexahedron over a half-space and over a layer of hexahedra") {
+    const HexCoords x = box_cell(1.2, 0.9, h, h + 1.0, 0.7, 0.8), X = x / lambda;
+    const auto own = mean_dilatation(X, x);
+    const double P = traction(0.8, 1.0, h) * 1.2 * 0.9;
+    CHECK(face_contact<QuadFace>(bottom_face<QuadFace>(x), own, law, plane, 3, Linearise::no).normal_force ==
+          Approx(P / Jk).epsilon(1e-13));
+    CHECK(face_contact<QuadFace>(bottom_face<QuadFace>(x), own, law, flat_quad_layer(Jl, &index), 3, Linearise::no)
+              .normal_force ==
+          Approx(P / (Jk * Jl)).epsilon(1e-13));
+  }
+  SECTION("axisymmetric quadrilateral over a half-space and over a layer of rings") {
+    const AxisymCoords x = ring_cell(0.3, 2.2, h, h + 0.8), X = x / lambda;
+    const auto own = mean_dilatation(X, x);
+    const double P = traction(0.8, 1.0, h) * pi * (2.2 * 2.2 - 0.3 * 0.3);
+    CHECK(face_contact<AxisymEdge>(bottom_face<AxisymEdge>(x), own, law, plane, 2, Linearise::no).normal_force ==
+          Approx(P / Jk).epsilon(1e-13));
+    CHECK(face_contact<AxisymEdge>(bottom_face<AxisymEdge>(x), own, law, flat_ring_layer(Jl, &index), 2, Linearise::no)
+              .normal_force ==
+          Approx(P / (Jk * Jl)).epsilon(1e-13));
+  }
+}
+

@@ -356,3 +356,27 @@ TEST_CASE("surface: invalid input is rejected", "[surface]") {
   NeighbourSurface s(SurfaceKind::axisymmetric, {0, 0, 1, 0}, {0, 1}, {0, 1});
   CHECK_THROWS_AS(s.update({0, 0, 1}), std::invalid_argument);
 }
+
+TEST_CASE("surface: the cells under the elements follow update(); inconsistent cells are refused", "[surface][densities]") {
+  // One ring cell [1, 2] x [-1, 0] under the segment from r = 2 to r = 1 at z = 0; its reference
+  // volume that of the cell now. Moved to lambda times itself, J = lambda^3 (dilatation.hpp's
+  // closed form); without cells J = 1.
+  const std::vector<double> coords = {2, 0, 1, 0, 1, -1, 2, -1};
+  NeighbourSurface s(SurfaceKind::axisymmetric, coords, {0, 1}, {10, 11, 12, 13});
+  CHECK(!s.has_cells());
+  CHECK(s.dilatation(0) == 1.0);
+  const double V = pi * (4 - 1) * 1;
+  s.set_cells({2, 3, 0, 1}, {V});
+  REQUIRE(s.has_cells());
+  CHECK(s.dilatation(0) == Approx(1).epsilon(1e-14));
+  CHECK(s.cell(0).node_ids == std::array<int, 8>{12, 13, 10, 11, 0, 0, 0, 0});
+  const double lambda = 1.1;
+  std::vector<double> moved = coords;
+  for (double& c : moved) c *= lambda;
+  s.update(moved);
+  CHECK(s.dilatation(0) == Approx(std::pow(lambda, 3)).epsilon(1e-14));
+  CHECK_THROWS_AS(s.set_cells({2, 3, 0}, {V}), std::invalid_argument);        // 3 nodes for a quadrilateral
+  CHECK_THROWS_AS(s.set_cells({2, 3, 0, 4}, {V}), std::invalid_argument);     // no node 4
+  CHECK_THROWS_AS(s.set_cells({2, 3, 0, 1}, {0.0}), std::invalid_argument);   // no volume
+  CHECK_THROWS_AS(s.set_cells({2, 3, 0, 1}, {V, V}), std::invalid_argument);  // one cell per element
+}

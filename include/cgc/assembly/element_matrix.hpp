@@ -78,25 +78,33 @@ PetscErrorCode add_block(Mat J, const std::array<PetscInt, N>& rows, const std::
 }
 
 // Receives the neighbour couplings of one face (SF) or cell (BF) and adds them to J: rows the
-// element's dofs, columns the dofs of the neighbour surface element's nodes.
+// element's dofs, columns the dofs of the neighbour surface element's nodes and, with the
+// current densities, of the nodes of the cell under it.
 template <int NR, class Face>
 class CouplingToMatrix : public element::CouplingSink<NR, Face> {
 public:
   CouplingToMatrix(Mat J, const std::array<PetscInt, NR>& rows, const GatheredSurface& s, PetscInt col_u)
       : J_(J), rows_(rows), s_(s), col_u_(col_u) {}
   void add(const element::CouplingBlock<NR, Face>& b) override {
-    std::array<PetscInt, Face::ndof> cols;
-    Eigen::Matrix<double, Face::ndof, 1> drive;
-    for (int a = 0; a < Face::nodes; ++a)
-      for (int c = 0; c < Face::dim; ++c) {
-        cols[a * Face::dim + c] = s_.dof_global[b.node_ids[a] * Face::dim + c];
-        drive(a * Face::dim + c) = s_.dof_drive[b.node_ids[a] * Face::dim + c];
-      }
-    if (!error) error = add_block<NR, Face::ndof>(J_, rows_, cols, b.block, drive, col_u_);
+    add_columns<Face::nodes>(b.node_ids, b.block);
+    if (b.has_cell) add_columns<Face::cell_nodes>(b.cell_node_ids, b.cell_block);
   }
   PetscErrorCode error = 0;
 
 private:
+  // A block whose columns are the dofs of the surface nodes `nodes` (node-major).
+  template <int N>
+  void add_columns(const std::array<int, N>& nodes, const Eigen::Matrix<double, NR, N * Face::dim>& block) {
+    std::array<PetscInt, N * Face::dim> cols;
+    Eigen::Matrix<double, N * Face::dim, 1> drive;
+    for (int a = 0; a < N; ++a)
+      for (int c = 0; c < Face::dim; ++c) {
+        cols[a * Face::dim + c] = s_.dof_global[nodes[a] * Face::dim + c];
+        drive(a * Face::dim + c) = s_.dof_drive[nodes[a] * Face::dim + c];
+      }
+    if (!error) error = add_block<NR, N * Face::dim>(J_, rows_, cols, block, drive, col_u_);
+  }
+
   Mat J_;
   const std::array<PetscInt, NR>& rows_;
   const GatheredSurface& s_;

@@ -3,7 +3,9 @@
 // integrates its traction against the neighbour's current surface (E4), whose closest element
 // may be on any rank. The faces, their node numbering and dof indices are gathered once; at
 // every evaluation the owners of the surface nodes send their current positions to all ranks
-// and each rank rebuilds its search structure.
+// and each rank rebuilds its search structure. With the current densities (MODEL.md §1) the
+// surface also carries the cell under each face, whose mean dilatation J_l the traction divides
+// by: those cells' other nodes are then gathered too, as nodes of the surface.
 #include <petscdmplex.h>
 
 #include <map>
@@ -19,7 +21,9 @@ namespace cgc::assembly {
 
 struct GatheredSurface {
   int body = 0;
-  std::vector<PetscInt> vertex_global;  // surface node -> global vertex number (sorted)
+  // surface node -> global vertex number (sorted): the faces' vertices and, with cells, the
+  // vertices of the cells under them
+  std::vector<PetscInt> vertex_global;
   std::vector<PetscInt> dof_global;  // surface node dof -> global dof index, -1 if constrained
   std::vector<double> dof_drive;     // surface node dof -> d(value)/du
   std::unique_ptr<element::NeighbourSurface> mesh;
@@ -33,16 +37,24 @@ struct GatheredSurface {
 
 class NeighbourExchange {
 public:
-  // Collective. Gathers the contact faces of each of `bodies` (the same list on every rank).
+  // Collective. Gathers the contact faces of each of `bodies` (the same list on every rank),
+  // with the cells under them if `with_cells` (the neighbours' current densities).
   PetscErrorCode setup(DM dm, const DofMap& dofs, const std::vector<mesh::PlexCell>& cells,
-                       const std::vector<int>& bodies);
+                       const std::vector<int>& bodies, bool with_cells);
   // Collective. Moves every surface to the local displacement `xl` (a local vector's array).
   PetscErrorCode update(const PetscScalar* xl);
   const GatheredSurface& surface(int body) const { return *surfaces_.at(body); }
 
 private:
-  PetscErrorCode gather_faces(const std::vector<mesh::PlexCell>& cells, GatheredSurface* s,
-                              std::vector<int>* connectivity);
+  // A surface's elements in surface node indices: the faces and, with cells, the cells under
+  // them (kernel order) with their reference volumes.
+  struct Elements {
+    std::vector<int> faces, cells;
+    std::vector<double> volumes;
+  };
+  PetscErrorCode gather_faces(const std::vector<mesh::PlexCell>& cells, bool with_cells, GatheredSurface* s,
+                              Elements* elements);
+  double reference_volume(const mesh::PlexCell& cell) const;
   PetscErrorCode gather_owners(GatheredSurface* s);
   PetscErrorCode gather_positions(GatheredSurface& s, const PetscScalar* displacement);
 

@@ -36,6 +36,13 @@ struct ContactSpec {
 // formulation of the contact term (E5).
 enum class Formulation { SF, BF };
 
+// The molecular densities in the contact term (MODEL.md §1): the current ones beta_k = beta_0k /
+// J_k, the traction (SF) and the body force (BF) divided by J_k J_l with J the mean dilatation of
+// the cells on either side (element/dilatation.hpp); or the reference ones (J = 1), the
+// variant kept to measure what the densities change. Small kinematics (the linear theory) always
+// takes the reference densities.
+enum class Densities { current, reference };
+
 struct ProblemSpec {
   std::vector<model::NeoHookean> materials;  // material of body id b at index b - 1
   element::Kinematics kinematics = element::Kinematics::finite;
@@ -43,6 +50,7 @@ struct ProblemSpec {
   int contact_gauss = element::default_contact_gauss;
   Formulation formulation = Formulation::SF;
   int body_gauss = element::default_body_gauss;  // BF: Gauss points per direction in a cell
+  Densities densities = Densities::current;
   std::vector<ContactSpec> contacts;
   int load_body = 1;                // P is the contact force on this body ...
   Vec3 load_direction{0, 0, 1};     // ... along this direction (with any symmetry factor)
@@ -88,6 +96,7 @@ private:
   struct Face {
     int body;
     std::array<PetscInt, 4> nodes;  // local vertex indices, outward-oriented
+    int cell;                       // the cell it bounds, index in cells_
     const ContactSpec* contact;
   };
   // What one pass over the cells and contact faces produces; null members are skipped.
@@ -103,6 +112,8 @@ private:
     std::vector<double>* contact_area = nullptr;   // per local vertex, SF faces
   };
 
+  // Whether the contact term divides by J_k J_l: the current densities, with finite kinematics.
+  bool current_densities() const;
   PetscErrorCode build_cells();
   PetscErrorCode build_faces();
   PetscErrorCode fill_local(Vec x, double u);
@@ -118,6 +129,12 @@ private:
   // An interaction element's (SF face or BF cell of `body`) force and tangent into the residual,
   // the Jacobian and the load; a state the law cannot represent is a domain error instead
   // (*added false).
+  // The contact force and area of an SF face for output (Request::contact_force, contact_area).
+  template <class FaceT, class Dofs>
+  void add_face_output(const Request& q, const Face& face, const Dofs& e, const element::FaceContact<FaceT>& res) const;
+  // The BF cell's J_k (J = 1 with the reference densities).
+  template <class CellT, class Dofs>
+  element::CellDilatation<CellT> own_dilatation(const Dofs& e) const;
   template <int N, class Dofs, class Result>
   PetscErrorCode add_interaction(const Request& q, const Dofs& e, const Result& res, int body, PetscScalar* rl,
                                  bool* added) const;

@@ -7,12 +7,17 @@
 // stretch r/R in F and dV = 2 pi R dA, dv = 2 pi r det(d(r, z)/dxi) dxi. Also its tangent
 // d f_b / d x_e (through r(x), n_p(x) and dv) and, against a deformable neighbour, the coupling
 // d f_b / d y with the nodes of each neighbour element that holds a projection point.
+// With the current densities (MODEL.md §1) B carries 1/(J_k J_l): J_k the cell's own mean
+// dilatation (dilatation.hpp), given by the caller with its gradient, so that the tangent gains
+// d(1/J_k)/dx_e; J_l that of the neighbour's cell under the projection point (1 for a rigid
+// obstacle or a surface without cells), whose derivative joins the coupling (coupling.hpp).
 // f_b is added to the residual like the SF force f_c (contact.hpp): residual = f_int - f_ext + f_b.
 #include <array>
 
 #include <Eigen/Dense>
 
 #include "cgc/element/contact.hpp"
+#include "cgc/element/dilatation.hpp"
 #include "cgc/element/q1p0.hpp"
 #include "cgc/model/law.hpp"
 #include "cgc/model/obstacle.hpp"
@@ -60,18 +65,37 @@ struct BodyContact {
 template <class Cell>
 using CellCouplingSink = CouplingSink<Cell::ndof, typename Cell::Face>;
 
-// Body force on cell x from a rigid obstacle (its derivatives in the obstacle's position are not
-// part of the tangent). n_gauss in [1, max_body_gauss] per direction; throws otherwise.
+// The cell's own dilatation J_k with its gradient in the cell's dofs.
+template <class Cell>
+using CellDilatation = Dilatation<Cell::ndof>;
+
+// Body force on cell x with dilatation `own` from a rigid obstacle (its derivatives in the
+// obstacle's position are not part of the tangent). n_gauss in [1, max_body_gauss] per
+// direction; throws otherwise.
+template <class Cell>
+BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const CellDilatation<Cell>& own,
+                               const model::InteractionLaw& law, const model::RigidObstacle& obstacle, int n_gauss,
+                               Linearise linearise);
+
+// Body force on cell x with dilatation `own` from a deformable neighbour surface of matching
+// kind; with Linearise::yes the coupling blocks go to `coupling` (if given).
+template <class Cell>
+BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const CellDilatation<Cell>& own,
+                               const model::InteractionLaw& law, const NeighbourSurface& neighbour, int n_gauss,
+                               Linearise linearise, CellCouplingSink<Cell>* coupling = nullptr);
+
+// The same for a cell of a body at its reference density (J_k = 1).
 template <class Cell>
 BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const model::InteractionLaw& law,
-                               const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise);
-
-// Body force on cell x from a deformable neighbour surface of matching kind; with
-// Linearise::yes the coupling blocks go to `coupling` (if given).
+                               const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise) {
+  return body_contact<Cell>(x, CellDilatation<Cell>{}, law, obstacle, n_gauss, linearise);
+}
 template <class Cell>
 BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const model::InteractionLaw& law,
                                const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
-                               CellCouplingSink<Cell>* coupling = nullptr);
+                               CellCouplingSink<Cell>* coupling = nullptr) {
+  return body_contact<Cell>(x, CellDilatation<Cell>{}, law, neighbour, n_gauss, linearise, coupling);
+}
 
 // Cheap conservative test whether any point of cell x may lie within `distance` of the obstacle
 // or surface (signed distance r < distance): false only if none does. One closest-point query at
@@ -82,16 +106,20 @@ bool cell_within(const typename Cell::Nodes& x, const model::RigidObstacle& obst
 template <class Cell>
 bool cell_within(const typename Cell::Nodes& x, const NeighbourSurface& neighbour, double distance);
 
-extern template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const model::InteractionLaw&,
-                                                           const model::RigidObstacle&, int, Linearise);
-extern template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&, const model::InteractionLaw&,
+extern template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const CellDilatation<HexCell>&,
+                                                           const model::InteractionLaw&, const model::RigidObstacle&,
+                                                           int, Linearise);
+extern template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&,
+                                                                 const CellDilatation<AxisymCell>&,
+                                                                 const model::InteractionLaw&,
                                                                  const model::RigidObstacle&, int, Linearise);
-extern template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const model::InteractionLaw&,
-                                                           const NeighbourSurface&, int, Linearise,
-                                                           CellCouplingSink<HexCell>*);
-extern template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&, const model::InteractionLaw&,
-                                                                 const NeighbourSurface&, int, Linearise,
-                                                                 CellCouplingSink<AxisymCell>*);
+extern template BodyContact<HexCell> body_contact<HexCell>(const HexCell::Nodes&, const CellDilatation<HexCell>&,
+                                                           const model::InteractionLaw&, const NeighbourSurface&, int,
+                                                           Linearise, CellCouplingSink<HexCell>*);
+extern template BodyContact<AxisymCell> body_contact<AxisymCell>(const AxisymCell::Nodes&,
+                                                                 const CellDilatation<AxisymCell>&,
+                                                                 const model::InteractionLaw&, const NeighbourSurface&,
+                                                                 int, Linearise, CellCouplingSink<AxisymCell>*);
 extern template bool cell_within<HexCell>(const HexCell::Nodes&, const model::RigidObstacle&, double);
 extern template bool cell_within<AxisymCell>(const AxisymCell::Nodes&, const model::RigidObstacle&, double);
 extern template bool cell_within<HexCell>(const HexCell::Nodes&, const NeighbourSurface&, double);

@@ -4,12 +4,18 @@
 // the element's parameter domain through cos(alpha) da = -n_p . A dxi (deta), A the current area
 // vector; its tangent d f_c / d x_e and, against a deformable neighbour, the coupling d f_c / d y
 // with the nodes of each neighbour element that holds a projection point.
+// With the current densities (MODEL.md §1) t_k carries 1/(J_k J_l): J_k the mean dilatation of
+// the face's own cell (dilatation.hpp), given by the caller with its gradient; J_l that of the
+// neighbour's cell under the projection point (NeighbourSurface::dilatation; 1 for a rigid
+// obstacle or a surface without cells). The tangent then also has d f_c / d x over the face's
+// cell through J_k, and the coupling d f_c / d y over the neighbour's cell through J_l.
 // f_c is the term added to the residual: residual = f_int - f_ext + f_c.
 #include <array>
 
 #include <Eigen/Dense>
 
 #include "cgc/element/coupling.hpp"
+#include "cgc/element/dilatation.hpp"
 #include "cgc/model/law.hpp"
 #include "cgc/model/obstacle.hpp"
 #include "cgc/element/surface.hpp"
@@ -17,18 +23,22 @@
 namespace cgc::element {
 
 // 3D bilinear quadrilateral face: nodes counterclockwise seen from outside the body, outward
-// normal along a_xi x a_eta, area vector A = a_xi x a_eta; 3 dofs (x, y, z) per node.
+// normal along a_xi x a_eta, area vector A = a_xi x a_eta; 3 dofs (x, y, z) per node. Its cell
+// is a hexahedron (8 nodes, 24 dofs).
 struct QuadFace {
   static constexpr int nodes = 4, dim = 3, ndof = 12;
+  static constexpr int cell_nodes = 8, cell_ndof = 24;
   static constexpr SurfaceKind neighbour_kind = SurfaceKind::quad3d;
   using Nodes = Eigen::Matrix<double, 3, 4>;  // column a: current position of node a
 };
 
 // Axisymmetric 2-node edge in the (r, z) half-plane: body on the left walking from node 0 to node 1,
 // outward normal (t_z, -t_r)/|t|, area vector A = 2 pi r_x (t_z, -t_r) per unit xi; 2 dofs (r, z)
-// per node. Points meet the obstacle embedded as (r, 0, z) (see surface.hpp).
+// per node. Points meet the obstacle embedded as (r, 0, z) (see surface.hpp). Its cell is an
+// axisymmetric quadrilateral (4 nodes, 8 dofs).
 struct AxisymEdge {
   static constexpr int nodes = 2, dim = 2, ndof = 4;
+  static constexpr int cell_nodes = 4, cell_ndof = 8;
   static constexpr SurfaceKind neighbour_kind = SurfaceKind::axisymmetric;
   using Nodes = Eigen::Matrix<double, 2, 2>;  // column a: (r, z) of node a
 };
@@ -45,7 +55,10 @@ struct FaceContact {
   using Matrix = Eigen::Matrix<double, Face::ndof, Face::ndof>;
   Vector force = Vector::Zero();    // f_c (E6), dofs node-major
   Matrix tangent = Matrix::Zero();  // d f_c / d x_e (zero unless Linearise::yes)
-  // int t_k cos(alpha) da, the force on this face from the neighbour (axisymmetric: components
+  // d f_c / d x over the dofs of the face's cell through J_k (zero unless Linearise::yes); the
+  // whole tangent in the cell's dofs is this plus `tangent` in the face's columns.
+  Eigen::Matrix<double, Face::ndof, Face::cell_ndof> cell_tangent =
+      Eigen::Matrix<double, Face::ndof, Face::cell_ndof>::Zero();  // int t_k cos(alpha) da, the force on this face from the neighbour (axisymmetric: components
   // (r, 0, z) integrated around the ring; only z is a net force).
   Vec3 total_force = Vec3::Zero();
   double normal_force = 0;  // int T(r) cos(alpha) da: positive when repulsive
@@ -56,7 +69,7 @@ struct FaceContact {
 struct ContactPoint {
   Vec3 x;           // current position (axisymmetric: (r, 0, z))
   double r;         // signed distance to the neighbour
-  double traction;  // T(r), the contact pressure (positive: repulsive)
+  double traction;  // T(r) / (J_k J_l), the contact pressure (positive: repulsive)
   Vec3 n_p;         // neighbour's normal at the projection point
   double area;      // its share of the face: weight * cos(alpha) da (axisymmetric: incl. 2 pi r)
 };
@@ -71,29 +84,54 @@ public:
 template <class Face>
 using FaceCouplingSink = CouplingSink<Face::ndof, Face>;
 
-// Contact of face x against a rigid obstacle (its derivatives in the obstacle's position are not
-// part of the tangent). n_gauss in [1, max_contact_gauss] per direction; throws otherwise.
+// The dilatation J_k of the face's cell with its gradient in that cell's dofs.
+template <class Face>
+using FaceCellDilatation = Dilatation<Face::cell_ndof>;
+
+// Contact of face x of a cell with dilatation `own` against a rigid obstacle (its derivatives in
+// the obstacle's position are not part of the tangent). n_gauss in [1, max_contact_gauss] per
+// direction; throws otherwise.
+template <class Face>
+FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDilatation<Face>& own,
+                               const model::InteractionLaw& law, const model::RigidObstacle& obstacle, int n_gauss,
+                               Linearise linearise, PointSink* points = nullptr);
+
+// Contact of face x of a cell with dilatation `own` against a deformable neighbour surface of
+// matching kind; with Linearise::yes the coupling blocks go to `coupling` (if given).
+template <class Face>
+FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDilatation<Face>& own,
+                               const model::InteractionLaw& law, const NeighbourSurface& neighbour, int n_gauss,
+                               Linearise linearise, FaceCouplingSink<Face>* coupling = nullptr,
+                               PointSink* points = nullptr);
+
+// The same for a face of a body at its reference density (J_k = 1).
 template <class Face>
 FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::InteractionLaw& law,
                                const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise,
-                               PointSink* points = nullptr);
-
-// Contact of face x against a deformable neighbour surface of matching kind; with
-// Linearise::yes the coupling blocks go to `coupling` (if given).
+                               PointSink* points = nullptr) {
+  return face_contact<Face>(x, FaceCellDilatation<Face>{}, law, obstacle, n_gauss, linearise, points);
+}
 template <class Face>
 FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::InteractionLaw& law,
                                const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
-                               FaceCouplingSink<Face>* coupling = nullptr, PointSink* points = nullptr);
+                               FaceCouplingSink<Face>* coupling = nullptr, PointSink* points = nullptr) {
+  return face_contact<Face>(x, FaceCellDilatation<Face>{}, law, neighbour, n_gauss, linearise, coupling, points);
+}
 
-extern template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const model::InteractionLaw&,
-                                                             const model::RigidObstacle&, int, Linearise, PointSink*);
-extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const model::InteractionLaw&,
+extern template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const FaceCellDilatation<QuadFace>&,
+                                                             const model::InteractionLaw&, const model::RigidObstacle&,
+                                                             int, Linearise, PointSink*);
+extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&,
+                                                                 const FaceCellDilatation<AxisymEdge>&,
+                                                                 const model::InteractionLaw&,
                                                                  const model::RigidObstacle&, int, Linearise, PointSink*);
-extern template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const model::InteractionLaw&,
-                                                             const NeighbourSurface&, int, Linearise,
-                                                             FaceCouplingSink<QuadFace>*, PointSink*);
-extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const model::InteractionLaw&,
-                                                                 const NeighbourSurface&, int, Linearise,
-                                                                 FaceCouplingSink<AxisymEdge>*, PointSink*);
+extern template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const FaceCellDilatation<QuadFace>&,
+                                                             const model::InteractionLaw&, const NeighbourSurface&, int,
+                                                             Linearise, FaceCouplingSink<QuadFace>*, PointSink*);
+extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&,
+                                                                 const FaceCellDilatation<AxisymEdge>&,
+                                                                 const model::InteractionLaw&, const NeighbourSurface&,
+                                                                 int, Linearise, FaceCouplingSink<AxisymEdge>*,
+                                                                 PointSink*);
 
 }  // namespace cgc::element

@@ -14,6 +14,11 @@
 //    normal along a_xi x a_eta.
 // The geometry on one element (closest point, r, n_p and their derivatives) is projection.hpp's;
 // this class finds the element, by a bucket search.
+//
+// The surface may also know the body's cells under its elements (set_cells): then each element
+// carries the neighbour's density beta_l = beta_0l / J_l (MODEL.md §1), J_l the mean dilatation
+// of its cell (dilatation.hpp), kept current by update(). The cells' other nodes are nodes of
+// the surface too (they belong to no element), so that coordinates() and update() cover them.
 #include <array>
 #include <optional>
 #include <vector>
@@ -26,6 +31,15 @@
 namespace cgc::element {
 
 enum class SurfaceKind { axisymmetric, quad3d };
+
+// The cell under a surface element: its dilatation J and dJ/dy over its nodes' coordinates
+// (node-major in kernel order; 8 of the 24 entries used for an axisymmetric quadrilateral), and
+// the global ids of those nodes.
+struct NeighbourCell {
+  double J = 1;
+  Eigen::Matrix<double, 24, 1> gradient = Eigen::Matrix<double, 24, 1>::Zero();
+  std::array<int, 8> node_ids{};
+};
 
 class NeighbourSurface {
 public:
@@ -43,8 +57,18 @@ public:
   const std::vector<double>& coordinates() const { return coords_; }
 
   // Moves the nodes to the current configuration (same layout as the constructor) and rebuilds
-  // the search grid, O(number of elements).
+  // the search grid and the cells' dilatations, O(number of elements).
   void update(const std::vector<double>& coords);
+
+  // The cell under each element: cells_per_element() local node indices per element (kernel
+  // order: the axisymmetric quadrilateral, the hexahedron) and its reference volume. Throws
+  // std::invalid_argument on inconsistent input.
+  void set_cells(std::vector<int> cells, std::vector<double> reference_volumes);
+  int nodes_per_cell() const { return kind_ == SurfaceKind::axisymmetric ? 4 : 8; }
+  bool has_cells() const { return !cells_.empty(); }
+  const NeighbourCell& cell(int e) const { return cells_[e]; }  // has_cells() only
+  // J_l of element e's cell; 1 (the reference density) without cells.
+  double dilatation(int e) const { return cells_.empty() ? 1.0 : cells_[e].J; }
 
   // The closest point over all elements (bucket search; grows with the distance to the surface).
   // `hint`: an element likely to be near (e.g. that of a neighbouring query point), tried first;
@@ -78,6 +102,7 @@ private:
   std::optional<Candidate> search(const Vec3& x, double limit, int hint) const;
   SurfaceProjection finish(const Vec3& x, const Candidate& c) const;
   void build_grid();
+  void measure_cells();
 
   SurfaceKind kind_;
   std::vector<double> coords_;
@@ -86,6 +111,9 @@ private:
   std::vector<int> global_ids_;
   std::vector<Box> boxes_;
   Grid grid_;
+  std::vector<int> cell_nodes_;  // nodes_per_cell() local node indices per element
+  std::vector<double> cell_volumes_;
+  std::vector<NeighbourCell> cells_;
 };
 
 }  // namespace cgc::element

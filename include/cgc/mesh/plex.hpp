@@ -46,8 +46,9 @@ struct PlexCell {
 PetscErrorCode kernel_cells(DM dm, std::vector<PlexCell>* cells);
 
 // The local faces labelled contact = `body`, their vertices outward (faces.hpp) as their cell
-// in `cells` (from kernel_cells) sees it; an error for a face inside the mesh.
+// in `cells` (from kernel_cells) sees it, and (if face_cells) the index of that cell in `cells`;
+// an error for a face inside the mesh.
 PetscErrorCode contact_faces(DM dm, int body, const std::vector<PlexCell>& cells,
-                             std::vector<std::array<PetscInt, 4>>* faces);
+                             std::vector<std::array<PetscInt, 4>>* faces, std::vector<int>* face_cells = nullptr);
 
 }  // namespace cgc::mesh

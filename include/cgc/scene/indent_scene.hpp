@@ -30,6 +30,7 @@ struct IndentSceneOptions {
   double u_end = -0.2;       // unloading ends here (the indenter pulled off), in R0
   int quadrature = 8;
   element::Kinematics kinematics = element::Kinematics::finite;
+  assembly::Densities densities = assembly::Densities::current;
   double cutoff = 1e300;
   double azimuth = 0.0;      // pyramid rotation about its axis, degrees
   PetscBool attraction = PETSC_TRUE;  // PETSC_FALSE: adhesion switched off (repulsive wall only)

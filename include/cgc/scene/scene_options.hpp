@@ -1,12 +1,13 @@
 #pragma once
 // The options the scenes and the Maugis oracle share, each read and checked in one place: the
-// model's two numbers (MODEL.md §2), an elastic body, the kinematics, the partitioner and the
-// output directory. Inside the caller's PetscOptionsBegin/End block; the values passed in are
+// model's two numbers (MODEL.md §2), an elastic body, the kinematics, the molecular densities,
+// the partitioner and the output directory. Inside the caller's PetscOptionsBegin/End block; the values passed in are
 // the defaults that -help shows.
 #include <petscsys.h>
 
 #include <string>
 
+#include "cgc/assembly/problem.hpp"
 #include "cgc/element/q1p0.hpp"
 #include "cgc/mesh/plex.hpp"
 
@@ -35,6 +36,7 @@ PetscErrorCode read_elastic_body(PetscOptionItems* PetscOptionsObject, const std
                                  ElasticBody* b);
 
 PetscErrorCode read_kinematics(PetscOptionItems* PetscOptionsObject, element::Kinematics* k);    // -kinematics
+PetscErrorCode read_densities(PetscOptionItems* PetscOptionsObject, assembly::Densities* d);     // -densities
 PetscErrorCode read_partitioner(PetscOptionItems* PetscOptionsObject, mesh::Partitioner* p);     // -partitioner
 PetscErrorCode read_output_dir(PetscOptionItems* PetscOptionsObject, std::string* dir);          // -output_dir
 
