@@ -53,6 +53,7 @@ cgc_refusal_test(sphere unknown_formulation "-formulation must be SF or BF, got 
 cgc_refusal_test(sphere unknown_partitioner "-partitioner must be metis, ptscotch or simple" "-partitioner|parmetis")
 cgc_refusal_test(sphere unreadable_options_file "Unable to open options file missing.txt" "-options_file|missing.txt")
 cgc_refusal_test(sphere unknown_path "-path must be trace or jump, got jumps" "-path|jumps")
+cgc_refusal_test(sphere unknown_densities "-densities must be current or reference, got curent" "-densities|curent")
 cgc_refusal_test(maugis negative_lambda "-lambda must be > 0" "-lambda|-1")
 cgc_refusal_test(maugis unknown_option "unknown option -bogus" "-bogus|1")
 cgc_refusal_test(maugis infinite_stress_unit "-E1 must be > 0 and finite" "-E1|inf")

@@ -1,10 +1,12 @@
-// The assembled Jacobian of the two-body sphere scene against central differences of the
-// assembled residual, with the current densities (the contact term's coupling to both bodies'
-// cells through J_k and J_l, gathered across ranks): SF and BF, on 1 and 2 ranks.
+// The two-body sphere scene with the current densities (the contact term's coupling to both
+// bodies' cells through J_k and J_l, gathered across ranks): the assembled Jacobian against
+// central differences of the assembled residual, SF and BF, on 1 and 2 ranks; and the residual
+// and load of 2 ranks against those of 1.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "cgc/assembly/problem.hpp"
@@ -137,7 +139,44 @@ std::pair<double, double> jacobian_error(MPI_Comm comm, const cgc::scene::Sphere
   return {ex, eu};
 }
 
+// |R(x, u)| and P at the smooth state of smooth_fields (the same whatever the partition).
+std::pair<double, double> residual_and_load(MPI_Comm comm, const cgc::scene::SphereSceneOptions& o, double u) {
+  std::unique_ptr<cgc::assembly::Problem> p;
+  REQUIRE(cgc::scene::make_sphere_problem(comm, o, &p) == 0);
+  Vectors w;
+  smooth_fields(*p, u, &w);
+  VecDuplicate(w.x, &w.rp);
+  bool dom = false;
+  REQUIRE(p->residual(w.x, u, w.rp, &dom) == 0);
+  REQUIRE(!dom);
+  PetscReal norm;
+  VecNorm(w.rp, NORM_2, &norm);
+  cgc::assembly::Observation obs;
+  REQUIRE(p->observe(w.x, u, &obs) == 0);
+  return {norm, obs.P};
+}
+
 }  // namespace
+
+TEST_CASE("two deformable bodies with the current densities: 2 ranks assemble what 1 rank does") {
+  PetscMPIInt rank, size;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  if (size == 1) return;  // run under mpirun -n 2: rank 0 alone is the 1-rank reference
+  using cgc::assembly::Formulation;
+  for (Formulation f : {Formulation::SF, Formulation::BF}) {
+    const auto o = two_bodies(f, cgc::assembly::Densities::current);
+    double serial[2] = {0, 0};
+    if (rank == 0) std::tie(serial[0], serial[1]) = residual_and_load(PETSC_COMM_SELF, o, -0.8);
+    MPI_Bcast(serial, 2, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+    const auto [norm, P] = residual_and_load(PETSC_COMM_WORLD, o, -0.8);
+    CAPTURE(f == Formulation::SF ? "SF" : "BF", norm, P, serial[0], serial[1]);
+    // The same sums in another order: roundoff, ~1e-15 relative.
+    CHECK(norm == Approx(serial[0]).epsilon(1e-12));
+    CHECK(P == Approx(serial[1]).epsilon(1e-12));
+    CHECK(P != 0.0);
+  }
+}
 
 TEST_CASE("two deformable bodies with the current densities: the Jacobian is the residual's derivative") {
   using cgc::assembly::Densities;
