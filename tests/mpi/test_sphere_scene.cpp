@@ -30,6 +30,7 @@ cgc::scene::SphereSceneOptions coarse_scene(cgc::element::Kinematics kinematics 
 
 struct Traced {
   std::vector<cgc::path::PathPoint> path;
+  std::vector<cgc::path::PathPoint> minima;  // located between the states (PathOptions::minimum_du)
   std::vector<cgc::path::Jump> jumps;
   std::vector<double> residual;  // equilibrium residual norm at every state
   bool completed = false;
@@ -63,6 +64,7 @@ Traced trace(MPI_Comm comm, const cgc::scene::SphereSceneOptions& o) {
   REQUIRE(path.run(on_point, [](const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return PetscErrorCode(0); }) == 0);
   VecDestroy(&r);
   t.path = path.path();
+  t.minima = path.minima();
   t.jumps = path.jumps();
   t.completed = path.completed();
   return t;
@@ -233,8 +235,10 @@ TEST_CASE("coarse sphere scene: body-force and surface-force formulations agree 
   // A stiff sphere (gamma_W = 1155, the DMT limit) hardly deforms: each point of its surface
   // sees a nearly flat, parallel neighbour, where integrating (E3) through the depth gives (E4)
   // exactly. Both runs use the same cut-off (20 r0): the remaining difference is the taper,
-  // applied to B and to T separately (a tail beyond 18 r0), and the sampling of the minimum of
-  // P by different paths. Measured: 0.13 %; tolerance 0.5 %.
+  // applied to B and to T separately (a tail beyond 18 r0). The least P sits at a sharp kink
+  // (the contact zone closing): the states alone sample it to several per cent, so it is
+  // located to 1e-4 r0 in u between them. Measured: 0.04 % (the least states alone: 2.3 %, the
+  // two paths' states falling differently about the kink); tolerance 0.5 %.
   auto run = [](cgc::assembly::Formulation f) {
     cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
     o.numbers.gamma_W = 1155;
@@ -246,10 +250,13 @@ TEST_CASE("coarse sphere scene: body-force and surface-force formulations agree 
     // and cells far out are under-integrated by both formulations (3 % apart).
     o.mesh.growth = 1.15;
     o.mesh.fine_extent = 0.6;
+    o.path.minimum_du = 1e-4;
     const Traced t = trace(PETSC_COMM_WORLD, o);
     REQUIRE(t.completed);
+    REQUIRE(!t.minima.empty());
     double Pmin = 0;
     for (const auto& p : t.path) Pmin = std::min(Pmin, p.P);
+    for (const auto& p : t.minima) Pmin = std::min(Pmin, p.P);
     return Pmin;
   };
   const double sf = run(cgc::assembly::Formulation::SF), bf = run(cgc::assembly::Formulation::BF);
