@@ -135,7 +135,8 @@ FaceContact<Face> linear_face_contact(const typename Face::Nodes& X, const typen
   if (reference.kind() != Face::neighbour_kind || current.kind() != Face::neighbour_kind)
     throw std::invalid_argument("linear_face_contact: the neighbour surface kind must match the face");
   FaceContact<Face> out;
-  CouplingBuffer<Face::ndof, Face> buffer(coupling);
+  // The linear theory has no densities' factor: the buffer's force terms stay zero.
+  CouplingBuffer<Face::ndof, Face> buffer(coupling, reference);
   const typename Face::Nodes u = x - X;
   std::size_t q = 0;
   for_each_point<Face>(X, n_gauss, [&](const FacePoint<Face>& P, double w) {
@@ -148,7 +149,7 @@ FaceContact<Face> linear_face_contact(const typename Face::Nodes& X, const typen
     if (!add_point(P, P.x + uk, w, pair, pair.gap + pair.nu.dot(uk - ul), law, linearise, out, points, &T)) return;
     if (linearise == Linearise::no || !coupling) return;
     // d g_vec / d y_b = -T' (nu . A_ref) nu nu^T N_b: the neighbour's displacement closes the gap.
-    auto& block = buffer.block(pair.at);
+    auto& block = buffer.terms(pair.at).block;
     const Eigen::Matrix<double, Face::ndof, 1> rows = (w * T.derivative * pair.nu.dot(P.A)) * (P.dx.transpose() * pair.nu);
     for (int b = 0; b < Face::nodes; ++b)
       for (int c = 0; c < Face::dim; ++c) block.col(Face::dim * b + c) -= rows * (N(b) * pair.nu(embedded<Face>(c)));
