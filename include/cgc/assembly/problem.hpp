@@ -126,15 +126,15 @@ private:
   PetscErrorCode assemble_contact(const Request& q, const PetscScalar* xl, PetscScalar* rl);
   template <int D>
   PetscErrorCode assemble_body_force(const Request& q, const PetscScalar* xl, PetscScalar* rl);
-  // An interaction element's (SF face or BF cell of `body`) force and tangent into the residual,
-  // the Jacobian and the load; a state the law cannot represent is a domain error instead
-  // (*added false).
   // The contact force and area of an SF face for output (Request::contact_force, contact_area).
   template <class FaceT, class Dofs>
   void add_face_output(const Request& q, const Face& face, const Dofs& e, const element::FaceContact<FaceT>& res) const;
   // The BF cell's J_k (J = 1 with the reference densities).
   template <class CellT, class Dofs>
   element::CellDilatation<CellT> own_dilatation(const Dofs& e) const;
+  // An interaction element's (SF face or BF cell of `body`) force and tangent into the residual,
+  // the Jacobian and the load; a state the law cannot represent is a domain error instead
+  // (*added false).
   template <int N, class Dofs, class Result>
   PetscErrorCode add_interaction(const Request& q, const Dofs& e, const Result& res, int body, PetscScalar* rl,
                                  bool* added) const;

@@ -58,10 +58,11 @@ struct FaceContact {
   // d f_c / d x over the dofs of the face's cell through J_k (zero unless Linearise::yes); the
   // whole tangent in the cell's dofs is this plus `tangent` in the face's columns.
   Eigen::Matrix<double, Face::ndof, Face::cell_ndof> cell_tangent =
-      Eigen::Matrix<double, Face::ndof, Face::cell_ndof>::Zero();  // int t_k cos(alpha) da, the force on this face from the neighbour (axisymmetric: components
+      Eigen::Matrix<double, Face::ndof, Face::cell_ndof>::Zero();
+  // int t_k cos(alpha) da, the force on this face from the neighbour (axisymmetric: components
   // (r, 0, z) integrated around the ring; only z is a net force).
   Vec3 total_force = Vec3::Zero();
-  double normal_force = 0;  // int T(r) cos(alpha) da: positive when repulsive
+  double normal_force = 0;  // int T(r) / (J_k J_l) cos(alpha) da: positive when repulsive
   int active_points = 0;    // quadrature points inside the law's cut-off
 };
 
