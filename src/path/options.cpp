@@ -19,7 +19,22 @@ const char* to_string(RecordTarget::Quantity q) {
 }
 
 const char* to_string(RecordTarget::Branch b) {
-  return b == RecordTarget::Branch::any ? "any" : b == RecordTarget::Branch::stable ? "stable" : "unstable";
+  switch (b) {
+    case RecordTarget::Branch::apart: return "apart";
+    case RecordTarget::Branch::unstable: return "unstable";
+    case RecordTarget::Branch::contact: return "contact";
+    case RecordTarget::Branch::any: break;
+  }
+  return "any";
+}
+
+const char* to_string(RecordTarget::Side s) {
+  switch (s) {
+    case RecordTarget::Side::before_least_load: return "before the least load";
+    case RecordTarget::Side::beyond_least_load: return "beyond the least load";
+    case RecordTarget::Side::any: break;
+  }
+  return "any";
 }
 
 void PathOptions::validate() const {

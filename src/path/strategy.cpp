@@ -7,18 +7,19 @@
 
 #include "cgc/core/interrupt.hpp"
 #include "cgc/path/minimum.hpp"
+#include "cgc/path/parts.hpp"
 
 namespace cgc::path {
 
 namespace {
-double quantity_of(const RecordTarget& t, double u, const assembly::Observation& obs) {
-  switch (t.quantity) {
-    case RecordTarget::Quantity::u: return u;
-    case RecordTarget::Quantity::P: return obs.P;
-    default: return obs.a;
-  }
+// The candidate as the next approach state after p: stable where u grows.
+PathPoint next_point(const PathPoint& p, const Candidate& c, bool landing) {
+  PathPoint q;
+  q.u = c.u, q.P = c.obs.P, q.a = c.obs.a;
+  q.stable = c.u > p.u;
+  q.landed = landing;
+  return q;
 }
-assembly::Observation observed(const PathPoint& p) { return assembly::Observation{p.P, p.a}; }
 }  // namespace
 
 PetscErrorCode Strategy::setup() {
@@ -56,8 +57,8 @@ PetscErrorCode Strategy::run(const PathCallbacks& callbacks) {
 PetscErrorCode Strategy::describe_targets() const {
   PetscFunctionBeginUser;
   for (const RecordTarget& t : opt_.record)
-    PetscCall(PetscInfo(b_.snes(), "record %s where %s = %g on the %s part\n", t.label.c_str(), to_string(t.quantity),
-                        t.value, to_string(t.branch)));
+    PetscCall(PetscInfo(b_.snes(), "record %s where %s = %g on the branch %s, %s\n", t.label.c_str(),
+                        to_string(t.quantity), t.value, to_string(t.branch), to_string(t.side)));
   PetscFunctionReturn(0);
 }
 
@@ -83,25 +84,34 @@ PetscErrorCode Strategy::accept(const Candidate& c, bool stable) {
   PetscFunctionReturn(0);
 }
 
+// The landing is judged again: a step that crossed a limit point or the least load can land on
+// the part before the one its end is on. A target met there is not met on its own part later
+// (the parts follow each other once), so it is no longer sought.
 PetscErrorCode Strategy::record(const RecordTarget* target) {
   PetscFunctionBeginUser;
   if (!target) PetscFunctionReturn(0);
   recorded_[target - opt_.record.data()] = true;
+  const Part landed = approach_parts(path_).last();
+  if (!on_part(*target, landed)) {
+    PetscCall(PetscInfo(b_.snes(), "%s landed on the %s part, not its own: not recorded\n", target->label.c_str(),
+                        to_string(landed).c_str()));
+    PetscFunctionReturn(0);
+  }
   PetscCall(cb_.on_state(*target, path_.back(), Xk_));
   PetscFunctionReturn(0);
 }
 
 // The first unrecorded target that the step from the last accepted state to c passes, on the
-// approach and on the target's part of the path.
+// approach, with c on the target's part of the path.
 const RecordTarget* Strategy::crossed_target(const Candidate& c) const {
   if (retracting_ || path_.empty()) return nullptr;
   const PathPoint& p = path_.back();
-  const bool stable = c.u > p.u;
+  const PathPoint q = next_point(p, c, landing_);
+  const Part part = approach_parts(path_).next(q);
   for (size_t i = 0; i < opt_.record.size(); ++i) {
     const RecordTarget& t = opt_.record[i];
-    if (recorded_[i]) continue;
-    if (t.branch != RecordTarget::Branch::any && (t.branch == RecordTarget::Branch::stable) != stable) continue;
-    const double q0 = quantity_of(t, p.u, observed(p)) - t.value, q1 = quantity_of(t, c.u, c.obs) - t.value;
+    if (recorded_[i] || !on_part(t, part)) continue;
+    const double q0 = quantity_of(t, p) - t.value, q1 = quantity_of(t, q) - t.value;
     if (q0 * q1 <= 0 && q0 != q1) return &t;
   }
   return nullptr;
@@ -112,15 +122,15 @@ const RecordTarget* Strategy::crossed_target(const Candidate& c) const {
 PetscErrorCode Strategy::land_on(const RecordTarget& target, double s1, const Step& step, Candidate* c, bool* ok) {
   PetscFunctionBeginUser;
   const PathPoint& p = path_.back();
-  double s0 = 0, f0 = quantity_of(target, p.u, observed(p)) - target.value;
-  double f1 = quantity_of(target, c->u, c->obs) - target.value;
+  double s0 = 0, f0 = quantity_of(target, p) - target.value;
+  double f1 = quantity_of(target, next_point(p, *c, landing_)) - target.value;
   *ok = std::abs(f1) < opt_.record_tol;
   for (int iter = 0; iter < 20 && !*ok; ++iter) {
     const double s = s0 - f0 * (s1 - s0) / (f1 - f0);
     bool conv;
     PetscCall(step(s, c, &conv));
     if (!conv) PetscFunctionReturn(0);
-    const double f = quantity_of(target, c->u, c->obs) - target.value;
+    const double f = quantity_of(target, next_point(p, *c, landing_)) - target.value;
     if (std::abs(f) < opt_.record_tol) *ok = true;
     else if (f * f1 > 0) s1 = s, f1 = f;
     else s0 = s, f0 = f;

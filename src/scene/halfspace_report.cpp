@@ -5,6 +5,7 @@
 
 #include "cgc/core/options.hpp"
 #include "cgc/io/output.hpp"
+#include "cgc/scene/maugis_pairing.hpp"
 #include "cgc/scene/sphere_report.hpp"
 
 namespace cgc::scene {
@@ -34,14 +35,22 @@ io::Json jump_json(const HalfSpaceScene& s, const std::optional<hs::PathState>& 
   return j;
 }
 
-// The traced path as the sphere scene's path points and jumps, for its comparison with Maugis.
-MaugisComparison compare(const HalfSpaceScene& s, const HalfSpaceResults& r) {
+// The traced path as the sphere scene's path points (approach states all: the oracle's path
+// has no retraction).
+std::vector<path::PathPoint> path_points(const HalfSpaceResults& r) {
   std::vector<path::PathPoint> points;
   for (const hs::PathState& st : r.trace.states) {
     path::PathPoint p;
+    p.step = static_cast<int>(points.size());
     p.u = st.u, p.P = st.P, p.a = st.a, p.stable = st.stable();
     points.push_back(p);
   }
+  return points;
+}
+
+// ... and its jumps, for its comparison with Maugis.
+MaugisComparison compare(const HalfSpaceScene& s, const HalfSpaceResults& r) {
+  const std::vector<path::PathPoint> points = path_points(r);
   std::vector<path::Jump> jumps;
   const auto add = [&](path::Jump::Kind kind, const std::optional<hs::PathState>& from) {
     if (!from) return;
@@ -86,16 +95,26 @@ io::Json differences_json(const HalfSpaceScene& s, const MaugisComparison& c) {
       .set("compared_states", static_cast<long>(c.compared_states));
 }
 
-// The states paired with Maugis' contact radii as the sphere scene pairs them, Maugis' beside.
-io::Json recorded_json(const HalfSpaceScene& s, const HalfSpaceResults& r) {
+PairingUnits pairing_units(const HalfSpaceScene& s) {
   const Units U = units(s);
-  const double gap = model::equilibrium_gap(s.system.law());
+  return {U.R, U.F, model::equilibrium_gap(s.system.law())};
+}
+
+std::optional<PairedState> paired(const std::optional<HalfSpaceResults::OnPart>& on) {
+  if (!on) return std::nullopt;
+  path::PathPoint p;
+  p.u = on->state.u, p.P = on->state.P, p.a = on->state.a, p.stable = on->state.stable();
+  return PairedState{p, on->part};
+}
+
+// The states paired with Maugis' as the sphere scene pairs them, Maugis' beside.
+io::Json recorded_json(const HalfSpaceScene& s, const HalfSpaceResults& r) {
+  const std::vector<path::PathPoint> points = path_points(r);
   io::Json j;
   for (size_t i = 0; i < s.record.size(); ++i) {
-    const mg::ContactState ms = s.maugis.at_contact_radius(s.opt.sphere.record_a[s.record[i].id] * U.R);
-    io::Json state = r.recorded[i] ? state_json(s, *r.recorded[i]) : io::Json().set("exists", std::string("no"));
-    state.set("maugis_P_over_ER02", ms.P / U.F).set("maugis_u_over_R0", (ms.delta - gap) / U.R).set("maugis_rs_over_R0", ms.r_s / U.R);
-    j.set(s.record[i].label, state);
+    const double a = s.opt.sphere.record_a[s.record[i].id] * s.opt.sphere.R();
+    j.set(s.record[i].label, pairing_json(s.record[i], s.maugis, a, paired(r.recorded[i]), paired(r.at_maugis_u[i]), points,
+                                          pairing_units(s)));
   }
   return j;
 }
@@ -147,10 +166,11 @@ PetscErrorCode write_pressure(MPI_Comm comm, const HalfSpaceScene& s, const Half
     if (!r.recorded[k]) continue;
     const double a = s.opt.sphere.record_a[s.record[k].id];
     const mg::ContactState ms = s.maugis.at_contact_radius(a * U.R);
-    const Eigen::VectorXd p = s.system.traction(r.recorded[k]->h);
+    const Eigen::VectorXd& h = r.recorded[k]->state.h;
+    const Eigen::VectorXd p = s.system.traction(h);
     for (int i = 0; i < s.system.size(); ++i)
       PetscCall(csv.row(std::to_string(a) + "," +
-                        io::csv_values({rings.centre[i] / U.R, p(i) / E, r.recorded[k]->h(i), s.maugis.pressure(ms, rings.centre[i]) / E})));
+                        io::csv_values({rings.centre[i] / U.R, p(i) / E, h(i), s.maugis.pressure(ms, rings.centre[i]) / E})));
   }
   PetscFunctionReturn(0);
 }
@@ -184,6 +204,9 @@ PetscErrorCode print_summary(MPI_Comm comm, const HalfSpaceScene& s, const HalfS
   if (r.at_a_report)
     PetscCall(PetscPrintf(comm, "  at a = %.2f R0:                 P/(E R0^2) = %.6e, u/R0 = %.6f\n", s.a_report / U.R, r.at_a_report->P / U.F,
                           r.at_a_report->u / U.R));
+  std::vector<bool> found;
+  for (const auto& st : r.recorded) found.push_back(st.has_value());
+  PetscCall(print_unpaired(comm, "halfspace", s.record, found, path_points(r), pairing_units(s)));
   PetscFunctionReturn(0);
 }
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cgc/core/options.hpp"
+#include "cgc/scene/maugis_pairing.hpp"
 
 namespace cgc::scene {
 
@@ -86,8 +87,40 @@ hs::StateFunction quantity(path::RecordTarget::Quantity q, double value) {
   return [value](const hs::PathState& st) { return st.a - value; };
 }
 
-bool on_branch(path::RecordTarget::Branch b, const hs::PathState& st) {
-  return b == path::RecordTarget::Branch::any || (b == path::RecordTarget::Branch::stable) == st.stable();
+// The part of the path a state lies on (cgc/path/parts.hpp), from the trace's exact events: the
+// branch by the limit points of u before the state, the side by the first minimum of P along
+// the path (in the step from state `least` to the next one).
+class OracleParts {
+public:
+  explicit OracleParts(const hs::Trace& trace) : least_(trace.states.size()) {
+    for (size_t k = 0; k + 1 < trace.states.size() && least_ == trace.states.size(); ++k)
+      if (trace.states[k].dP < 0 && trace.states[k + 1].dP >= 0) least_ = k;
+  }
+  // Of st, in the step from state k to the next.
+  path::Part of(const hs::PathState& st, size_t k) const {
+    using Branch = path::RecordTarget::Branch;
+    path::Part part;
+    part.branch = st.folds == 0 ? Branch::apart : st.folds == 1 ? Branch::unstable : Branch::contact;
+    const bool beyond = k > least_ || (k == least_ && st.dP >= 0);
+    part.side = beyond ? path::RecordTarget::Side::beyond_least_load : path::RecordTarget::Side::before_least_load;
+    return part;
+  }
+
+private:
+  size_t least_;  // the step with the first minimum of P (the number of states: none)
+};
+
+// The first state on the target's part where its quantity reaches its value.
+std::optional<HalfSpaceResults::OnPart> met_on_part(const HalfSpaceScene& s, const hs::Trace& trace, const path::RecordTarget& t) {
+  const hs::StateFunction f = quantity(t.quantity, t.value);
+  const OracleParts parts(trace);
+  for (size_t k = 0; k + 1 < trace.states.size(); ++k) {
+    if ((f(trace.states[k]) > 0) == (f(trace.states[k + 1]) > 0)) continue;
+    hs::PathState st = hs::locate(s.system, trace, int(k), f, s.trace.tolerance);
+    const path::Part part = parts.of(st, k);
+    if (path::on_part(t, part)) return HalfSpaceResults::OnPart{std::move(st), part};
+  }
+  return std::nullopt;
 }
 
 // The limit points and where the experiment lands from each: after the jump-in on the contact
@@ -114,9 +147,11 @@ HalfSpaceResults run_halfspace(const HalfSpaceScene& s) {
   locate_jumps(s, &r);
   const auto stable = [](const hs::PathState& st) { return st.stable(); };
   r.at_a_report = hs::first_crossing(s.system, r.trace, quantity(path::RecordTarget::Quantity::a, s.a_report), stable, tol);
-  for (const path::RecordTarget& t : s.record)
-    r.recorded.push_back(hs::first_crossing(s.system, r.trace, quantity(t.quantity, t.value),
-                                            [&t](const hs::PathState& st) { return on_branch(t.branch, st); }, tol));
+  for (const path::RecordTarget& t : s.record) {
+    r.recorded.push_back(met_on_part(s, r.trace, t));
+    const double a = s.opt.sphere.record_a[t.id] * s.opt.sphere.R();
+    r.at_maugis_u.push_back(met_on_part(s, r.trace, at_maugis_u(t, s.maugis, a, model::equilibrium_gap(s.system.law()))));
+  }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -64,7 +64,8 @@ MaugisComparison compare_with_maugis(const std::vector<path::PathPoint>& path, c
 }
 
 SphereReport::SphereReport(MPI_Comm comm, const SphereSceneOptions& opt, const model::maugis::Model& model)
-    : comm_(comm), opt_(opt), model_(model), dir_(opt.output_dir + "/") {}
+    : comm_(comm), opt_(opt), model_(model), dir_(opt.output_dir + "/"), targets_(sphere_path_options(opt, model).record),
+      paired_(targets_.size()) {}
 
 PetscErrorCode SphereReport::open() {
   PetscFunctionBeginUser;
@@ -126,14 +127,32 @@ PetscErrorCode SphereReport::state(assembly::Problem& problem, const path::Recor
     PetscCall(states_.row(std::to_string(a) + "," +
                           io::csv_values({s.radius / R, s.traction / E, model_.pressure(ms, s.radius) / E})));
   }
-  recorded_.set(target.label, io::Json()
-                                  .set("u_over_R0", p.u / R)
-                                  .set("P_over_ER02", p.P / (E * R * R))
-                                  .set("a_over_R0", p.a / R)
-                                  .set("maugis_P_over_ER02", ms.P / (E * R * R))
-                                  .set("maugis_u_over_R0", (ms.delta - gap()) / R)
-                                  .set("maugis_rs_over_R0", ms.r_s / R));
+  paired_[target.id] = p;
   PetscFunctionReturn(0);
+}
+
+namespace {
+// The state at step k of the path (or interpolated in the step to it) with its part.
+PairedState with_part(const std::vector<path::PathPoint>& path, const path::PathPoint& p) {
+  const std::vector<path::PathPoint> before(path.begin(), path.begin() + std::min<size_t>(p.step + 1, path.size()));
+  return PairedState{p, path::approach_parts(before).last()};
+}
+}  // namespace
+
+// Per target: the state recorded (or why none), and the state at Maugis' approach u on the
+// same branch, interpolated between the traced states.
+io::Json SphereReport::states_json(const std::vector<path::PathPoint>& path) const {
+  const PairingUnits U{opt_.R(), opt_.sphere.E * opt_.R() * opt_.R(), gap()};
+  io::Json j;
+  for (size_t k = 0; k < targets_.size(); ++k) {
+    const path::RecordTarget& t = targets_[k];
+    const double a = opt_.record_a[t.id] * opt_.R();
+    std::optional<PairedState> paired, at_u;
+    if (paired_[k]) paired = with_part(path, *paired_[k]);
+    if (const auto p = path::crossing_on_part(path, at_maugis_u(t, model_, a, U.gap))) at_u = with_part(path, *p);
+    j.set(t.label, pairing_json(t, model_, a, paired, at_u, path, U));
+  }
+  return j;
 }
 
 PetscErrorCode SphereReport::finish(assembly::Problem& problem, const path::PathFollower& path, double wall_seconds) {
@@ -167,7 +186,8 @@ PetscErrorCode SphereReport::finish(assembly::Problem& problem, const path::Path
       .set("lambda_implied", model::maugis::implied_lambda(law, R, model_.E_star()))
       .set("maugis", maugis)
       .set("errors_vs_maugis", errors)
-      .set("states", recorded_)
+      .set("states", states_json(path.path()))
+      .set("approach_limit_points", static_cast<long>(path::approach_parts(path.path()).limit_points()))
       .set("completed", std::string(path.completed() ? "yes" : "no: " + path.diagnosis()))
       .set("wall_seconds", wall_seconds)
       .set("newton_iterations", its)
@@ -185,6 +205,21 @@ PetscErrorCode SphereReport::finish(assembly::Problem& problem, const path::Path
   PetscCall(PetscPrintf(comm_, "sphere: %s; pull-off P/(E R0^2) = %.6e (Maugis %.6e), %ld Newton iterations, %.1f s\n",
                         path.completed() ? "completed" : path.diagnosis().c_str(), c.pulloff_load / F, pl.P / F, its,
                         wall_seconds));
+  PetscCall(report_pairing(path.path()));
+  PetscFunctionReturn(0);
+}
+
+// The targets not paired, and a warning where the parts of the approach may be misjudged.
+PetscErrorCode SphereReport::report_pairing(const std::vector<path::PathPoint>& path) const {
+  const PairingUnits U{opt_.R(), opt_.sphere.E * opt_.R() * opt_.R(), gap()};
+  std::vector<bool> paired;
+  for (const auto& p : paired_) paired.push_back(p.has_value());
+  PetscFunctionBeginUser;
+  PetscCall(print_unpaired(comm_, "sphere", targets_, paired, path, U));
+  const int limits = path::approach_parts(path).limit_points();
+  if (limits > 2)
+    PetscCall(PetscPrintf(comm_, "sphere: WARNING: the approach passes %d limit points of u, more than the S-curve's two (the surface snapping node by node: refine -h); the contact branch is taken from the second on\n",
+                          limits));
   PetscFunctionReturn(0);
 }
 

@@ -156,25 +156,42 @@ model::maugis::Model sphere_maugis(const SphereSceneOptions& o) {
   return model::maugis::Model(p);
 }
 
+path::Part maugis_part(const model::maugis::Model& model, double a) {
+  namespace mg = model::maugis;
+  using Branch = path::RecordTarget::Branch;
+  const double lambda = model.lambda(), A = a / model.length_scale();
+  const mg::JumpIn in = mg::displacement_control_jump_in(lambda);
+  path::Part part;
+  if (in.where == mg::Where::none) part.branch = Branch::any;
+  else if (A < in.from.A) part.branch = Branch::apart;
+  else if (A < mg::displacement_control_pulloff(lambda).state.A) part.branch = Branch::unstable;
+  else part.branch = Branch::contact;
+  const mg::Transition least = mg::load_control_pulloff(lambda);
+  part.side = least.where == mg::Where::stationary && A < least.state.A ? path::RecordTarget::Side::before_least_load
+                                                                        : path::RecordTarget::Side::beyond_least_load;
+  return part;
+}
+
 path::PathOptions sphere_path_options(const SphereSceneOptions& o, const model::maugis::Model& model) {
   path::PathOptions p = o.path;
   p.record.clear();
   double last = 0;
   for (size_t i = 0; i < o.record_a.size(); ++i) {
-    const double a = o.record_a[i];
-    const model::maugis::ContactState s = model.at_contact_radius(a * o.R());
+    const double a = o.record_a[i] * o.R();
+    const model::maugis::ContactState s = model.at_contact_radius(a);
+    const path::Part part = maugis_part(model, a);
     path::RecordTarget t;
-    t.label = "a=" + std::to_string(a);
+    t.label = "a=" + std::to_string(o.record_a[i]);
     t.id = static_cast<int>(i);  // (SphereReport::state: its Maugis contact radius)
-    if (s.r_s > 0) {  // pair by contact radius: CGC's sign change of the traction is Maugis' r_s
+    t.branch = part.branch;
+    if (s.r_s > 0) {  // by contact radius: CGC's sign change of the traction is Maugis' r_s
+      // (a grows along the branch: the branch alone places the state)
       t.quantity = path::RecordTarget::Quantity::a;
       t.value = s.r_s;
-    } else {  // no compressive zone in Maugis: pair by load on the same branch
-      const double A = a * o.R() / model.length_scale();
+    } else {  // no compressive zone in Maugis: by load, on his side of the least load too
       t.quantity = path::RecordTarget::Quantity::P;
       t.value = s.P;
-      t.branch = model::maugis::slope(model.lambda(), A).dDbar_dA > 0 ? path::RecordTarget::Branch::stable
-                                                                : path::RecordTarget::Branch::unstable;
+      t.side = part.side;
     }
     last = std::max(last, s.r_s);
     p.record.push_back(t);

@@ -37,6 +37,7 @@ struct Traced {
   std::vector<cgc::path::Jump> jumps;
   std::vector<cgc::path::PathPoint> minima;
   std::vector<double> residual;  // equilibrium residual norm at every state
+  std::vector<std::pair<cgc::path::RecordTarget, cgc::path::PathPoint>> recorded;
   bool completed = false;
 };
 
@@ -65,7 +66,11 @@ Traced trace(MPI_Comm comm, const cgc::scene::SphereSceneOptions& o) {
     t.residual.push_back(dom ? 1e300 : norm);
     return PetscErrorCode(0);
   };
-  REQUIRE(path.run(on_point, [](const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return PetscErrorCode(0); }) == 0);
+  auto on_state = [&](const cgc::path::RecordTarget& target, const cgc::path::PathPoint& p, Vec) {
+    t.recorded.emplace_back(target, p);
+    return PetscErrorCode(0);
+  };
+  REQUIRE(path.run(on_point, on_state) == 0);
   VecDestroy(&r);
   t.path = path.path();
   t.jumps = path.jumps();
@@ -74,11 +79,17 @@ Traced trace(MPI_Comm comm, const cgc::scene::SphereSceneOptions& o) {
   return t;
 }
 
+// The coarse scene traced once on all ranks, for the test cases that only read it.
+const Traced& coarse_traced() {
+  static const Traced t = trace(PETSC_COMM_WORLD, coarse_scene());
+  return t;
+}
+
 }  // namespace
 
 TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in equilibrium") {
   const cgc::scene::SphereSceneOptions o = coarse_scene();
-  const Traced t = trace(PETSC_COMM_WORLD, o);
+  const Traced& t = coarse_traced();
   REQUIRE(t.completed);
   const double R = o.R();
   // SNES stops at a residual norm of 1e-8 E r0^2 (its atol): every accepted state is that close
@@ -134,10 +145,66 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
   REQUIRE(oracle.recorded[1]);
   // The path lands on each target contact radius to record_tol (1e-4 r0) on the approach.
   const auto paired = std::find_if(t.path.begin(), t.path.end(), [&](const cgc::path::PathPoint& p) {
-    return std::abs(p.a - oracle.recorded[1]->a) <= o.path.record_tol;
+    return std::abs(p.a - oracle.recorded[1]->state.a) <= o.path.record_tol;
   });
   REQUIRE(paired != t.path.end());
-  CHECK((paired->P - oracle.recorded[1]->P) / std::abs(Pc) == Approx(0).margin(0.01));
+  CHECK((paired->P - oracle.recorded[1]->state.P) / std::abs(Pc) == Approx(0).margin(0.01));
+}
+
+TEST_CASE("coarse sphere scene: each state is paired on Maugis' part of the path, or not at all") {
+  using T = cgc::path::RecordTarget;
+  const cgc::scene::SphereSceneOptions o = coarse_scene();
+  const Traced& t = coarse_traced();
+  REQUIRE(t.completed);
+  // The parts of the traced approach, read off it here: its limit points of u are where u turns
+  // (first down, then up again), its least load the least P on it.
+  size_t n = 0, first_fall = 0, second_rise = 0, least = 0;
+  while (n < t.path.size() && !t.path[n].retracting) ++n;
+  for (size_t k = 1; k < n; ++k) {
+    if (!first_fall && t.path[k].u < t.path[k - 1].u) first_fall = k;
+    if (first_fall && !second_rise && t.path[k].u > t.path[k - 1].u) second_rise = k;
+    if (t.path[k].P < t.path[least].P) least = k;
+  }
+  REQUIRE(first_fall > 0);
+  REQUIRE(second_rise > first_fall);
+  REQUIRE(least > second_rise);
+  const auto on_part = [&](const T& target, size_t k) {
+    const bool branch = target.branch == T::Branch::contact ? k >= second_rise
+                        : target.branch == T::Branch::unstable ? k >= first_fall && k < second_rise
+                                                                : k < first_fall;
+    const bool side = target.side == T::Side::any || (target.side == T::Side::before_least_load ? k <= least : k >= least);
+    return branch && side;
+  };
+  // Maugis' a = 0.05 R0 state (tensile throughout, just past his displacement-controlled
+  // pull-off) is paired by load on his contact branch before his least load.
+  const std::vector<T> targets = cgc::scene::sphere_path_options(o, cgc::scene::sphere_maugis(o)).record;
+  REQUIRE(targets.size() == 4);
+  REQUIRE(targets[0].quantity == T::Quantity::P);
+  REQUIRE(targets[0].branch == T::Branch::contact);
+  REQUIRE(targets[0].side == T::Side::before_least_load);
+  // Each target recorded lands on its value on its part; each one whose value the states on its
+  // part bracket is recorded. (Landing to record_tol: 1e-4 r0, or E r0^2 for P.)
+  for (const T& target : targets) {
+    CAPTURE(target.label);
+    bool bracketed = false;
+    for (size_t k = 1; k < n; ++k)
+      if (on_part(target, k - 1) && on_part(target, k)) {
+        const double q0 = cgc::path::quantity_of(target, t.path[k - 1]) - target.value;
+        const double q1 = cgc::path::quantity_of(target, t.path[k]) - target.value;
+        bracketed = bracketed || q0 * q1 < 0;
+      }
+    const auto rec = std::find_if(t.recorded.begin(), t.recorded.end(), [&](const auto& r) { return r.first.label == target.label; });
+    CHECK(bracketed == (rec != t.recorded.end()));
+    if (rec == t.recorded.end()) continue;
+    const cgc::path::PathPoint& p = rec->second;
+    CHECK(on_part(target, static_cast<size_t>(p.step)));
+    CHECK(cgc::path::quantity_of(target, p) == Approx(target.value).margin(o.path.record_tol));
+  }
+  // The CGC's displacement-controlled pull-off (where its contact branch starts) is harder than
+  // Maugis': his load at a = 0.05 R0 is above every load on that part, and it is not paired.
+  double P_top = -1e300;
+  for (size_t k = second_rise; k <= least; ++k) P_top = std::max(P_top, t.path[k].P);
+  CHECK(targets[0].value > P_top);
 }
 
 TEST_CASE("coarse sphere scene, finite strain: the linear theory's pull-off to first order in the strain") {

@@ -308,28 +308,47 @@ TEST_CASE("halfspace: the load is the integral of 2 pi rho p over the surface", 
   CHECK(gap[2] < gap[1] / 3);
 }
 
-TEST_CASE("halfspace scene: the located states are what they claim", "[halfspace]") {
-  // The sphere scene's defaults at 150 rings within 0.3 R0 (rings of 0.13 r0), to a = 0.2 R0.
+namespace {
+// The sphere scene's defaults at 150 rings within 0.3 R0 (rings of 0.13 r0), to a = 0.25 R0 (past
+// the state with Maugis' load at a = 0.05 R0 beyond the least load, 0.22 R0), with the states
+// Maugis has at a = 0.05 R0 and 0.1 R0 (tensile throughout: paired by load) and 0.186 R0 (r_s =
+// 0.132 R0: paired by contact radius).
+struct CoarseOracle {
   cgc::scene::HalfSpaceSceneOptions opt;
-  opt.rings = 150;
-  opt.sphere.mesh.fine_extent = 0.3;
-  opt.sphere.record_a = {0.05, 0.186};  // (the first paired by load on the unstable branch, the second by a)
-  REQUIRE_NOTHROW(opt.validate());
-  cgc::scene::HalfSpaceScene scene = cgc::scene::halfspace_scene(opt);
-  scene.trace.a_end = 0.2 * opt.sphere.R();
-  const cgc::scene::HalfSpaceResults r = cgc::scene::run_halfspace(scene);
+  cgc::scene::HalfSpaceScene scene;
+  cgc::scene::HalfSpaceResults r;
+};
+const CoarseOracle& coarse_oracle() {
+  static const CoarseOracle o = [] {
+    cgc::scene::HalfSpaceSceneOptions opt;
+    opt.rings = 150;
+    opt.sphere.mesh.fine_extent = 0.3;
+    opt.sphere.record_a = {0.05, 0.186, 0.1};
+    opt.validate();
+    cgc::scene::HalfSpaceScene scene = cgc::scene::halfspace_scene(opt);
+    scene.trace.a_end = 0.25 * opt.sphere.R();
+    cgc::scene::HalfSpaceResults r = cgc::scene::run_halfspace(scene);
+    return CoarseOracle{opt, scene, std::move(r)};
+  }();
+  return o;
+}
+}  // namespace
+
+TEST_CASE("halfspace scene: the located states are what they claim", "[halfspace]") {
+  const cgc::scene::HalfSpaceScene& scene = coarse_oracle().scene;
+  const cgc::scene::HalfSpaceResults& r = coarse_oracle().r;
   REQUIRE(r.trace.completed);
   REQUIRE(r.limit_points == 2);
   REQUIRE(r.jump_in);
   REQUIRE(r.jump_in_lands);
   REQUIRE(r.pulloff);
   REQUIRE(r.pulloff_lands);
-  REQUIRE(r.recorded.size() == 2);
-  REQUIRE(r.recorded[0]);
+  REQUIRE(r.recorded.size() == 3);
   REQUIRE(r.recorded[1]);
+  REQUIRE(r.recorded[2]);
   const double tol = scene.trace.tolerance;
   // Every located state is an equilibrium (to the Newton tolerance, in r0).
-  for (const hs::PathState* st : {&r.load_pulloff, &*r.jump_in, &*r.jump_in_lands, &*r.pulloff, &*r.pulloff_lands, &*r.recorded[0], &*r.recorded[1]})
+  for (const hs::PathState* st : {&r.load_pulloff, &*r.jump_in, &*r.jump_in_lands, &*r.pulloff, &*r.pulloff_lands, &r.recorded[1]->state, &r.recorded[2]->state})
     CHECK(scene.system.residual(st->h, st->u).lpNorm<Eigen::Infinity>() <= tol);
   // Limit points of u in order (a maximum, then a minimum), and the experiment lands at their u:
   // from the jump-in on the stable contact branch, from the pull-off on the branch apart.
@@ -347,13 +366,71 @@ TEST_CASE("halfspace scene: the located states are what they claim", "[halfspace
   CHECK(std::abs(r.load_pulloff.dP) < 1e-9 * std::abs(r.load_pulloff.P));
   CHECK(r.load_pulloff.folds == 2);
   for (const hs::PathState& st : r.trace.states) CHECK(st.P >= r.load_pulloff.P);
-  // The recorded states at their targets, on their branches.
-  for (size_t k = 0; k < 2; ++k) {
-    const cgc::path::RecordTarget& t = scene.record[k];
-    const hs::PathState& st = *r.recorded[k];
+}
+
+TEST_CASE("halfspace scene: a state is paired on Maugis' branch and side of the least load, or not at all", "[halfspace]") {
+  namespace mg = cgc::model::maugis;
+  using T = cgc::path::RecordTarget;
+  const CoarseOracle& o = coarse_oracle();
+  const cgc::scene::HalfSpaceResults& r = o.r;
+  REQUIRE(r.pulloff);
+  REQUIRE(r.recorded.size() == 3);
+  REQUIRE(r.at_maugis_u.size() == 3);
+  const double R = o.opt.sphere.R(), gap = cgc::model::equilibrium_gap(o.scene.system.law());
+  // Maugis' own classification: at lambda = 1.3 his approach delta(a) falls from the contact
+  // edge (the edge is his jump-in) to its minimum (his displacement-controlled pull-off) and
+  // rises beyond: rising, a state is on his contact branch; P(a) falls to his least load and
+  // rises beyond.
+  REQUIRE(mg::displacement_control_jump_in(o.scene.maugis.lambda()).where == mg::Where::contact_edge);
+  const auto maugis = [&](size_t k) { return o.scene.maugis.at_contact_radius(o.opt.sphere.record_a[k] * R); };
+  const auto slope = [&](size_t k) {
+    return mg::slope(o.scene.maugis.lambda(), o.opt.sphere.record_a[k] * R / o.scene.maugis.length_scale());
+  };
+  for (size_t k = 0; k < 3; ++k) {
+    const T& t = o.scene.record[k];
     CAPTURE(t.label);
-    const double got = t.quantity == cgc::path::RecordTarget::Quantity::a ? st.a : st.P;
-    CHECK(std::abs(got - t.value) < 1e-8 * std::max(1.0, std::abs(t.value)));
-    if (t.branch != cgc::path::RecordTarget::Branch::any) CHECK(st.stable() == (t.branch == cgc::path::RecordTarget::Branch::stable));
+    CHECK(t.branch == (slope(k).dDbar_dA > 0 ? T::Branch::contact : T::Branch::unstable));
+    if (t.quantity == T::Quantity::P)
+      CHECK(t.side == (slope(k).dPbar_dA < 0 ? T::Side::before_least_load : T::Side::beyond_least_load));
   }
+  // a = 0.05 R0: tensile throughout, just past Maugis' displacement-controlled pull-off, before
+  // his least load, by load.
+  REQUIRE(maugis(0).r_s == 0);
+  REQUIRE(o.scene.record[0].quantity == T::Quantity::P);
+  REQUIRE(o.scene.record[0].branch == T::Branch::contact);
+  REQUIRE(o.scene.record[0].side == T::Side::before_least_load);
+  // The oracle's contact branch starts at its displacement-controlled pull-off and P falls along
+  // it to the least load: P there lies between the two. Maugis' load lies above (his pull-off
+  // is 9 % weaker), so no state on that part carries it, and none is paired -- not the state
+  // with that load beyond the least load (a = 0.22 R0), nor the one on the unstable branch.
+  CHECK(maugis(0).P > r.pulloff->P);
+  CHECK_FALSE(r.recorded[0]);
+  // Nor at his approach: it lies below the pull-off's u, where the contact branch starts.
+  CHECK(maugis(0).delta - gap < r.pulloff->u);
+  CHECK_FALSE(r.at_maugis_u[0]);
+  // a = 0.186 R0: by r_s on the contact branch (folds: the limit points of u passed, exactly);
+  // at Maugis' u on it too, beyond the least load as his state is (P rising along the path).
+  REQUIRE(r.recorded[1]);
+  CHECK(r.recorded[1]->state.a == Approx(maugis(1).r_s).margin(1e-8 * R));
+  CHECK(r.recorded[1]->state.folds == 2);
+  REQUIRE(r.at_maugis_u[1]);
+  CHECK(r.at_maugis_u[1]->state.u == Approx(maugis(1).delta - gap).margin(1e-8 * R));
+  CHECK(r.at_maugis_u[1]->state.folds == 2);
+  CHECK(r.at_maugis_u[1]->state.dP > 0);
+  CHECK(slope(1).dPbar_dA > 0);
+  // a = 0.1 R0: tensile throughout, before Maugis' least load, by load; his load is carried by
+  // the oracle on its contact branch twice, before its least load and beyond (at a = 0.18 R0):
+  // paired with the first, where P falls.
+  REQUIRE(maugis(2).r_s == 0);
+  REQUIRE(o.scene.record[2].side == T::Side::before_least_load);
+  REQUIRE(r.recorded[2]);
+  CHECK(r.recorded[2]->state.P == Approx(maugis(2).P).margin(1e-8 * std::abs(maugis(2).P)));
+  CHECK(r.recorded[2]->state.folds == 2);
+  CHECK(r.recorded[2]->state.dP < 0);
+  std::vector<hs::PathState> on_contact;
+  for (hs::PathState& st : hs::crossings(o.scene.system, r.trace, [&](const hs::PathState& st) { return st.P - maugis(2).P; }, 1e-10))
+    if (st.folds == 2) on_contact.push_back(std::move(st));
+  REQUIRE(on_contact.size() == 2);
+  CHECK(on_contact[0].u == Approx(r.recorded[2]->state.u).margin(1e-9 * R));
+  CHECK(on_contact[1].dP > 0);
 }

@@ -8,19 +8,28 @@
 
 namespace cgc::path {
 
-// A state to record on approach: where `quantity` reaches `value` on the chosen part of the path.
+// A state to record on approach: where `quantity` reaches `value` on the chosen part of the
+// path (cgc/path/parts.hpp says how the parts are told apart).
 struct RecordTarget {
   enum class Quantity { u, a, P };
-  enum class Branch { any, stable, unstable };
+  // The branches of an S-shaped approach under displacement control, by the limit points of u
+  // passed: apart (none: up to the jump-in), unstable (one: u falls), contact (two: from the
+  // displacement-controlled pull-off point on).
+  enum class Branch { any, apart, unstable, contact };
+  // P falls along the approach up to its least load (the load-controlled pull-off) and rises
+  // beyond it, so a load is met at most once on each side of it on each branch.
+  enum class Side { any, before_least_load, beyond_least_load };
   Quantity quantity = Quantity::a;
   double value = 0;
   Branch branch = Branch::any;
   std::string label;  // its name in the output
   int id = 0;         // the caller's key for it (e.g. an index into its own list), handed back with the state
+  Side side = Side::any;  // (last: the brace-initialised targets name the members before it)
 };
 
 const char* to_string(RecordTarget::Quantity q);  // "u", "a", "P"
-const char* to_string(RecordTarget::Branch b);    // "any", "stable", "unstable"
+const char* to_string(RecordTarget::Branch b);    // "any", "apart", "unstable", "contact"
+const char* to_string(RecordTarget::Side s);      // "any", "before the least load", "beyond the least load"
 
 struct PathOptions {
   enum class Following { trace, jump };

@@ -13,6 +13,7 @@
 #include "cgc/model/halfspace_path.hpp"
 #include "cgc/model/maugis.hpp"
 #include "cgc/path/options.hpp"
+#include "cgc/path/parts.hpp"
 #include "cgc/scene/sphere_scene.hpp"
 
 namespace cgc::scene {
@@ -58,7 +59,13 @@ struct HalfSpaceResults {
   // artefact (the contact edge held at each ring: too few rings for the edge's zone).
   int limit_points = 0;
   std::optional<model::halfspace::PathState> at_a_report;  // a = a_report on the stable contact branch
-  std::vector<std::optional<model::halfspace::PathState>> recorded;  // per HalfSpaceScene::record
+  // Per HalfSpaceScene::record: where the target is met on its part of the path, and where the
+  // path reaches Maugis' approach u of the state on the target's branch (at_maugis_u).
+  struct OnPart {
+    model::halfspace::PathState state;
+    path::Part part;  // (cgc/path/parts.hpp; the branch from the limit points of u before it)
+  };
+  std::vector<std::optional<OnPart>> recorded, at_maugis_u;
   double wall_seconds = 0;
 };
 HalfSpaceResults run_halfspace(const HalfSpaceScene& scene);

@@ -3,7 +3,9 @@
 // states.csv (pressure profiles at the recorded states), fields.h5/.xmf (the bodies at those
 // states: displacement, Cauchy stress, sigma_z, contact traction) and summary.json with the errors
 // against Maugis (MODEL.md §3: P(a) relative to |P_c| for 0.05 <= a <= 0.2 R0, pull-off forces,
-// approach) and the cost of the run.
+// approach), the states paired with Maugis' or why not (cgc/scene/maugis_pairing.hpp; also one
+// line each on stdout) and the cost of the run.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,7 @@
 #include "cgc/io/output.hpp"
 #include "cgc/path/follower.hpp"
 #include "cgc/assembly/problem.hpp"
+#include "cgc/scene/maugis_pairing.hpp"
 #include "cgc/scene/sphere_scene.hpp"
 
 namespace cgc::scene {
@@ -48,13 +51,16 @@ public:
 
 private:
   PetscErrorCode write_maugis_curve();
+  io::Json states_json(const std::vector<path::PathPoint>& path) const;
+  PetscErrorCode report_pairing(const std::vector<path::PathPoint>& path) const;
 
   MPI_Comm comm_;
   const SphereSceneOptions& opt_;
   const model::maugis::Model& model_;
   std::string dir_;
   io::CsvFile curve_, states_;
-  io::Json recorded_;
+  std::vector<path::RecordTarget> targets_;            // sphere_path_options'
+  std::vector<std::optional<path::PathPoint>> paired_;  // per target: the state recorded for it
   std::vector<std::pair<double, mesh::FieldMesh>> fields_;  // rank 0: the recorded states, by Maugis a/R0
 };
 

@@ -11,6 +11,7 @@
 #include "cgc/scene/scene_mesh.hpp"
 #include "cgc/scene/scene_options.hpp"
 #include "cgc/path/follower.hpp"
+#include "cgc/path/parts.hpp"
 #include "cgc/mesh/plex.hpp"
 #include "cgc/assembly/problem.hpp"
 
@@ -52,9 +53,14 @@ assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& opt);
 PetscErrorCode make_sphere_problem(MPI_Comm comm, const SphereSceneOptions& opt, std::unique_ptr<assembly::Problem>* problem);
 // The Maugis-Dugdale model of the scene: R, E* of the two bodies, dgamma of the law, lambda.
 model::maugis::Model sphere_maugis(const SphereSceneOptions& opt);
-// Path options: record states where the CGC contact radius equals Maugis' r_s at record_a
-// (where Maugis' pressure is tensile throughout, r_s = 0: where P equals Maugis' load on the
-// same branch), turn after the last one, end apart again.
+// Maugis' part of his S-curve at contact radius a, named as the traced path's parts are
+// (cgc/path/parts.hpp): the branch by the limit points of his approach delta(a) (the jump-in,
+// its maximum, and the displacement-controlled pull-off, its minimum; where delta(a) has none,
+// one branch: any), the side by his least load (the load-controlled pull-off).
+path::Part maugis_part(const model::maugis::Model& model, double a);
+// Path options: record states where the CGC contact radius equals Maugis' r_s at record_a, on
+// Maugis' branch (where his pressure is tensile throughout, r_s = 0: where P equals his load,
+// on his branch and side of the least load), turn after the last one, end apart again.
 path::PathOptions sphere_path_options(const SphereSceneOptions& opt, const model::maugis::Model& model);
 
 }  // namespace cgc::scene
