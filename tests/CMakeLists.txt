@@ -9,18 +9,53 @@ add_executable(cgc_unit ${CGC_UNIT_SOURCES})
 target_link_libraries(cgc_unit PRIVATE cgc::cgc Catch2::Catch2 cgc_warnings)
 catch_discover_tests(cgc_unit TEST_PREFIX "unit: ")
 
-# MPI tests: their own main (PETSc initialise/finalise), run on 1 and on 2 ranks.
+# MPI tests: their own main (PetscInitialize/Finalize), every TEST_CASE its own ctest entry on 1
+# and on 2 ranks ("mpi 2: <case>"), so that ctest names the case that failed and runs cases side
+# by side. The names are read from the sources at configure time (running an MPI binary at build
+# time, as catch_discover_tests does, would need mpiexec there); "mpi: every test case has its
+# entries" checks them against the binary's own list.
 file(GLOB CGC_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
 add_executable(cgc_mpi ${CGC_MPI_SOURCES})
 target_link_libraries(cgc_mpi PRIVATE cgc::cgc Catch2::Catch2 cgc_warnings)
+# (A name's ";" would split CMake's lists: it is carried as "<semicolon>" until the test is added.)
+set(CGC_MPI_CASES "")
+foreach(source ${CGC_MPI_SOURCES})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${source})  # a new case: reconfigure
+  file(READ ${source} text)
+  string(REPLACE ";" "<semicolon>" text "${text}")
+  string(REGEX MATCHALL "TEST_CASE\\(\"[^\"]*\"" declarations "${text}")
+  foreach(declaration ${declarations})
+    string(REGEX REPLACE "^TEST_CASE\\(\"(.*)\"$" "\\1" name "${declaration}")
+    list(APPEND CGC_MPI_CASES "${name}")
+  endforeach()
+endforeach()
+# OpenMPI polls for messages at full speed while it waits; with more ranks than free cores (two
+# cases side by side, or other jobs on the machine) the waiting rank takes the core from the
+# working one. Yielding when idle gives it back.
+set(CGC_MPI_ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
 # (Run from the build directory: with ccache's CCACHE_BASEDIR, __FILE__ is relative to it, and
 # test_gmsh.cpp finds data/meshes/ from __FILE__.)
-foreach(np 1 2)
-  add_test(NAME "mpi: ${np} rank(s)"
-           COMMAND ${CGC_MPIEXEC} -n ${np} $<TARGET_FILE:cgc_mpi> WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-  set_tests_properties("mpi: ${np} rank(s)" PROPERTIES PROCESSORS ${np}
-                       ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+foreach(case ${CGC_MPI_CASES})
+  string(REPLACE "<semicolon>" "\\;" spec "${case}")  # a Catch2 test spec: its commas and brackets escaped
+  foreach(char , [)
+    string(REPLACE "${char}" "\\${char}" spec "${spec}")
+  endforeach()
+  string(REPLACE "<semicolon>" ";" case "${case}")
+  foreach(np 1 2)
+    # -w NoTests: a spec that matches no case fails instead of passing with nothing run.
+    add_test(NAME "mpi ${np}: ${case}"
+             COMMAND ${CGC_MPIEXEC} -n ${np} $<TARGET_FILE:cgc_mpi> "${spec}" -w NoTests
+             WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+    set_tests_properties("mpi ${np}: ${case}" PROPERTIES PROCESSORS ${np} ENVIRONMENT "${CGC_MPI_ENVIRONMENT}")
+  endforeach()
 endforeach()
+string(REPLACE ";" "\n" CGC_MPI_CASE_LINES "${CGC_MPI_CASES}")
+string(REPLACE "<semicolon>" ";" CGC_MPI_CASE_LINES "${CGC_MPI_CASE_LINES}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/mpi_cases.txt "${CGC_MPI_CASE_LINES}\n")
+add_test(NAME "mpi: every test case has its entries"
+         COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:cgc_mpi> -DCASES=${CMAKE_CURRENT_BINARY_DIR}/mpi_cases.txt
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/expect_cases.cmake)
+set_tests_properties("mpi: every test case has its entries" PROPERTIES ENVIRONMENT "${CGC_MPI_ENVIRONMENT}")
 
 # The installed package must serve a downstream CMake project.
 add_test(NAME "install: downstream find_package(cgc)"
