@@ -155,8 +155,9 @@ PetscErrorCode one_line_errors(MPI_Comm comm, int line, const char* function, co
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &world);
     MPI_Comm_rank(MPI_COMM_WORLD, &world_rank);
-    // (A file that cannot be opened, an options file or a checkpoint, is named by the user.)
-    report.user = n == PETSC_ERR_USER_INPUT || n == PETSC_ERR_FILE_OPEN || options;
+    // (A file that cannot be opened, an options file or a checkpoint, is named by the user; one
+    // that cannot be written is in the -output_dir the user named.)
+    report.user = n == PETSC_ERR_USER_INPUT || n == PETSC_ERR_FILE_OPEN || n == PETSC_ERR_FILE_WRITE || options;
     // Every rank reads the same options database, but rank 0 alone a plain options file.
     const bool database = options && std::strncmp(function, "PetscOptionsInsertFile", 22) != 0;
     report.everywhere = size == world || database;

@@ -2,13 +2,16 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "cgc/core/replace_file.hpp"
 
 namespace cgc::io {
 
@@ -355,11 +358,7 @@ void write_xmf(const std::string& path, const std::string& h5name,
        << "    <Grid Name=\"states\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (std::size_t i = 0; i < states.size(); ++i) xmf_state(text, h5name, i, states[i].first, states[i].second);
   text << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("XDMF: cannot create " + path);
-  out << text.str();
-  out.close();
-  if (!out) throw std::runtime_error("XDMF: cannot write " + path);
+  if (!replace_file(path, text.str())) throw std::runtime_error("XDMF: cannot write " + path + ": " + std::strerror(errno));
 }
 
 }  // namespace
@@ -368,11 +367,12 @@ void write_xdmf(const std::string& path_without_extension, const std::vector<std
   if (path_without_extension.empty()) invalid("path_without_extension", "must not be empty");
   check_states(states);
   const std::string h5path = path_without_extension + ".h5";
-  {
-    H5File h5(h5path, H5File::Mode::create);
+  {  // (written beside and renamed into place, as the index after it: never half written)
+    H5File h5(replacement_of(h5path), H5File::Mode::create);
     for (std::size_t i = 0; i < states.size(); ++i) write_state(h5, i, states[i].first, states[i].second);
     h5.close();
   }
+  if (!finish_replacing(h5path)) throw std::runtime_error("HDF5: cannot write " + h5path + ": " + std::strerror(errno));
   write_xmf(path_without_extension + ".xmf", std::filesystem::path(h5path).filename().string(), states);
 }
 

@@ -1,8 +1,16 @@
 #include "cgc/io/output.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
+
+#include "cgc/core/replace_file.hpp"
 
 namespace cgc::io {
 
@@ -13,6 +21,22 @@ PetscErrorCode is_root(MPI_Comm comm, bool* root) {
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   *root = rank == 0;
   PetscFunctionReturn(0);
+}
+
+// Rank 0's errno for the file (0: written) on every rank; a failure names the file and why.
+PetscErrorCode check_written(MPI_Comm comm, int error, const char* what, const std::string& path) {
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Bcast(&error, 1, MPI_INT, 0, comm));
+  PetscCheck(error == 0, comm, PETSC_ERR_FILE_WRITE, "cannot %s %s: %s", what, path.c_str(), std::strerror(error));
+  PetscFunctionReturn(0);
+}
+
+int error_or(bool ok) { return ok ? 0 : errno ? errno : EIO; }
+
+std::string lines(const std::string& header, const std::vector<std::string>& rows) {
+  std::string text = header + "\n";
+  for (const std::string& r : rows) text += r + "\n";
+  return text;
 }
 
 std::string number(double x) {
@@ -33,43 +57,60 @@ std::string quoted(const std::string& s) {
 }  // namespace
 
 PetscErrorCode make_directory(MPI_Comm comm, const std::string& dir) {
-  int ok = 1;
+  int error = 0;
   bool root;
   PetscFunctionBeginUser;
   PetscCall(is_root(comm, &root));
   if (root) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    ok = !ec;
+    error = ec.value();
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
-  PetscCheck(ok, comm, PETSC_ERR_FILE_OPEN, "cannot create the output directory %s", dir.c_str());
+  PetscCall(check_written(comm, error, "create the output directory", dir));
   PetscFunctionReturn(0);
 }
 
 CsvFile::~CsvFile() {
-  if (file_) std::fclose(file_);
+  if (fd_ >= 0) ::close(fd_);
 }
 
-PetscErrorCode CsvFile::open(MPI_Comm comm, const std::string& path, const std::string& header) {
-  int ok = 1;
+PetscErrorCode CsvFile::open(MPI_Comm comm, const std::string& path, const std::string& header,
+                             const std::vector<std::string>& rows) {
+  int error = 0;
   bool root;
   PetscFunctionBeginUser;
   PetscCall(is_root(comm, &root));
   if (root) {
-    file_ = std::fopen(path.c_str(), "w");
-    ok = file_ != nullptr && std::fprintf(file_, "%s\n", header.c_str()) >= 0;
+    const std::string text = lines(header, rows);
+    if (replace_file(path, text)) fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    error = error_or(fd_ >= 0);
+    size_ = static_cast<long>(text.size());
+    path_ = path;
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
-  PetscCheck(ok, comm, PETSC_ERR_FILE_OPEN, "cannot write %s", path.c_str());
+  PetscCall(check_written(comm, error, "write", path));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode CsvFile::row(const std::string& line) {
   PetscFunctionBeginUser;
-  if (file_)
-    PetscCheck(std::fprintf(file_, "%s\n", line.c_str()) >= 0 && std::fflush(file_) == 0, PETSC_COMM_SELF,
-               PETSC_ERR_FILE_WRITE, "cannot write a row of a CSV file");
+  if (fd_ < 0) PetscFunctionReturn(0);
+  const std::string text = line + "\n";
+  ssize_t n;
+  do n = ::write(fd_, text.data(), text.size());
+  while (n < 0 && errno == EINTR);
+  const bool whole = n == static_cast<ssize_t>(text.size());
+  const int error = whole ? 0 : n < 0 ? errno : ENOSPC;  // (a short write: the disk is full)
+  if (!whole && n > 0) (void)!::ftruncate(fd_, size_);  // the part that fitted is no row
+  if (whole) size_ += n;
+  PetscCheck(whole, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot write a row of %s: %s", path_.c_str(),
+             std::strerror(error));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode write_csv(MPI_Comm comm, const std::string& path, const std::string& header,
+                         const std::vector<std::string>& rows) {
+  PetscFunctionBeginUser;
+  PetscCall(write_text(comm, path, lines(header, rows)));
   PetscFunctionReturn(0);
 }
 
@@ -115,17 +156,12 @@ std::string Json::str(int indent) const {
 }
 
 PetscErrorCode write_text(MPI_Comm comm, const std::string& path, const std::string& text) {
-  int ok = 1;
+  int error = 0;
   bool root;
   PetscFunctionBeginUser;
   PetscCall(is_root(comm, &root));
-  if (root) {
-    FILE* f = std::fopen(path.c_str(), "w");
-    ok = f != nullptr && std::fputs(text.c_str(), f) >= 0;
-    if (f) ok = std::fclose(f) == 0 && ok;
-  }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
-  PetscCheck(ok, comm, PETSC_ERR_FILE_OPEN, "cannot write %s", path.c_str());
+  if (root) error = error_or(replace_file(path, text));
+  PetscCall(check_written(comm, error, "write", path));
   PetscFunctionReturn(0);
 }
 

@@ -1,5 +1,6 @@
 #include "cgc/path/checkpoint.hpp"
 
+#include <cerrno>
 #include <climits>
 #include <cstdint>
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include "cgc/core/gather.hpp"
 #include "cgc/core/options.hpp"
+#include "cgc/core/replace_file.hpp"
 
 namespace cgc::path {
 
@@ -181,19 +183,17 @@ PetscErrorCode write_checkpoint(const std::string& file, const assembly::Problem
     body.push_back(static_cast<double>(problem.global_dofs()));
     body.insert(body.end(), records.begin(), records.end());
   }
-  int ok = 1;
+  int error = 0;  // (rank 0's errno)
   if (rank == 0) {
-    const std::string tmp = file + ".tmp";
-    FILE* f = std::fopen(tmp.c_str(), "wb");
     const uint64_t scene_size = run.scene.size(), body_size = body.size();
-    ok = f && std::fwrite(magic, 1, magic_size, f) == magic_size && std::fwrite(&scene_size, 8, 1, f) == 1 &&
-         std::fwrite(run.scene.data(), 1, scene_size, f) == scene_size && std::fwrite(&body_size, 8, 1, f) == 1 &&
-         std::fwrite(body.data(), sizeof(double), body_size, f) == body_size;
-    if (f) ok = std::fclose(f) == 0 && ok;
-    ok = ok && std::rename(tmp.c_str(), file.c_str()) == 0;
+    std::string bytes(magic, magic_size);
+    bytes.append(reinterpret_cast<const char*>(&scene_size), 8).append(run.scene);
+    bytes.append(reinterpret_cast<const char*>(&body_size), 8);
+    bytes.append(reinterpret_cast<const char*>(body.data()), body_size * sizeof(double));
+    if (!replace_file(file, bytes)) error = errno ? errno : EIO;  // the previous checkpoint or this one
   }
-  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
-  PetscCheck(ok, comm, PETSC_ERR_FILE_WRITE, "cannot write the checkpoint %s", file.c_str());
+  PetscCallMPI(MPI_Bcast(&error, 1, MPI_INT, 0, comm));
+  PetscCheck(!error, comm, PETSC_ERR_FILE_WRITE, "cannot write the checkpoint %s: %s", file.c_str(), std::strerror(error));
   PetscCall(PetscLogEventEnd(event, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -122,8 +122,9 @@ PetscErrorCode IndentReport::open(const CheckpointedRun& run) {
                           static_cast<int>(before.path.path.size()) - 1, before.path.u / opt_.R0(),
                           before.wall_seconds, before.runs));
   PetscCall(io::make_directory(comm_, opt_.output_dir));
-  PetscCall(curve_.open(comm_, opt_.output_dir + "/curve.csv", columns));
-  for (const path::PathPoint& p : before.path.path) PetscCall(curve_.row(row(p)));
+  std::vector<std::string> rows;  // (the file a killed run left is replaced at once)
+  for (const path::PathPoint& p : before.path.path) rows.push_back(row(p));
+  PetscCall(curve_.open(comm_, opt_.output_dir + "/curve.csv", columns, rows));
   PetscFunctionReturn(0);
 }
 
@@ -172,11 +173,11 @@ PetscErrorCode IndentReport::write_fields(assembly::Problem& problem, const path
 
 PetscErrorCode IndentReport::finish(const assembly::Problem& problem, const path::PathFollower& path,
                                     const CheckpointedRun& run) {
-  io::CsvFile minima;  // the least forces located between states (PathOptions::minimum_du)
+  std::vector<std::string> minima;  // the least forces located between states (PathOptions::minimum_du)
   double piece, whole;
   PetscFunctionBeginUser;
-  PetscCall(minima.open(comm_, opt_.output_dir + "/minima.csv", columns));
-  for (const path::PathPoint& p : path.minima()) PetscCall(minima.row(row(p)));
+  for (const path::PathPoint& p : path.minima()) minima.push_back(row(p));
+  PetscCall(io::write_csv(comm_, opt_.output_dir + "/minima.csv", columns, minima));
   PetscCall(run.seconds(&piece, &whole));
   io::Json summary = indent_summary(comm_, opt_, path, whole);
   summary.set("runs", run.runs());

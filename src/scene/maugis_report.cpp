@@ -20,16 +20,16 @@ std::vector<mg::State> curve_states(const MaugisScene& s) {
 PetscErrorCode write_curve(MPI_Comm comm, const MaugisScene& s, const std::string& file) {
   const double R = s.opt.R, gap = model::equilibrium_gap(s.law), F = s.opt.body1.E * R * R;
   std::vector<mg::State> curve;
-  io::CsvFile csv;
+  std::vector<std::string> rows;
   PetscFunctionBeginUser;
   PetscCall(guard(comm, [&] { curve = curve_states(s); }));
-  PetscCall(csv.open(comm, file, "A,m,Pbar,Dbar,a_over_R,c_over_R,rs_over_R,P,delta,u,P_over_ER2,delta_over_R,u_over_R"));
   for (const mg::State& st : curve) {
     mg::ContactState c{};
     PetscCall(guard(comm, [&] { c = s.model.dimensional(st); }));
-    PetscCall(csv.row(io::csv_values({st.A, st.m, st.Pbar, st.Dbar, c.a / R, c.c / R, c.r_s / R, c.P, c.delta,
-                                      c.delta - gap, c.P / F, c.delta / R, (c.delta - gap) / R})));
+    rows.push_back(io::csv_values({st.A, st.m, st.Pbar, st.Dbar, c.a / R, c.c / R, c.r_s / R, c.P, c.delta, c.delta - gap,
+                                   c.P / F, c.delta / R, (c.delta - gap) / R}));
   }
+  PetscCall(io::write_csv(comm, file, "A,m,Pbar,Dbar,a_over_R,c_over_R,rs_over_R,P,delta,u,P_over_ER2,delta_over_R,u_over_R", rows));
   PetscFunctionReturn(0);
 }
 
@@ -44,17 +44,17 @@ std::vector<double> profile_radii(const mg::ContactState& c, PetscInt n) {
 
 PetscErrorCode write_pressure(MPI_Comm comm, const MaugisScene& s, const std::string& file) {
   const double R = s.opt.R, E = s.opt.body1.E;
-  io::CsvFile csv;
+  std::vector<std::string> rows;
   PetscFunctionBeginUser;
-  PetscCall(csv.open(comm, file, "a_over_R,c_over_R,rs_over_R,P_over_ER2,r_over_R,p,p_over_E"));
   for (double a_R : s.opt.a_list) {
     mg::ContactState c{};
     PetscCall(guard(comm, [&] { c = s.model.at_contact_radius(a_R * R); }));
     for (double r : profile_radii(c, s.opt.n_r)) {
       const double p = s.model.pressure(c, r);
-      PetscCall(csv.row(io::csv_values({a_R, c.c / R, c.r_s / R, c.P / (E * R * R), r / R, p, p / E})));
+      rows.push_back(io::csv_values({a_R, c.c / R, c.r_s / R, c.P / (E * R * R), r / R, p, p / E}));
     }
   }
+  PetscCall(io::write_csv(comm, file, "a_over_R,c_over_R,rs_over_R,P_over_ER2,r_over_R,p,p_over_E", rows));
   PetscFunctionReturn(0);
 }
 

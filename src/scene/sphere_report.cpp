@@ -77,17 +77,16 @@ PetscErrorCode SphereReport::open() {
 
 // Maugis' curve over all branches, in the CGC approach u = delta - 15^(-1/6) r0.
 PetscErrorCode SphereReport::write_maugis_curve() {
-  io::CsvFile f;
   const double R = opt_.R(), E = opt_.sphere.E;
   PetscFunctionBeginUser;
-  PetscCall(f.open(comm_, dir_ + "maugis.csv", "u_over_R0,P_over_ER02,a_over_R0,rs_over_R0"));
   const model::maugis::ContactState edge = model_.dimensional(model::maugis::contact_edge(model_.lambda()));
-  PetscCall(f.row(io::csv_values({(edge.delta - gap()) / R, edge.P / (E * R * R), 0.0, 0.0})));
+  std::vector<std::string> rows{io::csv_values({(edge.delta - gap()) / R, edge.P / (E * R * R), 0.0, 0.0})};
   for (int k = 1; k <= 600; ++k) {
     const double a = 0.5 * R * std::pow(k / 600.0, 1.5);
     const model::maugis::ContactState s = model_.at_contact_radius(a);
-    PetscCall(f.row(io::csv_values({(s.delta - gap()) / R, s.P / (E * R * R), s.a / R, s.r_s / R})));
+    rows.push_back(io::csv_values({(s.delta - gap()) / R, s.P / (E * R * R), s.a / R, s.r_s / R}));
   }
+  PetscCall(io::write_csv(comm_, dir_ + "maugis.csv", "u_over_R0,P_over_ER02,a_over_R0,rs_over_R0", rows));
   PetscFunctionReturn(0);
 }
 

@@ -4,8 +4,8 @@
 // of its node and its component (Problem::dof_positions), so that another partition of the
 // same mesh finds its own. `scene` names the problem the state belongs to (the options that
 // define it): a checkpoint is read only into the same scene and mesh. One binary file, written
-// by rank 0 beside the last one and renamed over it, so that a run killed while writing keeps
-// its previous checkpoint.
+// by rank 0 beside the last one and renamed over it (cgc/core/replace_file.hpp), so that a run
+// killed at any moment leaves the previous checkpoint or this one.
 #include <petscsys.h>
 
 #include <string>
