@@ -107,3 +107,10 @@ cgc_help_test(maugis "-lambda <1.3")
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME "layers: each includes only those below it"
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+
+# A run killed by SIGKILL mid-path leaves whole CSV rows, no summary, a checkpoint of its last
+# state or the one before; resumed, it reports the states of the run never killed.
+add_test(NAME "kill: a run killed by SIGKILL mid-path resumes to the states of one never killed"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.py $<TARGET_FILE:indent>
+                 ${CMAKE_CURRENT_BINARY_DIR}/kill_resume)
+set_tests_properties("kill: a run killed by SIGKILL mid-path resumes to the states of one never killed" PROPERTIES TIMEOUT 600)
