@@ -12,6 +12,7 @@
 
 #include "cgc/core/options.hpp"
 #include "cgc/core/owned.hpp"
+#include "cgc/io/gmsh_file.hpp"
 #include "cgc/mesh/faces.hpp"
 
 namespace cgc::io {
@@ -104,22 +105,19 @@ const char* constraint_name(mesh::Constraint c) {
   return "?";
 }
 
-// The file exists and is an ASCII .msh of format 2.2 or 4.1; *major is 2 or 4.
+// The file exists and is an ASCII .msh of format 2.2 or 4.1, whole (gmsh_file.hpp); *major is
+// 2 or 4.
 PetscErrorCode check_header(const std::string& file, int* major) {
   PetscFunctionBeginUser;
   std::ifstream in(file);
   PetscCheck(in.good(), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot open the file");
-  std::string tag;
-  double version = 0;
-  int type = -1;
-  in >> tag >> version >> type;
-  PetscCheck(in.good() && tag == "$MeshFormat", PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
-             "not a Gmsh .msh file (no $MeshFormat header)");
-  const long v10 = std::lround(10 * version);
-  PetscCheck(v10 == 22 || v10 == 41, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
-             "format %g; cgc reads formats 2.2 and 4.1 (Gmsh: -format msh22 or msh41)", version);
-  PetscCheck(type == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "binary .msh; save it as ASCII");
-  *major = static_cast<int>(v10 / 10);
+  std::string why;
+  try {
+    *major = checked_gmsh_format(in);
+  } catch (const std::runtime_error& e) {
+    why = e.what();
+  }
+  PetscCheck(why.empty(), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "%s", why.c_str());
   PetscFunctionReturn(0);
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -320,4 +321,56 @@ TEST_CASE("gmsh: a missing or unreadable file fails on every rank, naming the fi
   }
   MPI_Barrier(PETSC_COMM_WORLD);
   if (rank == 0) std::remove(garbage.c_str());
+}
+
+namespace {
+std::string bytes_of(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+TEST_CASE("gmsh: a truncated or damaged file fails, naming the file, wherever it was cut", "[gmsh]") {
+  // Each good file cut at every byte before its last end tag is whole (PETSc's reader alone
+  // waits forever at the first cut inside a section), and damaged where a reader could go wrong:
+  // an end tag misspelt, node or element counts that are not those listed, a coordinate that is
+  // no number, an element on a node that is not there (PETSc's reader reads past its arrays).
+  using Catch::Matchers::Contains;
+  PetscMPIInt rank;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  const std::string broken = "cgc_test_gmsh_broken_" + std::to_string(rank) + ".msh";
+  auto refused = [&](const std::string& text, const cgc::io::GmshMapping& map) {
+    std::ofstream(broken, std::ios::binary) << text;
+    cgc::mesh::CellMesh m;
+    PetscErrorCode code;
+    const std::string msg = petsc_error([&] { return cgc::io::read_gmsh_cell_mesh(broken, map, &m); }, &code);
+    return code != 0 && msg.find("Gmsh file '" + broken + "'") != std::string::npos;
+  };
+  const std::vector<std::pair<std::string, cgc::io::GmshMapping>> good = {
+      {"two_bodies_2d.msh", two_bodies_mapping()}, {"two_bodies_2d_v22.msh", two_bodies_mapping()}, {"block_3d.msh", block_mapping()}};
+  for (const auto& [name, map] : good) {
+    const std::string text = bytes_of(mesh_dir + name);
+    REQUIRE(!refused(text, map));  // (whole, it reads)
+    const size_t end = text.rfind("$EndElements");
+    for (size_t cut = 0; cut <= end + 11; cut += 1 + rank) {  // (ranks share the cuts out)
+      CAPTURE(name, cut, text.substr(cut > 20 ? cut - 20 : 0, 20));
+      CHECK(refused(text.substr(0, cut), map));
+    }
+  }
+  const std::string v22 = bytes_of(mesh_dir + "two_bodies_2d_v22.msh"), v41 = bytes_of(mesh_dir + "two_bodies_2d.msh");
+  auto damaged = [&](std::string t, const std::string& from, const std::string& to) {
+    const size_t at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    return t.replace(at, from.size(), to);
+  };
+  for (const std::string& text :
+       {damaged(v22, "$EndNodes", "$EndNode"), damaged(v22, "$Nodes\n18", "$Nodes\n19"), damaged(v22, "$Nodes\n18", "$Nodes\n-3"),
+        damaged(v22, "\n1 0 -2 0\n", "\n1 0 -2 zero\n"), damaged(v22, "\n1 1 2 21 1 1 2\n", "\n1 1 2 21 1 1 99\n"),
+        damaged(v22, "\n1 1 2 21 1 1 2\n", "\n1 77 2 21 1 1 2\n"), damaged(v22, "$Elements\n23", "$Elements\n24"),
+        damaged(v22, "$EndElements", "$EndElement"), damaged(v41, "\n4 4 8\n", "\n4 4 80\n"), damaged(v41, "\n4 4 8\n", "\n4 4\n"),
+        damaged(v41, "$Nodes\n2 18 1 18", "$Nodes\n2 17 1 18"), damaged(v41, "$Entities", "$Entitie")}) {
+    CAPTURE(text);
+    CHECK(refused(text, two_bodies_mapping()));
+  }
+  std::remove(broken.c_str());
 }
