@@ -1,4 +1,5 @@
 include(Catch)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 # Under root OpenMPI refuses to start without these; --oversubscribe lets 2 ranks share fewer cores.
 set(CGC_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
@@ -65,10 +66,14 @@ add_test(NAME "install: downstream find_package(cgc)"
            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream
            -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
 
-# Bad input is refused in one line naming the parameter, with a non-zero exit, before any result.
+# Bad input is refused in one line naming the parameter, with exit status 1, before any result:
+# cgc_refusal_test(app name message "-option|value..." [OUTPUT dir] [PREPARE "command|args..."]),
+# tests/cli/expect_refusal.cmake.
 function(cgc_refusal_test app name message)
+  cmake_parse_arguments(PARSE_ARGV 3 T "" "OUTPUT;PREPARE" "")
   add_test(NAME "cli: ${app} refuses ${name}"
-           COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:${app}> "-DARGS=${ARGN}" "-DMESSAGE=${message}"
+           COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:${app}> "-DARGS=${T_UNPARSED_ARGUMENTS}" "-DMESSAGE=${message}"
+                   "-DOUTPUT=${T_OUTPUT}" "-DPREPARE=${T_PREPARE}"
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/${app}_${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_refusal.cmake)
 endfunction()
 cgc_refusal_test(indent negative_gamma_w "-gamma_w (E/w0) must be > 0" "-gamma_w|-1")
@@ -88,6 +93,31 @@ cgc_refusal_test(sphere unknown_formulation "-formulation must be SF or BF, got 
 cgc_refusal_test(sphere unknown_partitioner "-partitioner must be metis, ptscotch or simple" "-partitioner|parmetis")
 cgc_refusal_test(sphere unreadable_options_file "Unable to open options file missing.txt" "-options_file|missing.txt")
 cgc_refusal_test(sphere unknown_path "-path must be trace or jump, got jumps" "-path|jumps")
+# A checkpoint damaged or of another cgc, an earlier run's results beside it left as they were.
+set(short_cone "-indenter|cone|-mesh|4|-quadrature|13|-max_steps|3|-checkpoint_interval|0")
+foreach(kind truncated other_version)
+  set(expected "the checkpoint out/checkpoint.bin is truncated")
+  if(kind STREQUAL other_version)
+    set(expected "the checkpoint out/checkpoint.bin is of format 9, written by another version of cgc")
+  endif()
+  cgc_refusal_test(indent ${kind}_checkpoint "${expected}" "${short_cone}|-resume" OUTPUT out
+                   PREPARE "${Python3_EXECUTABLE}|${CMAKE_CURRENT_SOURCE_DIR}/cli/make_checkpoint.py|$<TARGET_FILE:indent>|out|${kind}|${short_cone}")
+endforeach()
+set(options_files ${CMAKE_CURRENT_SOURCE_DIR}/cli/unparsable_options)
+cgc_refusal_test(indent unparsable_yaml_options_file "unparsable_options.yaml: YAML parser loading error" "-options_file|${options_files}.yaml")
+cgc_refusal_test(indent unparsable_options_file "Unknown first token in options file ${options_files}.txt line 2" "-options_file|${options_files}.txt")
+cgc_refusal_test(indent nan_gamma_w "-gamma_w must be a finite number, got nan" "-gamma_w|nan")
+cgc_refusal_test(indent infinite_azimuth "-azimuth must be a finite number, got inf" "-azimuth|inf")
+cgc_refusal_test(indent overflowing_u_max "-u_max must be a finite number, got 1e999" "-u_max|1e999")
+cgc_refusal_test(indent gap_inside_the_law "-gap (initial gap, R0) must be in [r0/R0, 0.5)" "-gap|0.02")
+cgc_refusal_test(indent cutoff_inside_the_law "-cutoff (law cut-off, in r0) must be > 2" "-cutoff|0.9")
+# (Tests run as root, for whom no permission is missing: a path under a regular file cannot be made.)
+cgc_refusal_test(indent unwritable_output_dir "cannot create the output directory /etc/passwd/x: Not a directory" "" OUTPUT /etc/passwd/x)
+cgc_refusal_test(sphere unwritable_output_dir "cannot create the output directory /etc/passwd/x: Not a directory" "" OUTPUT /etc/passwd/x)
+cgc_refusal_test(sphere infinite_lambda "-lambda must be a finite number, got inf" "-lambda|inf")
+cgc_refusal_test(sphere nan_in_a_list "-record_a must be a finite number, got nan" "-record_a|0.1,nan")
+cgc_refusal_test(maugis nan_gamma_w "-gamma_w must be a finite number, got nan" "-gamma_w|nan")
+cgc_refusal_test(maugis unwritable_output_dir "cannot create the output directory /etc/passwd/x: Not a directory" "" OUTPUT /etc/passwd/x)
 cgc_refusal_test(maugis negative_lambda "-lambda must be > 0" "-lambda|-1")
 cgc_refusal_test(maugis unknown_option "unknown option -bogus" "-bogus|1")
 cgc_refusal_test(maugis infinite_stress_unit "-E1 must be > 0 and finite" "-E1|inf")
@@ -104,7 +134,6 @@ cgc_help_test(sphere "-gamma_w <11.55")
 cgc_help_test(maugis "-lambda <1.3")
 
 # The layering rule of docs/architecture.md: a layer includes only the layers below it.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME "layers: each includes only those below it"
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
 

@@ -1,6 +1,8 @@
 #include "cgc/core/options.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
@@ -110,6 +112,42 @@ PetscErrorCode warn_unused_options(MPI_Comm comm) {
   PetscFunctionReturn(0);
 }
 
+namespace {
+// Options that take infinity as a value with a meaning: a rigid body (-E, -E1, -E2), no cut-off
+// (-cutoff), no checkpoint before the end (-checkpoint_interval). Each is checked by its own
+// component; nothing else may be infinite.
+bool may_be_infinite(const std::string& name) {
+  for (const char* n : {"E", "E1", "E2", "cutoff", "checkpoint_interval"})
+    if (name == n) return true;
+  return false;
+}
+
+// The entry `text` spelled a number that is not finite ("nan", "inf", "-inf", "1e999").
+bool non_finite_number(const std::string& text, bool infinity_allowed) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0') return false;  // (no number: the option's reader says so)
+  return std::isnan(x) || (std::isinf(x) && !infinity_allowed);
+}
+}  // namespace
+
+PetscErrorCode reject_non_finite_numbers(MPI_Comm comm) {
+  PetscInt n;
+  char **names, **values;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsLeftGet(nullptr, &n, &names, &values));
+  std::string option, value;
+  for (PetscInt i = 0; i < n && option.empty(); ++i) {
+    if (!values[i]) continue;
+    std::istringstream entries(values[i]);  // (a list's entries one by one)
+    for (std::string entry; option.empty() && std::getline(entries, entry, ',');)
+      if (non_finite_number(entry, may_be_infinite(names[i]))) option = names[i], value = entry;
+  }
+  PetscCall(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
+  PetscCheck(option.empty(), comm, PETSC_ERR_USER_INPUT, "-%s must be a finite number, got %s", option.c_str(), value.c_str());
+  PetscFunctionReturn(0);
+}
+
 bool help_requested() {
   PetscBool help = PETSC_FALSE;
   return PetscOptionsHasHelp(nullptr, &help) == 0 && help;
@@ -119,6 +157,7 @@ namespace {
 // What the error handler learnt of the error being raised, for app_main's exit.
 struct ErrorReport {
   std::string app;
+  std::vector<std::string> options_files;  // given on the command line
   bool user = false;        // a user's mistake: reported in one line
   bool everywhere = false;  // raised on every rank (on a communicator of them all)
 };
@@ -145,6 +184,16 @@ std::string option_of(const std::string& message) {
   return option;
 }
 
+// "-options_file a.yaml: " for the files given, unless `text` names one of them already.
+std::string files_unless_named(const std::string& text, const std::vector<std::string>& files) {
+  std::string given;
+  for (const std::string& f : files) {
+    if (text.find(f) != std::string::npos) return "";
+    given += (given.empty() ? "" : ", ") + f;
+  }
+  return given.empty() ? "" : "-options_file " + given + ": ";
+}
+
 PetscErrorCode one_line_errors(MPI_Comm comm, int line, const char* function, const char* file, PetscErrorCode n,
                                PetscErrorType p, const char* message, void* ctx) {
   ErrorReport& report = *static_cast<ErrorReport*>(ctx);
@@ -155,14 +204,19 @@ PetscErrorCode one_line_errors(MPI_Comm comm, int line, const char* function, co
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &world);
     MPI_Comm_rank(MPI_COMM_WORLD, &world_rank);
-    // (A file that cannot be opened, an options file or a checkpoint, is named by the user; one
-    // that cannot be written is in the -output_dir the user named.)
-    report.user = n == PETSC_ERR_USER_INPUT || n == PETSC_ERR_FILE_OPEN || n == PETSC_ERR_FILE_WRITE || options;
+    // (A file that cannot be opened or read, or is damaged, an options file, a checkpoint or a
+    // mesh, is named by the user; one that cannot be written is in the -output_dir the user
+    // named.)
+    report.user = n == PETSC_ERR_USER_INPUT || n == PETSC_ERR_FILE_OPEN || n == PETSC_ERR_FILE_READ ||
+                  n == PETSC_ERR_FILE_WRITE || n == PETSC_ERR_FILE_UNEXPECTED || options;
     // Every rank reads the same options database, but rank 0 alone a plain options file.
     const bool database = options && std::strncmp(function, "PetscOptionsInsertFile", 22) != 0;
     report.everywhere = size == world || database;
     const bool speak = options && size != world ? world_rank == 0 : rank == 0;  // one rank for all
-    const std::string text = message ? message : "", option = options ? option_of(text) : "";
+    std::string text = message ? message : "";
+    const std::string option = options ? option_of(text) : "";
+    // PETSc's YAML parser names no file: the ones given are named for it.
+    if (std::strncmp(function, "PetscOptionsInsert", 18) == 0) text = files_unless_named(text, report.options_files) + text;
     if (report.user && speak)
       std::fprintf(stderr, "%s: %s%s\n", report.app.c_str(), option.empty() ? "" : (option + ": ").c_str(), text.c_str());
   }
@@ -175,11 +229,14 @@ int app_main(int argc, char** argv, const char* help, PetscErrorCode (*run)()) {
   static ErrorReport report;  // PETSc keeps the pointer as long as the process runs
   report.app = argc > 0 ? argv[0] : "cgc";
   report.app = report.app.substr(report.app.find_last_of('/') + 1);
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::strncmp(argv[i], "-options_file", 13) == 0) report.options_files.push_back(argv[i + 1]);
   // Pushed before PetscInitialize, which reads the options files, and never popped: the
   // allocator may change inside PetscInitialize (-malloc_debug).
   if (PetscPushErrorHandler(one_line_errors, &report)) return 1;
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, nullptr, help);
   if (!ierr) ierr = accept_cgc_prefix();
+  if (!ierr) ierr = reject_non_finite_numbers(PETSC_COMM_WORLD);
   if (!ierr) ierr = run();
   if (!ierr) return PetscFinalize() ? 1 : 0;
   if (!report.user || !report.everywhere) {  // the other ranks may wait for this one: end them all

@@ -40,14 +40,14 @@ InteractionLaw scene_law(double w0, double cutoff) {
 
 void InteractionLaw::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (!(r0 > 0)) fail("interaction law: r0 must be > 0, got " + std::to_string(r0));
-  if (!(w0 >= 0)) fail("interaction law: w0 must be >= 0, got " + std::to_string(w0));
-  // A cut-off inside the gap of maximum tension would remove the attraction itself.
-  if (!(cutoff > max_tension_gap(*this)))
-    fail("interaction law: cutoff must exceed the gap of maximum tension 5^(-1/6) r0, got " +
-         std::to_string(cutoff));
-  if (!(taper >= 0) || (std::isfinite(cutoff) && !(taper < cutoff - max_tension_gap(*this))))
-    fail("interaction law: taper must be in [0, cutoff - 5^(-1/6) r0), got " + std::to_string(taper));
+  if (!(r0 > 0 && std::isfinite(r0))) fail("interaction law: r0 must be > 0 and finite, got " + std::to_string(r0));
+  if (!(w0 >= 0 && std::isfinite(w0))) fail("interaction law: w0 must be >= 0 and finite, got " + std::to_string(w0));
+  // The law must be exact up to r0 at least: through its repulsive core and its peak tension
+  // (at 5^(-1/6) r0), with the attraction beyond r0, half the work of adhesion, cut or tapered
+  // only. A cut-off nearer than that removes the attraction itself.
+  if (!(cutoff > r0)) fail("interaction law: cutoff must exceed r0, got " + std::to_string(cutoff));
+  if (!(taper >= 0) || (std::isfinite(cutoff) && !(cutoff - taper >= r0)))
+    fail("interaction law: taper must be in [0, cutoff - r0] (the law exact up to r0), got " + std::to_string(taper));
 }
 
 LawValue pair_potential(double eps, double r0, double r) {

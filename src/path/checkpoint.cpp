@@ -241,6 +241,10 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   int format = has_magic && bytes.compare(0, magic_size, magic) == 0 ? 4 : 0;
   for (int k = 0; k < 3 && has_magic && format == 0; ++k)
     if (bytes.compare(0, magic_size, older_magic[k]) == 0) format = k + 1;
+  const bool of_cgc = has_magic && bytes.compare(0, magic_size - 1, magic, magic_size - 1) == 0;  // (but the format digit)
+  PetscCheck(format > 0 || !of_cgc, comm, PETSC_ERR_FILE_UNEXPECTED,
+             "the checkpoint %s is of format %c, written by another version of cgc; this one reads formats 1 to 4",
+             file.c_str(), bytes[magic_size - 1]);
   PetscCheck(format > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a cgc checkpoint", file.c_str());
   std::memcpy(&scene_size, &bytes[magic_size], 8);
   const size_t body_at = magic_size + 8 + scene_size + 8;

@@ -22,7 +22,7 @@ void IndentSceneOptions::validate() const {
   need(R0() / mesh.elements_per_R0 / quadrature <= 0.5,
        "-mesh / -quadrature: contact point spacing R0/(N q) must be <= 0.5 r0 to resolve the law",
        R0() / mesh.elements_per_R0 / quadrature);
-  need(gap > 0 && gap < 0.5, "-gap (initial gap, R0) must be in (0, 0.5)", gap);
+  need(gap * R0() >= 1 && gap < 0.5, "-gap (initial gap, R0) must be in [r0/R0, 0.5): the tip starts outside the law's core", gap);
   need(u_max > gap && u_max < 0.9, "-u_max (indenter travel, R0) must be in (gap, 0.9)", u_max);
   need(u_end < gap, "-u_end must lie below the initial gap (the indenter ends apart)", u_end);
   need(cutoff > 2, "-cutoff (law cut-off, in r0) must be > 2", cutoff);

@@ -315,12 +315,16 @@ TEST_CASE("law: validate rejects bad parameters with a message naming them", "[l
   law.w0 = -0.1;
   REQUIRE_THROWS_WITH(law.validate(), Contains("w0"));
   law = InteractionLaw{};
-  for (double r0 : {0.0, -1.0, std::nan("")}) {
+  for (double r0 : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
     law.r0 = r0;
     REQUIRE_THROWS_WITH(law.validate(), Contains("r0"));
   }
   law = InteractionLaw{};
-  for (double cutoff : {0.5, 0.6, 0.7, -1.0, std::nan("")}) {  // maximum-tension gap 0.7647
+  law.w0 = HUGE_VAL;
+  REQUIRE_THROWS_WITH(law.validate(), Contains("w0"));
+  law = InteractionLaw{};
+  // Below the maximum-tension gap 0.7647 and up to r0 = 1, where half the work of adhesion lies beyond.
+  for (double cutoff : {0.5, 0.6, 0.7, 0.8, 0.9, 1.0, -1.0, std::nan("")}) {
     law.cutoff = cutoff;
     REQUIRE_THROWS_AS(law.validate(), std::invalid_argument);
     REQUIRE_THROWS_WITH(law.validate(), Contains("cutoff"));
@@ -331,6 +335,8 @@ TEST_CASE("law: validate rejects bad parameters with a message naming them", "[l
   REQUIRE_THROWS_WITH(law.validate(), Contains("taper"));
   law.taper = 4.5;  // would start the taper before the maximum tension at 0.7647
   REQUIRE_THROWS_WITH(law.validate(), Contains("taper"));
-  law.taper = 4.2;
+  law.taper = 4.2;  // ... after it, but before r0
+  REQUIRE_THROWS_WITH(law.validate(), Contains("taper"));
+  law.taper = 4.0;
   REQUIRE_NOTHROW(law.validate());
 }

@@ -48,6 +48,7 @@ TEST_CASE("indent scene options: defaults valid, bad values named", "[options]")
   bad([](auto& o) { o.mesh.elements_per_R0 = 1; }, "elements along R0");
   bad([](auto& o) { o.u_max = 0.01; }, "-u_max");
   bad([](auto& o) { o.gap = 0; }, "-gap");
+  bad([](auto& o) { o.gap = 0.03; }, "-gap");  // 0.75 r0 (R0 = 25 r0): the tip starts inside the law's core
   bad([](auto& o) { o.path.reuse_its = -1; }, "-reuse_its");
   bad([](auto& o) { o.path.jump_du = 0; }, "-jump_du");
 }

@@ -69,6 +69,11 @@ PetscErrorCode accept_cgc_prefix();
 // families PETSc reads lazily (snes_, ksp_, pc_, ...). Call it once every component has read
 // its options (after SNESSetFromOptions).
 PetscErrorCode reject_unknown_options(MPI_Comm comm);
+// Fails naming the first option in the database whose value (or an entry of its list) is a
+// number that is not finite: NaN always, infinity but for the options where it has a meaning
+// (-E, -E1, -E2: rigid; -cutoff: none; -checkpoint_interval: only at the end). app_main calls
+// it before the run.
+PetscErrorCode reject_non_finite_numbers(MPI_Comm comm);
 // At the end of a run: a warning for every option nobody read, the PETSc families included.
 PetscErrorCode warn_unused_options(MPI_Comm comm);
 
