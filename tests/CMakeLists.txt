@@ -1,4 +1,5 @@
 include(Catch)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 # Under root OpenMPI refuses to start without these; --oversubscribe lets 2 ranks share fewer cores.
 set(CGC_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
@@ -9,18 +10,53 @@ add_executable(cgc_unit ${CGC_UNIT_SOURCES})
 target_link_libraries(cgc_unit PRIVATE cgc::cgc Catch2::Catch2 cgc_warnings)
 catch_discover_tests(cgc_unit TEST_PREFIX "unit: ")
 
-# MPI tests: their own main (PETSc initialise/finalise), run on 1 and on 2 ranks.
+# MPI tests: their own main (PetscInitialize/Finalize), every TEST_CASE its own ctest entry on 1
+# and on 2 ranks ("mpi 2: <case>"), so that ctest names the case that failed and runs cases side
+# by side. The names are read from the sources at configure time (running an MPI binary at build
+# time, as catch_discover_tests does, would need mpiexec there); "mpi: every test case has its
+# entries" checks them against the binary's own list.
 file(GLOB CGC_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
 add_executable(cgc_mpi ${CGC_MPI_SOURCES})
 target_link_libraries(cgc_mpi PRIVATE cgc::cgc Catch2::Catch2 cgc_warnings)
+# (A name's ";" would split CMake's lists: it is carried as "<semicolon>" until the test is added.)
+set(CGC_MPI_CASES "")
+foreach(source ${CGC_MPI_SOURCES})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${source})  # a new case: reconfigure
+  file(READ ${source} text)
+  string(REPLACE ";" "<semicolon>" text "${text}")
+  string(REGEX MATCHALL "TEST_CASE\\(\"[^\"]*\"" declarations "${text}")
+  foreach(declaration ${declarations})
+    string(REGEX REPLACE "^TEST_CASE\\(\"(.*)\"$" "\\1" name "${declaration}")
+    list(APPEND CGC_MPI_CASES "${name}")
+  endforeach()
+endforeach()
+# OpenMPI polls for messages at full speed while it waits; with more ranks than free cores (two
+# cases side by side, or other jobs on the machine) the waiting rank takes the core from the
+# working one. Yielding when idle gives it back.
+set(CGC_MPI_ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
 # (Run from the build directory: with ccache's CCACHE_BASEDIR, __FILE__ is relative to it, and
 # test_gmsh.cpp finds data/meshes/ from __FILE__.)
-foreach(np 1 2)
-  add_test(NAME "mpi: ${np} rank(s)"
-           COMMAND ${CGC_MPIEXEC} -n ${np} $<TARGET_FILE:cgc_mpi> WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-  set_tests_properties("mpi: ${np} rank(s)" PROPERTIES PROCESSORS ${np}
-                       ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+foreach(case ${CGC_MPI_CASES})
+  string(REPLACE "<semicolon>" "\\;" spec "${case}")  # a Catch2 test spec: its commas and brackets escaped
+  foreach(char , [)
+    string(REPLACE "${char}" "\\${char}" spec "${spec}")
+  endforeach()
+  string(REPLACE "<semicolon>" ";" case "${case}")
+  foreach(np 1 2)
+    # -w NoTests: a spec that matches no case fails instead of passing with nothing run.
+    add_test(NAME "mpi ${np}: ${case}"
+             COMMAND ${CGC_MPIEXEC} -n ${np} $<TARGET_FILE:cgc_mpi> "${spec}" -w NoTests
+             WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+    set_tests_properties("mpi ${np}: ${case}" PROPERTIES PROCESSORS ${np} ENVIRONMENT "${CGC_MPI_ENVIRONMENT}")
+  endforeach()
 endforeach()
+string(REPLACE ";" "\n" CGC_MPI_CASE_LINES "${CGC_MPI_CASES}")
+string(REPLACE "<semicolon>" ";" CGC_MPI_CASE_LINES "${CGC_MPI_CASE_LINES}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/mpi_cases.txt "${CGC_MPI_CASE_LINES}\n")
+add_test(NAME "mpi: every test case has its entries"
+         COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:cgc_mpi> -DCASES=${CMAKE_CURRENT_BINARY_DIR}/mpi_cases.txt
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/expect_cases.cmake)
+set_tests_properties("mpi: every test case has its entries" PROPERTIES ENVIRONMENT "${CGC_MPI_ENVIRONMENT}")
 
 # The installed package must serve a downstream CMake project.
 add_test(NAME "install: downstream find_package(cgc)"
@@ -30,10 +66,14 @@ add_test(NAME "install: downstream find_package(cgc)"
            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream
            -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
 
-# Bad input is refused in one line naming the parameter, with a non-zero exit, before any result.
+# Bad input is refused in one line naming the parameter, with exit status 1, before any result:
+# cgc_refusal_test(app name message "-option|value..." [OUTPUT dir] [PREPARE "command|args..."]),
+# tests/cli/expect_refusal.cmake.
 function(cgc_refusal_test app name message)
+  cmake_parse_arguments(PARSE_ARGV 3 T "" "OUTPUT;PREPARE" "")
   add_test(NAME "cli: ${app} refuses ${name}"
-           COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:${app}> "-DARGS=${ARGN}" "-DMESSAGE=${message}"
+           COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:${app}> "-DARGS=${T_UNPARSED_ARGUMENTS}" "-DMESSAGE=${message}"
+                   "-DOUTPUT=${T_OUTPUT}" "-DPREPARE=${T_PREPARE}"
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/${app}_${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_refusal.cmake)
 endfunction()
 cgc_refusal_test(indent negative_gamma_w "-gamma_w (E/w0) must be > 0" "-gamma_w|-1")
@@ -54,6 +94,31 @@ cgc_refusal_test(sphere unknown_partitioner "-partitioner must be metis, ptscotc
 cgc_refusal_test(sphere unreadable_options_file "Unable to open options file missing.txt" "-options_file|missing.txt")
 cgc_refusal_test(sphere unknown_path "-path must be trace or jump, got jumps" "-path|jumps")
 cgc_refusal_test(sphere unknown_densities "-densities must be current or reference, got curent" "-densities|curent")
+# A checkpoint damaged or of another cgc, an earlier run's results beside it left as they were.
+set(short_cone "-indenter|cone|-mesh|4|-quadrature|13|-max_steps|3|-checkpoint_interval|0")
+foreach(kind truncated other_version)
+  set(expected "the checkpoint out/checkpoint.bin is truncated")
+  if(kind STREQUAL other_version)
+    set(expected "the checkpoint out/checkpoint.bin is of format 9, written by another version of cgc")
+  endif()
+  cgc_refusal_test(indent ${kind}_checkpoint "${expected}" "${short_cone}|-resume" OUTPUT out
+                   PREPARE "${Python3_EXECUTABLE}|${CMAKE_CURRENT_SOURCE_DIR}/cli/make_checkpoint.py|$<TARGET_FILE:indent>|out|${kind}|${short_cone}")
+endforeach()
+set(options_files ${CMAKE_CURRENT_SOURCE_DIR}/cli/unparsable_options)
+cgc_refusal_test(indent unparsable_yaml_options_file "unparsable_options.yaml: YAML parser loading error" "-options_file|${options_files}.yaml")
+cgc_refusal_test(indent unparsable_options_file "Unknown first token in options file ${options_files}.txt line 2" "-options_file|${options_files}.txt")
+cgc_refusal_test(indent nan_gamma_w "-gamma_w must be a finite number, got nan" "-gamma_w|nan")
+cgc_refusal_test(indent infinite_azimuth "-azimuth must be a finite number, got inf" "-azimuth|inf")
+cgc_refusal_test(indent overflowing_u_max "-u_max must be a finite number, got 1e999" "-u_max|1e999")
+cgc_refusal_test(indent gap_inside_the_law "-gap (initial gap, R0) must be in [r0/R0, 0.5)" "-gap|0.02")
+cgc_refusal_test(indent cutoff_inside_the_law "-cutoff (law cut-off, in r0) must be > 2" "-cutoff|0.9")
+# (Tests run as root, for whom no permission is missing: a path under a regular file cannot be made.)
+cgc_refusal_test(indent unwritable_output_dir "cannot create the output directory /etc/passwd/x: Not a directory" "" OUTPUT /etc/passwd/x)
+cgc_refusal_test(sphere unwritable_output_dir "cannot create the output directory /etc/passwd/x: Not a directory" "" OUTPUT /etc/passwd/x)
+cgc_refusal_test(sphere infinite_lambda "-lambda must be a finite number, got inf" "-lambda|inf")
+cgc_refusal_test(sphere nan_in_a_list "-record_a must be a finite number, got nan" "-record_a|0.1,nan")
+cgc_refusal_test(maugis nan_gamma_w "-gamma_w must be a finite number, got nan" "-gamma_w|nan")
+cgc_refusal_test(maugis unwritable_output_dir "cannot create the output directory /etc/passwd/x: Not a directory" "" OUTPUT /etc/passwd/x)
 cgc_refusal_test(maugis negative_lambda "-lambda must be > 0" "-lambda|-1")
 cgc_refusal_test(maugis unknown_option "unknown option -bogus" "-bogus|1")
 cgc_refusal_test(maugis infinite_stress_unit "-E1 must be > 0 and finite" "-E1|inf")
@@ -74,6 +139,12 @@ cgc_help_test(maugis "-lambda <1.3")
 cgc_help_test(halfspace "-rings <now 400")
 
 # The layering rule of docs/architecture.md: a layer includes only the layers below it.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME "layers: each includes only those below it"
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+
+# A run killed by SIGKILL mid-path leaves whole CSV rows, no summary, a checkpoint of its last
+# state or the one before; resumed, it reports the states of the run never killed.
+add_test(NAME "kill: a run killed by SIGKILL mid-path resumes to the states of one never killed"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.py $<TARGET_FILE:indent>
+                 ${CMAKE_CURRENT_BINARY_DIR}/kill_resume)
+set_tests_properties("kill: a run killed by SIGKILL mid-path resumes to the states of one never killed" PROPERTIES TIMEOUT 600)
