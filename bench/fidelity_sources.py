@@ -12,7 +12,7 @@ own reference (issue 20):
 For the two bodies and the rigid flat, at the default rubber (nu = 0.499) and the compressible
 variant (nu = 0), on the scene's default mesh. Writes bench/results/fidelity_sources.{json,md}.
 
-Usage: bench/fidelity_sources.py [--build build] [--ranks 2] [--from-json] [--rerun oracle,small,finite]
+Usage: bench/fidelity_sources.py [--build build] [--ranks 2] [--nu 0.499,0] [--from-json] [--rerun oracle,small,finite]
 Finished runs in /tmp/cgc_sources are reused unless named in --rerun.
 """
 import argparse
@@ -63,9 +63,11 @@ def maugis_values(s):
     return {"load": m["pulloff_load_control_P_over_ER02"], "disp": m["pulloff_displacement_control_P_over_ER02"]}
 
 
-def measure(build, ranks, rerun):
+def measure(build, ranks, rerun, nus):
     results = []
     for model, nu, extra in CASES:
+        if nu not in nus:
+            continue
         opts = ["-nu1", nu, "-nu2", nu] + extra
         tag = f"{model.replace(' ', '_')}_nu{nu}"
         base = os.path.join("/tmp", "cgc_sources", tag)
@@ -79,7 +81,8 @@ def measure(build, ranks, rerun):
 
 
 def rel(a, b):
-    return 100.0 * (a - b) / abs(b)
+    """How much stronger (+) or weaker (-) the adhesive force a is than b, in per cent."""
+    return 100.0 * (abs(a) - abs(b)) / abs(b)
 
 
 def table(results):
@@ -106,6 +109,7 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--ranks", type=int, default=2)
     ap.add_argument("--from-json", action="store_true", help="redo the table from the last results")
+    ap.add_argument("--nu", default="0.499,0", help="comma list of the Poisson ratios to run (0.499, 0)")
     ap.add_argument("--rerun", default="", help="comma list of oracle,small,finite to run again even if "
                     "/tmp/cgc_sources holds a finished run (default: only what is missing)")
     args = ap.parse_args()
@@ -114,13 +118,15 @@ def main():
         with open(path) as f:
             results = json.load(f)
     else:
-        results = measure(args.build, args.ranks, args.rerun.split(","))
+        results = measure(args.build, args.ranks, args.rerun.split(","), args.nu.split(","))
         with open(path, "w") as f:
             json.dump(results, f, indent=1)
     md = ("# Sources of the sphere scene's difference from Maugis-Dugdale\n\n"
           "`bench/fidelity_sources.py` (data/sphere.yaml: h = 0.5 r0, 6 contact Gauss points; "
           "the oracle at its default rings). Each column compares one model with the next: "
-          "the relative differences of P (negative P: adhesive; + means stronger).\n\n" + table(results))
+          "how much stronger (+) or weaker (-) each pull-off force is than the one it is compared with. The "
+          "displacement-control pull-off of the finite elements is the state before the limit point (sampled), the "
+          "oracle's is located.\n\n" + table(results))
     with open(os.path.join(HERE, "results", "fidelity_sources.md"), "w") as f:
         f.write(md)
     print(md)
