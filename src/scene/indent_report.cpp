@@ -81,6 +81,8 @@ io::Json indent_summary(MPI_Comm comm, const IndentSceneOptions& o, const path::
   s.set("indenter", std::string(o.indenter == IndentSceneOptions::Indenter::cone ? "cone (axisymmetric)" : "pyramid"))
       .set("gamma_w", o.numbers.gamma_W)
       .set("elements_per_R0", static_cast<long>(o.mesh.elements_per_R0))
+      .set("segment_over_R0", o.mesh.width)
+      .set("far_side", std::string(far_side_name(o.mesh.far_side)))
       .set("P_at_u_max_over_ER02", f.P_max_travel / F)
       .set("most_attractive_before_contact_over_ER02", f.P_attract / F)
       .set("pulloff_over_ER02", P_pulloff / F)

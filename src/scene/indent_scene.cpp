@@ -56,6 +56,12 @@ PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, MPI_Comm comm
   PetscCall(read_model_numbers(PetscOptionsObject, "film thickness R0/r0, [5, 1e4]", &o->numbers));
   PetscCall(read_elastic_body(PetscOptionsObject, "", "film", &o->film));
   PetscCall(read_mesh_size(PetscOptionsObject, comm, &o->mesh.elements_per_R0));
+  PetscCall(PetscOptionsReal("-segment", "the film segment's half-width (the quarter's side; the round film's radius), R0, [1, 20]",
+                             "", o->mesh.width, &o->mesh.width, nullptr));
+  PetscCall(read_choice<FarSide>(PetscOptionsObject, "-far_side",
+                                 "the segment's far sides: free, roller (normal displacement held) or clamped (held as the substrate)",
+                                 {{"free", FarSide::free}, {"roller", FarSide::roller}, {"clamped", FarSide::clamped}},
+                                 &o->mesh.far_side));
   PetscCall(PetscOptionsReal("-fine_extent", "half-width of the uniform zone under the indenter, R0", "", o->mesh.fine_extent, &o->mesh.fine_extent, nullptr));
   PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", o->mesh.growth, &o->mesh.growth, nullptr));
   PetscFunctionReturn(0);
@@ -157,8 +163,11 @@ std::string indent_scene_name(const IndentSceneOptions& o) {
                 static_cast<int>(m.grade_depth), o.gap, o.u_max, o.u_end, o.quadrature,
                 o.kinematics == element::Kinematics::small ? "small" : "finite", o.cutoff, static_cast<int>(o.attraction),
                 o.azimuth, o.path.following == path::PathOptions::Following::jump ? "jump" : "trace");
-  // (The pyramid's name is the one earlier checkpoints carry.)
-  return o.indenter == IndentSceneOptions::Indenter::cone ? std::string(line) + " indenter cone" : line;
+  // (The pyramid's and the free far sides' name is the one earlier checkpoints carry.)
+  std::string name = line;
+  if (o.indenter == IndentSceneOptions::Indenter::cone) name += " indenter cone";
+  if (m.far_side != FarSide::free) name += std::string(" far_side ") + far_side_name(m.far_side);
+  return name;
 }
 
 }  // namespace cgc::scene

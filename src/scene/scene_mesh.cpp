@@ -1,5 +1,6 @@
 #include "cgc/scene/scene_mesh.hpp"
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -7,6 +8,7 @@
 #include <tuple>
 
 #include "cgc/core/math.hpp"
+#include "cgc/core/options.hpp"
 #include "cgc/mesh/faces.hpp"
 
 namespace cgc::scene {
@@ -215,21 +217,32 @@ mesh::CellMesh sphere_scene_mesh(const SphereMeshOptions& opt) {
   return m;
 }
 
+const char* far_side_name(FarSide side) {
+  return side == FarSide::roller ? "roller" : side == FarSide::clamped ? "clamped" : "free";
+}
+
 void IndentMeshOptions::validate() const {
-  auto need = [](bool ok, const std::string& msg) {
-    if (!ok) throw std::invalid_argument(msg);
-  };
   need(R0 > 0, "indent mesh: R0 (gamma_L) must be > 0");
   need(elements_per_R0 >= 2 && elements_per_R0 <= 200, "indent mesh: elements along R0 must be in [2, 200]");
-  need(width >= 1 && width <= 20, "indent mesh: width must be in [1, 20] R0");
-  need(fine_extent > 0 && fine_extent <= width, "indent mesh: fine_extent must be in (0, width] R0");
+  need(width >= 1 && width <= 20, "-segment (the segment's half-width, R0) must be in [1, 20]", width);
+  need(fine_extent > 0 && fine_extent <= width, "-fine_extent must be in (0, -segment] R0", fine_extent);
   need(growth >= 1 && growth <= 2, "indent mesh: growth must be in [1, 2]");
 }
 
 namespace {
+using mesh::Constraint;
+
+// A node on a far side whose normal is component `normal`, given the substrate's condition (the
+// clamped side is held as the substrate is).
+void hold_far_side(FarSide side, int normal, const std::array<Constraint, 3>& substrate, std::array<Constraint, 3>& c) {
+  if (side == FarSide::roller) c[normal] = Constraint::fixed;
+  if (side == FarSide::clamped) c = substrate;
+}
+
 // The film's section in (r, z): quads counterclockwise, top edges walked towards the axis (the
-// film below them, outward normal +z), the substrate side driven up by u.
-mesh::CellMesh axisymmetric_film(const std::vector<double>& rs, const std::vector<double>& ds) {
+// film below them, outward normal +z), the substrate side driven up by u, the rim r = W held as
+// `side` says.
+mesh::CellMesh axisymmetric_film(const std::vector<double>& rs, const std::vector<double>& ds, FarSide side) {
   const int nr = static_cast<int>(rs.size()), nz = static_cast<int>(ds.size());
   mesh::CellMesh m;
   m.dim = 2;
@@ -242,12 +255,14 @@ mesh::CellMesh axisymmetric_film(const std::vector<double>& rs, const std::vecto
       m.cell_body.push_back(film_body);
     }
   for (int i = 0; i + 1 < nr; ++i) mesh::add_contact_face(m, (nz - 2) * (nr - 1) + i, 2, film_body);  // top edges
-  m.constraints.assign(m.num_nodes(), {mesh::Constraint::free, mesh::Constraint::free, mesh::Constraint::free});
+  const std::array<Constraint, 3> substrate{Constraint::fixed, Constraint::driven_plus, Constraint::free};
+  m.constraints.assign(m.num_nodes(), {Constraint::free, Constraint::free, Constraint::free});
   for (int k = 0; k < nz; ++k)
     for (int i = 0; i < nr; ++i) {
       auto& c = m.constraints[id(i, k)];
-      if (i == 0) c[0] = mesh::Constraint::fixed;  // the axis
-      if (k == 0) c = {mesh::Constraint::fixed, mesh::Constraint::driven_plus, mesh::Constraint::free};
+      if (i == 0) c[0] = Constraint::fixed;  // the axis
+      if (i == nr - 1) hold_far_side(side, 0, substrate, c);
+      if (k == 0) c = substrate;
     }
   return m;
 }
@@ -258,7 +273,7 @@ mesh::CellMesh indent_scene_mesh(const IndentMeshOptions& o) {
   const double h = o.R0 / o.elements_per_R0;
   const std::vector<double> xs = graded_nodes(o.width * o.R0, h, o.fine_extent * o.R0, o.growth);
   const std::vector<double> ds = graded_nodes(o.R0, h, o.grade_depth ? 0.3 * o.R0 : o.R0, o.growth);
-  if (o.axisymmetric) return axisymmetric_film(xs, ds);
+  if (o.axisymmetric) return axisymmetric_film(xs, ds, o.far_side);
   const int nx = static_cast<int>(xs.size()), nz = static_cast<int>(ds.size());
   mesh::CellMesh m;
   m.dim = 3;
@@ -276,14 +291,17 @@ mesh::CellMesh indent_scene_mesh(const IndentMeshOptions& o) {
   for (int j = 0; j + 1 < nx; ++j)
     for (int i = 0; i + 1 < nx; ++i)  // the top faces (face 1) of the top layer
       mesh::add_contact_face(m, ((nz - 2) * (nx - 1) + j) * (nx - 1) + i, 1, film_body);
-  m.constraints.assign(m.num_nodes(), {mesh::Constraint::free, mesh::Constraint::free, mesh::Constraint::free});
+  const std::array<Constraint, 3> substrate{Constraint::fixed, Constraint::fixed, Constraint::driven_plus};
+  m.constraints.assign(m.num_nodes(), {Constraint::free, Constraint::free, Constraint::free});
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < nx; ++j)
       for (int i = 0; i < nx; ++i) {
         auto& c = m.constraints[id(i, j, k)];
-        if (i == 0) c[0] = mesh::Constraint::fixed;  // symmetry plane x = 0
-        if (j == 0) c[1] = mesh::Constraint::fixed;  // symmetry plane y = 0
-        if (k == 0) c = {mesh::Constraint::fixed, mesh::Constraint::fixed, mesh::Constraint::driven_plus};
+        if (i == 0) c[0] = Constraint::fixed;  // symmetry plane x = 0
+        if (j == 0) c[1] = Constraint::fixed;  // symmetry plane y = 0
+        if (i == nx - 1) hold_far_side(o.far_side, 0, substrate, c);
+        if (j == nx - 1) hold_far_side(o.far_side, 1, substrate, c);
+        if (k == 0) c = substrate;
       }
   return m;
 }

@@ -179,3 +179,49 @@ TEST_CASE("indent scene mesh: volume, surface, constraints", "[mesh]") {
   REQUIRE_THROWS_WITH(([&] { auto o = opt; o.elements_per_R0 = 1; cgc::scene::indent_scene_mesh(o); }()),
                       Catch::Contains("elements along R0"));
 }
+
+TEST_CASE("indent scene mesh: the segment's width and its far sides", "[mesh]") {
+  using cgc::mesh::Constraint;
+  using cgc::scene::FarSide;
+  const FarSide side = GENERATE(FarSide::free, FarSide::roller, FarSide::clamped);
+  const bool round = GENERATE(false, true);
+  CAPTURE(cgc::scene::far_side_name(side), round);
+  cgc::scene::IndentMeshOptions opt;
+  opt.elements_per_R0 = 4;
+  opt.width = 4.5;
+  opt.axisymmetric = round;
+  opt.far_side = side;
+  const cgc::mesh::CellMesh m = cgc::scene::indent_scene_mesh(opt);
+  cgc::scene::IndentMeshOptions free_opt = opt;
+  free_opt.far_side = FarSide::free;
+  const cgc::mesh::CellMesh f = cgc::scene::indent_scene_mesh(free_opt);
+  REQUIRE(m.coords == f.coords);  // the condition changes no node
+  const double R0 = opt.R0, W = opt.width * R0, tol = 1e-9 * R0;
+  const int D = m.dim;
+  double extent = 0;
+  for (int n = 0; n < m.num_nodes(); ++n) extent = std::max(extent, m.coords[D * n]);
+  CHECK(extent == Approx(W).epsilon(1e-14));  // the segment reaches -segment R0 from the axis
+  // Per node and component, what the far sides (x = W, y = W; the rim r = W) add to the free
+  // film's conditions: roller the normal component, clamped the substrate's (u = 0 across, u_z
+  // = +u along the thickness); the substrate, the axis and the symmetry planes as before.
+  const Constraint fixed = Constraint::fixed, driven = Constraint::driven_plus;
+  const std::array<Constraint, 3> substrate =
+      round ? std::array<Constraint, 3>{fixed, driven, Constraint::free} : std::array<Constraint, 3>{fixed, fixed, driven};
+  int far = 0;
+  for (int n = 0; n < m.num_nodes(); ++n) {
+    CAPTURE(n);
+    std::array<Constraint, 3> expected = f.constraints[n];
+    const bool on_substrate = m.coords[D * n + D - 1] < -R0 + tol;
+    for (int normal = 0; normal < D - 1; ++normal) {
+      if (on_substrate || m.coords[D * n + normal] < W - tol) continue;
+      ++far;
+      if (side == FarSide::roller) expected[normal] = fixed;
+      if (side == FarSide::clamped) expected = substrate;
+    }
+    CHECK(m.constraints[n] == expected);
+  }
+  // The far sides' nodes above the substrate: the rim's column, or two faces sharing their edge
+  // (counted twice), nx nodes wide.
+  const int nz = opt.elements_per_R0 + 1, nx = round ? m.num_faces() + 1 : static_cast<int>(std::lround(std::sqrt(m.num_faces()))) + 1;
+  CHECK(far == (round ? nz - 1 : 2 * nx * (nz - 1)));
+}

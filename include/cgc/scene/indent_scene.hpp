@@ -24,7 +24,8 @@ struct IndentSceneOptions {
   ModelNumbers numbers{25.0, 1000.0};  // gamma_L = R0 / r0 (R0 the film thickness), gamma_W = E / w0
                                        // (reference cases 1000, 10, 2.17)
   ElasticBody film{1.0, 0.499};  // -E, -nu
-  IndentMeshOptions mesh;    // R0 set from gamma_L; elements_per_R0 from -mesh
+  IndentMeshOptions mesh;    // R0 set from gamma_L; elements_per_R0 from -mesh, width from -segment,
+                             // far_side from -far_side
   double gap = 0.06;         // initial gap between tip and film, in R0
   double u_max = 0.5;        // indenter travel at the turn, in R0
   double u_end = -0.2;       // unloading ends here (the indenter pulled off), in R0

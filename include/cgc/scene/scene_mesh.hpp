@@ -35,22 +35,34 @@ constexpr int block_body = 2;
 
 mesh::CellMesh sphere_scene_mesh(const SphereMeshOptions& opt);
 
-// Indent scene (MODEL.md §4), reduced units: the quarter segment [0, 3 R0]^2 x [-R0, 0] of a film
-// of thickness R0 whose top z = 0 faces the indenter; symmetry planes x = 0 and y = 0. The
-// substrate side z = -R0 is driven up by u (u_z = +u, u_x = u_y = 0): in the indenter's frame
-// that is the indenter's travel u. Elements have size h = R0 / elements_per_R0 under the
-// indenter (within fine_extent R0 of the axis), graded to the far sides. `axisymmetric`: the
-// (r, z) section [0, 3 R0] x [-R0, 0] of a round film instead (for a cone), u_r = 0 on the axis.
+// Indent scene (MODEL.md §4), reduced units: the quarter segment [0, W]^2 x [-R0, 0] (W = width
+// R0, 3 R0 as MODEL.md has it) of a film of thickness R0 whose top z = 0 faces the indenter;
+// symmetry planes x = 0 and y = 0. The substrate side z = -R0 is driven up by u (u_z = +u,
+// u_x = u_y = 0): in the indenter's frame that is the indenter's travel u. Elements have size
+// h = R0 / elements_per_R0 under the indenter (within fine_extent R0 of the axis), graded to the
+// far sides x = W and y = W. `axisymmetric`: the (r, z) section [0, W] x [-R0, 0] of a round film
+// instead (for a cone), u_r = 0 on the axis, its far side the rim r = W.
+//
+// The far sides, which MODEL.md leaves open: free (the film ends there), roller (the normal
+// displacement held, the tangential ones free: the square's mirror image, a periodic array of
+// indents 2W apart; the round film's rim against a smooth rigid wall) or clamped (held as the
+// substrate is, bonded to the same rigid frame). At a given travel the elastic energy of a wider
+// film lies between the free segment's (its restriction is admissible there) and the clamped
+// one's (the clamped field, extended by the substrate's motion, is admissible for it).
+enum class FarSide { free, roller, clamped };
+const char* far_side_name(FarSide side);  // "free", "roller", "clamped"
+
 struct IndentMeshOptions {
   double R0 = 25.0;             // film thickness (gamma_L r0)
   int elements_per_R0 = 10;     // "coarse" 10, "fine" 25
   double fine_extent = 1.5;     // in R0
-  double width = 3.0;           // in R0
+  double width = 3.0;           // the segment's half-width W (-segment), in R0
   double growth = 1.2;
   bool grade_depth = false;     // uniform through the thickness unless set
   bool axisymmetric = false;
+  FarSide far_side = FarSide::free;
 
-  void validate() const;
+  void validate() const;        // throws std::invalid_argument naming the option
 };
 
 constexpr int film_body = 1;
