@@ -45,15 +45,19 @@ TEST_CASE("options spelled -cgc_<name> are the apps' -<name>; the -cgc_ spelling
 }
 
 TEST_CASE("choices are read by name; any other name is refused naming the option and the choices") {
-  PetscOptionsInsertString(nullptr, "-kinematics small -formulation BF -partitioner simple");
+  PetscOptionsInsertString(nullptr, "-kinematics small -partitioner simple");
   cgc::scene::SphereSceneOptions opt;
   REQUIRE(cgc::scene::read_sphere_options(PETSC_COMM_WORLD, &opt) == 0);
   CHECK(opt.kinematics == cgc::element::Kinematics::small);
-  CHECK(opt.formulation == cgc::assembly::Formulation::BF);
   CHECK(opt.partitioner == cgc::mesh::Partitioner::simple);
-  CHECK(opt.cutoff == 20.0);  // BF's cut-off unless -cutoff
-  PetscOptionsClearValue(nullptr, "-formulation");
   PetscOptionsClearValue(nullptr, "-kinematics");
+  // (BF has no linear theory: -kinematics small -formulation BF is refused, tests/cli.)
+  PetscOptionsSetValue(nullptr, "-formulation", "BF");
+  cgc::scene::SphereSceneOptions bf;
+  REQUIRE(cgc::scene::read_sphere_options(PETSC_COMM_WORLD, &bf) == 0);
+  CHECK(bf.formulation == cgc::assembly::Formulation::BF);
+  CHECK(bf.cutoff == 20.0);  // BF's cut-off unless -cutoff
+  PetscOptionsClearValue(nullptr, "-formulation");
 
   PetscOptionsSetValue(nullptr, "-partitioner", "parmetis");
   cgc::scene::SphereSceneOptions sphere;
