@@ -10,6 +10,13 @@ endif()
 
 option(CGC_WERROR "Treat warnings in cgc's own code as errors" OFF)
 option(CGC_BUILD_TESTS "Build the test suite" ON)
+option(CGC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
+if(CGC_SANITIZE)
+  # Every target, the tests and apps included; undefined behaviour stops the run (no recovery),
+  # so that ctest sees it as a failure.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/Dependencies.cmake)
 

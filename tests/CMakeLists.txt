@@ -9,6 +9,10 @@ file(GLOB CGC_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.
 add_executable(cgc_unit ${CGC_UNIT_SOURCES})
 target_link_libraries(cgc_unit PRIVATE cgc::cgc Catch2::Catch2 cgc_warnings)
 catch_discover_tests(cgc_unit TEST_PREFIX "unit: ")
+# Under the sanitizers' instrumentation GCC's -Wmaybe-uninitialized misfires in libstdc++'s
+# <regex> (Catch2's runner, test_fields.cpp).
+set(CGC_TEST_SANITIZE_OPTIONS $<$<BOOL:${CGC_SANITIZE}>:-Wno-maybe-uninitialized>)
+target_compile_options(cgc_unit PRIVATE ${CGC_TEST_SANITIZE_OPTIONS})
 
 # MPI tests: their own main (PetscInitialize/Finalize), every TEST_CASE its own ctest entry on 1
 # and on 2 ranks ("mpi 2: <case>"), so that ctest names the case that failed and runs cases side
@@ -18,6 +22,7 @@ catch_discover_tests(cgc_unit TEST_PREFIX "unit: ")
 file(GLOB CGC_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
 add_executable(cgc_mpi ${CGC_MPI_SOURCES})
 target_link_libraries(cgc_mpi PRIVATE cgc::cgc Catch2::Catch2 cgc_warnings)
+target_compile_options(cgc_mpi PRIVATE ${CGC_TEST_SANITIZE_OPTIONS})
 # (A name's ";" would split CMake's lists: it is carried as "<semicolon>" until the test is added.)
 set(CGC_MPI_CASES "")
 foreach(source ${CGC_MPI_SOURCES})

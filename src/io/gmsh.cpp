@@ -445,14 +445,16 @@ PetscErrorCode read_gmsh_options(MPI_Comm comm, GmshOptions* opt) {
        bc[PETSC_MAX_PATH_LEN] = "";
   PetscFunctionBeginUser;
   PetscCall(PetscStrncpy(file, opt->file.c_str(), sizeof file));
-  PetscOptionsBegin(comm, nullptr, "Gmsh mesh (include/cgc/io/gmsh.hpp)", "");
-  PetscCall(PetscOptionsString("-gmsh_file", ".msh file, format 2.2 or 4.1, ASCII", "", file, file, sizeof file, nullptr));
-  PetscCall(PetscOptionsString("-gmsh_bodies", "cell group:body, ...", "", bodies, bodies, sizeof bodies, nullptr));
-  PetscCall(PetscOptionsString("-gmsh_contact", "face group:body of the contact surface, ...", "", contact, contact,
-                               sizeof contact, nullptr));
-  PetscCall(PetscOptionsString("-gmsh_bc", "face group:c0/c1[/c2], ... with c in free, fixed, driven_plus, driven_minus",
-                               "", bc, bc, sizeof bc, nullptr));
-  PetscOptionsEnd();
+  PetscCall(options_block(comm, "Gmsh mesh (include/cgc/io/gmsh.hpp)", [&](PetscOptionItems* PetscOptionsObject) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(PetscOptionsString("-gmsh_file", ".msh file, format 2.2 or 4.1, ASCII", "", file, file, sizeof file, nullptr));
+    PetscCall(PetscOptionsString("-gmsh_bodies", "cell group:body, ...", "", bodies, bodies, sizeof bodies, nullptr));
+    PetscCall(PetscOptionsString("-gmsh_contact", "face group:body of the contact surface, ...", "", contact, contact,
+                                 sizeof contact, nullptr));
+    PetscCall(PetscOptionsString("-gmsh_bc", "face group:c0/c1[/c2], ... with c in free, fixed, driven_plus, driven_minus",
+                                 "", bc, bc, sizeof bc, nullptr));
+    PetscFunctionReturn(0);
+  }));
   opt->file = file;
   PetscCall(guard(comm, [&] { opt->map = parse_gmsh_mapping(bodies, contact, bc); }));
   PetscFunctionReturn(0);

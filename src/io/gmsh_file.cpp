@@ -23,7 +23,8 @@ long count_in(std::istream& in, const char* what) {
   return n;
 }
 
-// The nodes of the element types cgc may meet (Gmsh's numbering); other types are not counted.
+// The nodes of the element types cgc may meet (Gmsh's numbering: first- and second-order
+// lines, triangles, quadrangles, tetrahedra, hexahedra, prisms, pyramids; points); -1 for others.
 int nodes_of_type(long type) {
   static const std::map<long, int> nodes = {{1, 2}, {2, 3}, {3, 4}, {4, 4}, {5, 8}, {6, 6}, {7, 5}, {8, 3},
                                             {9, 6}, {10, 9}, {11, 10}, {12, 27}, {15, 1}, {16, 8}, {17, 20}};
@@ -72,9 +73,12 @@ void check_element(const std::string& line, int major, long type, const std::set
   std::string rest;
   in.clear();
   size_t first = 1;
-  if (major == 2 && v.size() >= 3) type = v[1], first = 3 + static_cast<size_t>(std::max(0L, v[2]));
+  const bool typed = major == 4 || v.size() >= 3;  // (2.2: the tag, the type, the number of tags)
+  if (major == 2 && typed) type = v[1], first = 3 + static_cast<size_t>(std::max(0L, v[2]));
   const long expected = nodes_of_type(type);
-  if (in >> rest || v.size() <= first || (expected > 0 && v.size() - first != static_cast<size_t>(expected)))
+  if (typed && expected < 0)
+    damaged("$Elements: element type " + std::to_string(type) + " is none that cgc reads (damaged, or not a first- or second-order type)");
+  if (!typed || in >> rest || v.size() != first + static_cast<size_t>(expected))
     damaged("$Elements: the element line \"" + line + "\" does not list the nodes of its type (damaged)");
   for (size_t i = first; i < v.size(); ++i)
     if (!tags.count(v[i]))

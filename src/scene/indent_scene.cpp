@@ -84,10 +84,12 @@ PetscErrorCode read_experiment(PetscOptionItems* PetscOptionsObject, MPI_Comm co
 
 PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
   PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, nullptr, "Indent scene (MODEL.md 4); lengths in r0 or R0 as stated, moduli in E", "");
-  PetscCall(read_geometry(PetscOptionsObject, comm, o));
-  PetscCall(read_experiment(PetscOptionsObject, comm, o));
-  PetscOptionsEnd();
+  PetscCall(options_block(comm, "Indent scene (MODEL.md 4); lengths in r0 or R0 as stated, moduli in E", [&](PetscOptionItems* PetscOptionsObject) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(read_geometry(PetscOptionsObject, comm, o));
+    PetscCall(read_experiment(PetscOptionsObject, comm, o));
+    PetscFunctionReturn(0);
+  }));
   o->mesh.R0 = o->R0();
   PetscCall(guard(comm, [&] { o->validate(); }));
   PetscFunctionReturn(0);

@@ -88,16 +88,18 @@ PetscErrorCode read_experiment(PetscOptionItems* PetscOptionsObject, MPI_Comm co
 
 PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
   PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, nullptr, "Sphere scene (MODEL.md 3); lengths in r0, moduli in E", "");
-  PetscCall(read_model_numbers(PetscOptionsObject, "size R0/r0 (the sphere radius), [5, 1e4]", &o->numbers));
-  PetscCall(read_elastic_body(PetscOptionsObject, "1", "sphere", &o->sphere));
-  PetscCall(read_elastic_body(PetscOptionsObject, "2", "half-space", &o->block));
-  PetscCall(read_geometry(PetscOptionsObject, o));
-  PetscCall(read_discretisation(PetscOptionsObject, o));
-  PetscCall(read_experiment(PetscOptionsObject, comm, o));
-  PetscCall(read_partitioner(PetscOptionsObject, &o->partitioner));
-  PetscCall(read_output_dir(PetscOptionsObject, &o->output_dir));
-  PetscOptionsEnd();
+  PetscCall(options_block(comm, "Sphere scene (MODEL.md 3); lengths in r0, moduli in E", [&](PetscOptionItems* PetscOptionsObject) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(read_model_numbers(PetscOptionsObject, "size R0/r0 (the sphere radius), [5, 1e4]", &o->numbers));
+    PetscCall(read_elastic_body(PetscOptionsObject, "1", "sphere", &o->sphere));
+    PetscCall(read_elastic_body(PetscOptionsObject, "2", "half-space", &o->block));
+    PetscCall(read_geometry(PetscOptionsObject, o));
+    PetscCall(read_discretisation(PetscOptionsObject, o));
+    PetscCall(read_experiment(PetscOptionsObject, comm, o));
+    PetscCall(read_partitioner(PetscOptionsObject, &o->partitioner));
+    PetscCall(read_output_dir(PetscOptionsObject, &o->output_dir));
+    PetscFunctionReturn(0);
+  }));
   if (o->formulation == assembly::Formulation::BF && o->cutoff >= 1e299) o->cutoff = 20.0;
   o->mesh.R = o->R();
   o->path.u_start = o->u_start;

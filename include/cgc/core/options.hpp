@@ -31,6 +31,21 @@ PetscErrorCode guard(MPI_Comm comm, F&& f) {
   PetscFunctionReturn(0);
 }
 
+// Runs read(PetscOptionsObject) (a callable returning PetscErrorCode; name its parameter
+// PetscOptionsObject for PETSc's option macros) inside a PetscOptionsBegin/End block on comm,
+// and closes the block when read fails too: a PetscCall inside the block itself would return
+// past PetscOptionsEnd and leave the block's strings allocated.
+template <class F>
+PetscErrorCode options_block(MPI_Comm comm, const char* title, F&& read) {
+  PetscErrorCode failed = 0;
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, nullptr, title, "");
+  failed = read(PetscOptionsObject);
+  PetscOptionsEnd();
+  PetscCall(failed);
+  PetscFunctionReturn(0);
+}
+
 // One of a few named values of an option, e.g. {"small", Kinematics::small}.
 template <class T>
 struct Choice {

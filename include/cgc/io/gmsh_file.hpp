@@ -10,8 +10,7 @@ namespace cgc::io {
 // Throws std::runtime_error, saying what is wrong, unless: the $MeshFormat header is there
 // (ASCII, 2.2 or 4.1); every section is closed by its end tag; $Nodes lists as many nodes as it
 // says, with numbers for coordinates; $Elements follows it and lists as many elements as it
-// says, each on nodes of $Nodes (and with the number of nodes of its type, for the types cgc
-// knows).
+// says, each of a type cgc knows, on as many nodes of $Nodes as its type has.
 int checked_gmsh_format(std::istream& in);
 
 }  // namespace cgc::io
