@@ -301,28 +301,33 @@ TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
   if (size == 1) return;  // run under mpirun -n 2: rank 0 alone is the 1-rank reference
-  std::vector<double> serial;  // u, P of every state of the 1-rank run, on every rank
+  std::vector<double> serial;  // u, P, stable of every state of the 1-rank run, on every rank
   int n = 0;
   if (rank == 0) {
     const Traced t = trace(PETSC_COMM_SELF, o);
-    for (const auto& p : t.path) serial.insert(serial.end(), {p.u, p.P});
+    for (const auto& p : t.path) serial.insert(serial.end(), {p.u, p.P, p.stable ? 1.0 : 0.0});
     n = static_cast<int>(t.path.size());
   }
   MPI_Bcast(&n, 1, MPI_INT, 0, PETSC_COMM_WORLD);
-  serial.resize(2 * n);
-  MPI_Bcast(serial.data(), 2 * n, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+  serial.resize(3 * n);
+  MPI_Bcast(serial.data(), 3 * n, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
   const Traced t = trace(PETSC_COMM_WORLD, o);
   CAPTURE(size);
   REQUIRE(static_cast<int>(t.path.size()) == n);
-  // The partition changes the order of the sums in assembly and in the factorisation: the
-  // states agree to roundoff amplified by the conditioning, far below 1e-8 relative to the
-  // largest load (observed ~1e-11).
+  // The partition changes the order of the sums in assembly and in the factorisation, so Newton
+  // may stop one iteration apart: a state is only as exact as the correction SNES did not take
+  // (atol 1e-8 E r0^2). A state at a prescribed u then differs in P by ~1e-9 relative, and the
+  // arclength step from it can slide the next states along the path: by 30x that where the coarse
+  // mesh snaps ring by ring (nearly singular there), until the next state at a prescribed u. The
+  // slide measured 6e-7 of u_start and 5e-7 of the largest load; 1e-5 bounds it with a margin and
+  // still sees any partition error of the physics (a face or ghost missed: 1e-3 and more).
   double Pmax = 0;
-  for (int i = 0; i < n; ++i) Pmax = std::max(Pmax, std::abs(serial[2 * i + 1]));
+  for (int i = 0; i < n; ++i) Pmax = std::max(Pmax, std::abs(serial[3 * i + 1]));
   for (int i = 0; i < n; ++i) {
     CAPTURE(i);
-    CHECK(std::abs(t.path[i].u - serial[2 * i]) < 1e-8 * std::abs(o.u_start));
-    CHECK(std::abs(t.path[i].P - serial[2 * i + 1]) < 1e-8 * Pmax);
+    CHECK(std::abs(t.path[i].u - serial[3 * i]) < 1e-5 * std::abs(o.u_start));
+    CHECK(std::abs(t.path[i].P - serial[3 * i + 1]) < 1e-5 * Pmax);
+    CHECK(t.path[i].stable == (serial[3 * i + 2] == 1.0));
   }
 }
 
