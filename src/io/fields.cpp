@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -75,14 +76,27 @@ private:
   Close close_;
 };
 
+// Where this process's piece of one state sits in the whole: its first node and cell, and the
+// totals. A whole mesh written from one process: offsets 0, totals its own counts.
+struct Extent {
+  hsize_t first_node = 0, nodes = 0, first_cell = 0, cells = 0;
+};
+
+// The rows [first, first + count) of a dataset's first dimension.
+struct Rows {
+  hsize_t first = 0, count = 0;
+};
+
 class H5File {
 public:
   enum class Mode { create, read };
-  H5File(const std::string& path, Mode mode)
-      : path_(path),
-        file_(mode == Mode::create ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)
-                                   : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
+  // comm != MPI_COMM_NULL: created collectively with the MPI-IO driver, every write collective.
+  H5File(const std::string& path, Mode mode, MPI_Comm comm = MPI_COMM_NULL)
+      : path_(path), access_(file_access(comm), H5Pclose), transfer_(transfer(comm), H5Pclose),
+        file_(mode == Mode::create ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access_.get())
+                                   : H5Fopen(path.c_str(), H5F_ACC_RDONLY, access_.get()),
               H5Fclose) {
+    if (access_.get() < 0 || transfer_.get() < 0) fail("cannot set up the MPI-IO driver for");
     if (file_.get() < 0) fail(mode == Mode::create ? "cannot create" : "cannot open");
   }
 
@@ -92,7 +106,8 @@ public:
     check(g.close(), "cannot close group " + name + " in");
   }
 
-  void write(const std::string& name, const std::vector<hsize_t>& shape, hid_t file_type, hid_t mem_type,
+  // The dataset `name` of the whole `shape`, of which this process writes `rows` from `data`.
+  void write(const std::string& name, const std::vector<hsize_t>& shape, Rows rows, hid_t file_type, hid_t mem_type,
              const void* data) const {
     Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
     if (space.get() < 0) fail("cannot make the dataspace of " + name + " in");
@@ -100,8 +115,21 @@ public:
                           H5P_DEFAULT),
                H5Dclose);
     if (set.get() < 0) fail("cannot create dataset " + name + " in");
-    check(H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "cannot write " + name + " in");
+    std::vector<hsize_t> start(shape.size(), 0), count = shape;
+    start[0] = rows.first;
+    count[0] = std::max<hsize_t>(rows.count, 1);  // (an empty piece selects nothing of one row)
+    Handle memory(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
+    if (memory.get() < 0) fail("cannot make the memory dataspace of " + name + " for");
+    if (rows.count == 0) {
+      check(H5Sselect_none(space.get()), "cannot select in " + name + " of");
+      check(H5Sselect_none(memory.get()), "cannot select in the memory of " + name + " for");
+    } else {
+      check(H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+            "cannot select rows of " + name + " in");
+    }
+    check(H5Dwrite(set.get(), mem_type, memory.get(), space.get(), transfer_.get(), data), "cannot write " + name + " in");
     check(set.close(), "cannot close " + name + " in");
+    check(memory.close(), "cannot close the memory dataspace of " + name + " for");
     check(space.close(), "cannot close the dataspace of " + name + " in");
   }
 
@@ -168,8 +196,27 @@ private:
     if (status < 0) fail(what);
   }
 
+  static hid_t file_access(MPI_Comm comm) {
+    if (comm == MPI_COMM_NULL) return H5Pcopy(H5P_FILE_ACCESS_DEFAULT);
+    const hid_t plist = H5Pcreate(H5P_FILE_ACCESS);
+    if (plist >= 0 && H5Pset_fapl_mpio(plist, comm, MPI_INFO_NULL) < 0) {
+      H5Pclose(plist);
+      return -1;
+    }
+    return plist;
+  }
+  static hid_t transfer(MPI_Comm comm) {
+    const hid_t plist = H5Pcreate(H5P_DATASET_XFER);
+    if (plist >= 0 && comm != MPI_COMM_NULL && H5Pset_dxpl_mpio(plist, H5FD_MPIO_COLLECTIVE) < 0) {
+      H5Pclose(plist);
+      return -1;
+    }
+    return plist;
+  }
+
   QuietErrors quiet_;  // declared first: restored after the file is closed
   std::string path_;
+  Handle access_, transfer_;
   Handle file_;
 };
 
@@ -206,25 +253,30 @@ void check_fields(const std::vector<mesh::Field>& fields, std::size_t count, con
   }
 }
 
-void check_mesh(const mesh::FieldMesh& m, const std::string& where) {
+std::size_t node_count(const mesh::FieldMesh& m) { return m.coords.size() / static_cast<std::size_t>(m.dim); }
+std::size_t cell_count(const mesh::FieldMesh& m) { return m.cells.size() / static_cast<std::size_t>(nodes_per_cell(m.dim)); }
+
+// A piece whose cells name nodes of [0, nodes); a whole mesh has at least one node and one cell.
+void check_mesh(const mesh::FieldMesh& m, const std::string& where, bool whole, std::size_t nodes) {
   if (m.dim != 2 && m.dim != 3) invalid(where, "dim must be 2 or 3, got " + std::to_string(m.dim));
-  if (m.coords.empty() || m.coords.size() % static_cast<std::size_t>(m.dim) != 0)
-    invalid(where, "coords must hold dim values per node, at least one node, got " +
-                       std::to_string(m.coords.size()) + " values");
+  if ((whole && m.coords.empty()) || m.coords.size() % static_cast<std::size_t>(m.dim) != 0)
+    invalid(where, std::string("coords must hold dim values per node") + (whole ? ", at least one node" : "") +
+                       ", got " + std::to_string(m.coords.size()) + " values");
   const std::size_t npe = static_cast<std::size_t>(nodes_per_cell(m.dim));
-  if (m.cells.empty() || m.cells.size() % npe != 0)
-    invalid(where, "cells must hold " + std::to_string(npe) + " node ids per cell, at least one cell, got " +
-                       std::to_string(m.cells.size()) + " ids");
-  const std::size_t nnodes = m.coords.size() / static_cast<std::size_t>(m.dim);
+  if ((whole && m.cells.empty()) || m.cells.size() % npe != 0)
+    invalid(where, "cells must hold " + std::to_string(npe) + " node ids per cell" + (whole ? ", at least one cell" : "") +
+                       ", got " + std::to_string(m.cells.size()) + " ids");
   for (std::size_t k = 0; k < m.cells.size(); ++k)
-    if (m.cells[k] < 0 || static_cast<std::size_t>(m.cells[k]) >= nnodes)
-      invalid(where, "cells[" + std::to_string(k) + "] must be in [0, " + std::to_string(nnodes) + "), got " +
+    if (m.cells[k] < 0 || static_cast<std::size_t>(m.cells[k]) >= nodes)
+      invalid(where, "cells[" + std::to_string(k) + "] must be in [0, " + std::to_string(nodes) + "), got " +
                          std::to_string(m.cells[k]));
-  check_fields(m.point_fields, nnodes, where + ".point_fields");
-  check_fields(m.cell_fields, m.cells.size() / npe, where + ".cell_fields");
+  check_fields(m.point_fields, node_count(m), where + ".point_fields");
+  check_fields(m.cell_fields, cell_count(m), where + ".cell_fields");
 }
 
-void check_states(const std::vector<std::pair<double, mesh::FieldMesh>>& states) {
+// `nodes`: the whole mesh's node count of each state (a whole mesh: its own).
+void check_states(const std::vector<std::pair<double, mesh::FieldMesh>>& states, bool whole,
+                  const std::vector<std::size_t>& nodes) {
   if (states.empty()) invalid("states", "must hold at least one state");
   for (std::size_t i = 0; i < states.size(); ++i) {
     const std::string where = "states[" + std::to_string(i) + "]";
@@ -232,7 +284,7 @@ void check_states(const std::vector<std::pair<double, mesh::FieldMesh>>& states)
     if (!std::isfinite(value)) invalid(where, "value must be finite");
     if (i > 0 && !(value > states[i - 1].first))
       invalid(where, "value must exceed the previous state's (ParaView orders grids by time)");
-    check_mesh(states[i].second, where);
+    check_mesh(states[i].second, where, whole, nodes[i]);
   }
 }
 
@@ -258,31 +310,29 @@ std::vector<double> padded(const std::vector<double>& values, int from, int to) 
 
 std::string state_group(std::size_t i) { return "/state_" + std::to_string(i); }
 
-std::size_t node_count(const mesh::FieldMesh& m) { return m.coords.size() / static_cast<std::size_t>(m.dim); }
-std::size_t cell_count(const mesh::FieldMesh& m) { return m.cells.size() / static_cast<std::size_t>(nodes_per_cell(m.dim)); }
-
-void write_fields(const H5File& h5, const std::string& group, const std::vector<mesh::Field>& fields,
-                  std::size_t count) {
+void write_fields(const H5File& h5, const std::string& group, const std::vector<mesh::Field>& fields, hsize_t total,
+                  Rows rows) {
   for (const mesh::Field& f : fields) {
     const std::vector<double> values = padded(f.values, f.components, stored_components(f.components));
-    h5.write(group + "/" + f.name, stored_shape(count, f.components), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+    h5.write(group + "/" + f.name, stored_shape(total, f.components), rows, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
              values.data());
   }
 }
 
-void write_state(const H5File& h5, std::size_t i, double value, const mesh::FieldMesh& m) {
+void write_state(const H5File& h5, std::size_t i, double value, const mesh::FieldMesh& m, const Extent& e) {
   const std::string g = state_group(i);
+  const Rows nodes{e.first_node, node_count(m)}, cells{e.first_cell, cell_count(m)};
   h5.group(g);
   h5.group(g + "/point");
   h5.group(g + "/cell");
   h5.attribute(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
   h5.attribute(g, "dim", H5T_STD_I32LE, H5T_NATIVE_INT, &m.dim);
   const std::vector<double> xyz = padded(m.coords, m.dim, 3);
-  h5.write(g + "/geometry", {node_count(m), 3}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, xyz.data());
-  h5.write(g + "/topology", {cell_count(m), static_cast<hsize_t>(nodes_per_cell(m.dim))}, H5T_STD_I32LE,
+  h5.write(g + "/geometry", {e.nodes, 3}, nodes, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, xyz.data());
+  h5.write(g + "/topology", {e.cells, static_cast<hsize_t>(nodes_per_cell(m.dim))}, cells, H5T_STD_I32LE,
            H5T_NATIVE_INT, m.cells.data());
-  write_fields(h5, g + "/point", m.point_fields, node_count(m));
-  write_fields(h5, g + "/cell", m.cell_fields, cell_count(m));
+  write_fields(h5, g + "/point", m.point_fields, e.nodes, nodes);
+  write_fields(h5, g + "/cell", m.cell_fields, e.cells, cells);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -327,7 +377,7 @@ const char* attribute_type(int components) {
 }
 
 void xmf_fields(std::ostream& out, const std::string& h5name, const std::string& group,
-                const std::vector<mesh::Field>& fields, std::size_t count, const char* center) {
+                const std::vector<mesh::Field>& fields, hsize_t count, const char* center) {
   for (const mesh::Field& f : fields)
     out << "        <Attribute Name=\"" << f.name << "\" AttributeType=\"" << attribute_type(f.components)
         << "\" Center=\"" << center << "\">\n          "
@@ -335,9 +385,10 @@ void xmf_fields(std::ostream& out, const std::string& h5name, const std::string&
         << "\n        </Attribute>\n";
 }
 
-void xmf_state(std::ostream& out, const std::string& h5name, std::size_t i, double value, const mesh::FieldMesh& m) {
+void xmf_state(std::ostream& out, const std::string& h5name, std::size_t i, double value, const mesh::FieldMesh& m,
+               const Extent& e) {
   const std::string g = state_group(i);
-  const std::size_t nc = cell_count(m);
+  const hsize_t nc = e.cells;
   out << "      <Grid Name=\"state_" << i << "\" GridType=\"Uniform\">\n"
       << "        <Time Value=\"" << exact(value) << "\"/>\n"
       << "        <Topology TopologyType=\"" << (m.dim == 2 ? "Quadrilateral" : "Hexahedron")
@@ -345,35 +396,142 @@ void xmf_state(std::ostream& out, const std::string& h5name, std::size_t i, doub
       << data_item(h5name, g + "/topology", {nc, static_cast<hsize_t>(nodes_per_cell(m.dim))}, true)
       << "\n        </Topology>\n"
       << "        <Geometry GeometryType=\"XYZ\">\n          "
-      << data_item(h5name, g + "/geometry", {node_count(m), 3}, false) << "\n        </Geometry>\n";
-  xmf_fields(out, h5name, g + "/point", m.point_fields, node_count(m), "Node");
+      << data_item(h5name, g + "/geometry", {e.nodes, 3}, false) << "\n        </Geometry>\n";
+  xmf_fields(out, h5name, g + "/point", m.point_fields, e.nodes, "Node");
   xmf_fields(out, h5name, g + "/cell", m.cell_fields, nc, "Cell");
   out << "      </Grid>\n";
 }
 
 void write_xmf(const std::string& path, const std::string& h5name,
-               const std::vector<std::pair<double, mesh::FieldMesh>>& states) {
+               const std::vector<std::pair<double, mesh::FieldMesh>>& states, const std::vector<Extent>& extents) {
   std::ostringstream text;
   text << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
        << "    <Grid Name=\"states\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (std::size_t i = 0; i < states.size(); ++i) xmf_state(text, h5name, i, states[i].first, states[i].second);
+  for (std::size_t i = 0; i < states.size(); ++i)
+    xmf_state(text, h5name, i, states[i].first, states[i].second, extents[i]);
   text << "    </Grid>\n  </Domain>\n</Xdmf>\n";
   if (!replace_file(path, text.str())) throw std::runtime_error("XDMF: cannot write " + path + ": " + std::strerror(errno));
+}
+
+// The HDF5 file, written beside and renamed into place by `root` (as the index after it): never
+// half written.
+void write_h5(const std::string& h5path, const std::vector<std::pair<double, mesh::FieldMesh>>& states,
+              const std::vector<Extent>& extents, MPI_Comm comm, bool root) {
+  H5File h5(replacement_of(h5path), H5File::Mode::create, comm);
+  for (std::size_t i = 0; i < states.size(); ++i) write_state(h5, i, states[i].first, states[i].second, extents[i]);
+  h5.close();
+  if (root && !finish_replacing(h5path)) throw std::runtime_error("HDF5: cannot write " + h5path + ": " + std::strerror(errno));
+}
+
+std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+// Each state's extent of this process's piece: offsets are the sums over the lower ranks.
+std::vector<Extent> distributed_extents(MPI_Comm comm, const std::vector<std::pair<double, mesh::FieldMesh>>& pieces) {
+  const std::size_t n = pieces.size();
+  std::vector<unsigned long long> counts(2 * n), before(2 * n, 0), total(2 * n);
+  for (std::size_t i = 0; i < n; ++i) counts[2 * i] = node_count(pieces[i].second), counts[2 * i + 1] = cell_count(pieces[i].second);
+  MPI_Exscan(counts.data(), before.data(), static_cast<int>(2 * n), MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
+  MPI_Allreduce(counts.data(), total.data(), static_cast<int>(2 * n), MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0) std::fill(before.begin(), before.end(), 0ULL);  // (MPI_Exscan leaves rank 0's undefined)
+  std::vector<Extent> e(n);
+  for (std::size_t i = 0; i < n; ++i) e[i] = {before[2 * i], total[2 * i], before[2 * i + 1], total[2 * i + 1]};
+  return e;
+}
+
+// Runs f on every process; if it throws on any, it throws on all (the first message of the
+// lowest rank that failed), so that no process goes on into a collective call alone.
+template <class Exception, class F>
+void on_all_or_none(MPI_Comm comm, F&& f) {
+  std::string what;
+  try {
+    f();
+  } catch (const std::exception& e) {
+    what = e.what();
+    if (what.empty()) what = "write_xdmf failed";
+  }
+  int rank, failed_rank, size;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const int mine = what.empty() ? size : rank;
+  MPI_Allreduce(&mine, &failed_rank, 1, MPI_INT, MPI_MIN, comm);
+  if (failed_rank == size) return;
+  int length = static_cast<int>(what.size());
+  MPI_Bcast(&length, 1, MPI_INT, failed_rank, comm);
+  what.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(what.data(), length, MPI_CHAR, failed_rank, comm);
+  throw Exception(what);
+}
+
+// The layout every process must share: the number of states, and per state dim and the fields'
+// components (names are checked on each process alone).
+std::vector<int> shared_layout(const std::vector<std::pair<double, mesh::FieldMesh>>& pieces) {
+  std::vector<int> layout{static_cast<int>(pieces.size())};
+  for (const auto& [value, m] : pieces) {
+    layout.push_back(m.dim);
+    for (const auto* fields : {&m.point_fields, &m.cell_fields}) {
+      layout.push_back(static_cast<int>(fields->size()));
+      for (const mesh::Field& f : *fields) layout.push_back(f.components);
+    }
+  }
+  return layout;
+}
+
+void check_shared(MPI_Comm comm, const std::vector<std::pair<double, mesh::FieldMesh>>& pieces) {
+  const std::vector<int> mine = shared_layout(pieces);
+  int length = static_cast<int>(mine.size()), lo, hi;
+  MPI_Allreduce(&length, &lo, 1, MPI_INT, MPI_MIN, comm);
+  MPI_Allreduce(&length, &hi, 1, MPI_INT, MPI_MAX, comm);
+  if (lo != hi) invalid("pieces", "must hold the same states and fields on every process");
+  std::vector<int> least(mine.size()), most(mine.size());
+  MPI_Allreduce(mine.data(), least.data(), length, MPI_INT, MPI_MIN, comm);
+  MPI_Allreduce(mine.data(), most.data(), length, MPI_INT, MPI_MAX, comm);
+  if (least != most) invalid("pieces", "must hold the same states and fields on every process");
 }
 
 }  // namespace
 
 void write_xdmf(const std::string& path_without_extension, const std::vector<std::pair<double, mesh::FieldMesh>>& states) {
   if (path_without_extension.empty()) invalid("path_without_extension", "must not be empty");
-  check_states(states);
-  const std::string h5path = path_without_extension + ".h5";
-  {  // (written beside and renamed into place, as the index after it: never half written)
-    H5File h5(replacement_of(h5path), H5File::Mode::create);
-    for (std::size_t i = 0; i < states.size(); ++i) write_state(h5, i, states[i].first, states[i].second);
-    h5.close();
+  std::vector<std::size_t> nodes;
+  std::vector<Extent> extents;
+  for (const auto& [value, m] : states) {
+    nodes.push_back(m.dim == 2 || m.dim == 3 ? node_count(m) : 0);
+    extents.push_back({0, nodes.back(), 0, m.dim == 2 || m.dim == 3 ? cell_count(m) : 0});
   }
-  if (!finish_replacing(h5path)) throw std::runtime_error("HDF5: cannot write " + h5path + ": " + std::strerror(errno));
-  write_xmf(path_without_extension + ".xmf", std::filesystem::path(h5path).filename().string(), states);
+  check_states(states, true, nodes);
+  const std::string h5path = path_without_extension + ".h5";
+  write_h5(h5path, states, extents, MPI_COMM_NULL, true);
+  write_xmf(path_without_extension + ".xmf", file_name(h5path), states, extents);
+}
+
+void write_xdmf(MPI_Comm comm, const std::string& path_without_extension,
+                const std::vector<std::pair<double, mesh::FieldMesh>>& pieces) {
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  std::vector<Extent> extents;
+  on_all_or_none<std::invalid_argument>(comm, [&] {
+    if (path_without_extension.empty()) invalid("path_without_extension", "must not be empty");
+    for (const auto& [value, m] : pieces)
+      if (m.dim != 2 && m.dim != 3) invalid("pieces", "dim must be 2 or 3, got " + std::to_string(m.dim));
+  });
+  on_all_or_none<std::invalid_argument>(comm, [&] { check_shared(comm, pieces); });
+  extents = distributed_extents(comm, pieces);
+  on_all_or_none<std::invalid_argument>(comm, [&] {
+    std::vector<std::size_t> nodes;
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      if (extents[i].nodes == 0 || extents[i].cells == 0)
+        invalid("states[" + std::to_string(i) + "]", "must hold at least one node and one cell over the processes");
+      nodes.push_back(extents[i].nodes);
+    }
+    check_states(pieces, false, nodes);
+  });
+  const std::string h5path = path_without_extension + ".h5";
+  on_all_or_none<std::runtime_error>(comm, [&] { write_h5(h5path, pieces, extents, comm, rank == 0); });
+  on_all_or_none<std::runtime_error>(comm, [&] {
+    if (rank == 0) write_xmf(path_without_extension + ".xmf", file_name(h5path), pieces, extents);
+  });
 }
 
 H5Array read_h5_dataset(const std::string& file, const std::string& dataset) {

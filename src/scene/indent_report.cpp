@@ -163,13 +163,11 @@ PetscErrorCode IndentReport::write_fields(assembly::Problem& problem, const path
   PetscCall(assembly::field_mesh(problem, x, p.u, &mesh, &tip));
   PetscCall(VecDestroy(&x));
   PetscCall(VecRestoreArrayRead(X, &a));
-  if (rank == 0) {  // z, the last coordinate, into the indenter's frame
+  {  // z, the last coordinate, into the indenter's frame
     for (size_t i = D - 1; i < mesh.coords.size(); i += D) mesh.coords[i] -= p.u;
     for (size_t i = D - 1; i < mesh.point_fields[0].values.size(); i += D) mesh.point_fields[0].values[i] -= p.u;
   }
-  PetscCall(guard(comm_, [&] {
-    if (rank == 0) io::write_xdmf(opt_.output_dir + "/fields", {{p.u / opt_.R0(), mesh}});
-  }));
+  PetscCall(guard(comm_, [&] { io::write_xdmf(comm_, opt_.output_dir + "/fields", {{p.u / opt_.R0(), mesh}}); }));
   PetscFunctionReturn(0);
 }
 

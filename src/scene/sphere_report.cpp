@@ -198,9 +198,7 @@ PetscErrorCode SphereReport::finish(assembly::Problem& problem, const path::Path
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
   // Recorded in path order; ParaView wants the state values increasing.
   std::sort(fields_.begin(), fields_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  if (!fields_.empty()) PetscCall(guard(comm_, [&] {
-      if (rank == 0) io::write_xdmf(dir_ + "fields", fields_);
-    }));
+  if (!fields_.empty()) PetscCall(guard(comm_, [&] { io::write_xdmf(comm_, dir_ + "fields", fields_); }));
   PetscCall(PetscPrintf(comm_, "sphere: %s; pull-off P/(E R0^2) = %.6e (Maugis %.6e), %ld Newton iterations, %.1f s\n",
                         path.completed() ? "completed" : path.diagnosis().c_str(), c.pulloff_load / F, pl.P / F, its,
                         wall_seconds));
