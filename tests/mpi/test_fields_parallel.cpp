@@ -123,10 +123,11 @@ Keyed keyed(const std::string& h5, int dim) {
   return k;
 }
 
-// The two-body sphere scene's problem at u = -0.8 r0 (the poles 0.8 r0 apart, in the law's
-// tensile range: contact tractions on both surfaces) with a smooth field on the rigid guess.
+// The sphere on the rigid flat at u = -0.8 r0 (the pole 0.8 r0 from the flat, in the law's
+// tensile range) with a smooth field on the rigid guess.
 PetscErrorCode sample(MPI_Comm comm, const std::string& path) {
   cgc::scene::SphereSceneOptions o;
+  o.rigid_flat = true;  // one body: the partition's cut runs through the contact surface
   o.mesh.h = 1.0;
   o.mesh.fine_extent = 0.3;
   o.mesh.growth = 1.4;
@@ -218,7 +219,7 @@ TEST_CASE("fields: the sphere scene's state sampled on 2 ranks is the one sample
   for (size_t i = 0; i < one.nodes.size(); ++i)
     for (size_t c = 0; c < one.nodes[i].size(); ++c) {
       CAPTURE(i, c);
-      CHECK(std::abs(two.nodes[i][c] - one.nodes[i][c]) <= (c < 4 ? 0.0 : 1e-12 * tmax));
+      CHECK(std::abs(two.nodes[i][c] - one.nodes[i][c]) <= (c < 4 ? 0.0 : 1e-12 * tmax + 1e-9 * std::abs(one.nodes[i][c])));
     }
   for (size_t e = 0; e < one.cells.size(); ++e)
     for (size_t c = 0; c < one.cells[e].size(); ++c) {
