@@ -41,8 +41,7 @@ PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::ve
     Elements elements;
     PetscCall(gather_faces(cells, with_cells, s.get(), &elements));
     PetscCall(gather_owners(s.get()));
-    PetscCall(s->layout.setup(PetscObjectComm((PetscObject)dm), dim * static_cast<int>(s->owned_local.size()),
-                              GatherLayout::To::all));
+    PetscCall(s->layout.setup(PetscObjectComm((PetscObject)dm), dim * static_cast<int>(s->owned_local.size())));
     s->coords.assign(s->vertex_global.size() * dim, 0.0);
     PetscCall(gather_positions(*s, nullptr));
     std::vector<int> ids(s->vertex_global.size());

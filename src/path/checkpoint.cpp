@@ -1,15 +1,17 @@
 #include "cgc/path/checkpoint.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <memory>
+#include <vector>
 #include <stdexcept>
 #include <unordered_map>
 
-#include "cgc/core/gather.hpp"
 #include "cgc/core/options.hpp"
 #include "cgc/core/replace_file.hpp"
 
@@ -52,23 +54,28 @@ std::vector<double> encode_run(const SavedRun& r) {
   return b;
 }
 
-// Reads the body in order; a body shorter than its counts say is a damaged file.
+// Reads the body in order from the file (buffered by stdio), so that no rank holds more of it
+// than the run and a block of dof records; a body shorter than its counts say is a damaged file.
 class Cursor {
 public:
-  Cursor(const double* data, size_t n) : data_(data), n_(n) {}
+  Cursor(std::FILE* f, size_t n) : f_(f), n_(n) {}
   double next() {
-    if (i_ >= n_) throw std::runtime_error("truncated");
-    return data_[i_++];
+    double v;
+    read(&v, 1);
+    return v;
   }
   size_t count(size_t record) {
     const double k = next();
     if (!(k >= 0) || k * record > static_cast<double>(n_ - i_)) throw std::runtime_error("truncated");
     return static_cast<size_t>(k);
   }
-  const double* here() const { return data_ + i_; }
+  void read(double* out, size_t n) {
+    if (n > n_ - i_ || std::fread(out, sizeof(double), n, f_) != n) throw std::runtime_error("truncated");
+    i_ += n;
+  }
 
 private:
-  const double* data_;
+  std::FILE* f_;
   size_t n_, i_ = 0;
 };
 
@@ -126,26 +133,34 @@ struct DofKeyHash {
   }
 };
 
-// Fills the checkpoint's x and t of this rank's dofs from the file's dof records; false if a
-// dof of this mesh is not among them.
-bool place_dofs(const double* records, size_t n, const std::vector<double>& keys, PathCheckpoint* c) {
-  std::unordered_map<DofKey, size_t, DofKeyHash> where;
-  where.reserve(n);
-  for (size_t i = 0; i < n; ++i) {
-    const double* r = records + dof_record * i;
-    where.emplace(DofKey{r[0], r[1], r[2], r[3]}, i);
+// This rank's dofs by key, to be found among the file's records.
+class OwnDofs {
+public:
+  explicit OwnDofs(const std::vector<double>& keys, PathCheckpoint* c) : c_(c), missing_(keys.size() / 4) {
+    where_.reserve(missing_);
+    for (size_t i = 0; i < keys.size() / 4; ++i) where_.emplace(DofKey{keys[4 * i], keys[4 * i + 1], keys[4 * i + 2], keys[4 * i + 3]}, i);
+    c->x.assign(missing_, 0.0);
+    c->t.assign(missing_, 0.0);
   }
-  const size_t mine = keys.size() / 4;
-  c->x.resize(mine);
-  c->t.resize(mine);
-  for (size_t i = 0; i < mine; ++i) {
-    const auto it = where.find(DofKey{keys[4 * i], keys[4 * i + 1], keys[4 * i + 2], keys[4 * i + 3]});
-    if (it == where.end()) return false;
-    c->x[i] = records[dof_record * it->second + 4];
-    c->t[i] = records[dof_record * it->second + 5];
+  // Takes x and t of the records that are this rank's.
+  void take(const double* records, size_t n) {
+    for (size_t i = 0; i < n; ++i) {
+      const double* r = records + dof_record * i;
+      const auto it = where_.find(DofKey{r[0], r[1], r[2], r[3]});
+      if (it == where_.end()) continue;
+      c_->x[it->second] = r[4];
+      c_->t[it->second] = r[5];
+      where_.erase(it);
+      --missing_;
+    }
   }
-  return true;
-}
+  bool all_found() const { return missing_ == 0; }
+
+private:
+  std::unordered_map<DofKey, size_t, DofKeyHash> where_;
+  PathCheckpoint* c_;
+  size_t missing_;
+};
 
 // The event of writing a checkpoint (-log_view), registered once per process.
 PetscErrorCode write_event(PetscLogEvent* event) {
@@ -154,6 +169,53 @@ PetscErrorCode write_event(PetscLogEvent* event) {
   if (id < 0) PetscCall(PetscLogEventRegister("cgc checkpoint", PETSC_OBJECT_CLASSID, &id));
   *event = id;
   PetscFunctionReturn(0);
+}
+
+}  // namespace
+
+namespace {
+
+// The file's bytes before the dof records: magic, scene, the body's length, the run and the
+// number of dof records.
+std::string head_bytes(const SavedRun& run, PetscInt global_dofs) {
+  std::vector<double> body = encode_run(run);
+  body.push_back(static_cast<double>(global_dofs));
+  const uint64_t scene_size = run.scene.size(), body_size = body.size() + dof_record * static_cast<uint64_t>(global_dofs);
+  std::string bytes(magic, magic_size);
+  bytes.append(reinterpret_cast<const char*>(&scene_size), 8).append(run.scene);
+  bytes.append(reinterpret_cast<const char*>(&body_size), 8);
+  bytes.append(reinterpret_cast<const char*>(body.data()), body.size() * sizeof(double));
+  return bytes;
+}
+
+// Each rank's (key, x, t) records written collectively after the head, at the sum of the lower
+// ranks' counts: no rank holds more than its own. MPI-IO's error text, or "" when all went well.
+std::string write_records(MPI_Comm comm, const std::string& path, const std::string& head,
+                          const std::vector<double>& records) {
+  PetscMPIInt rank;
+  MPI_Comm_rank(comm, &rank);
+  long long mine = static_cast<long long>(records.size()), before = 0;
+  MPI_Exscan(&mine, &before, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  if (rank == 0) before = 0;  // (MPI_Exscan leaves rank 0's undefined)
+  MPI_File fh;
+  int rc = MPI_File_open(comm, path.c_str(), MPI_MODE_WRONLY | MPI_MODE_CREATE, MPI_INFO_NULL, &fh);
+  if (rc == MPI_SUCCESS) {
+    rc = MPI_File_set_size(fh, 0);
+    if (rc == MPI_SUCCESS && rank == 0)
+      rc = MPI_File_write_at(fh, 0, head.data(), static_cast<int>(head.size()), MPI_BYTE, MPI_STATUS_IGNORE);
+    const MPI_Offset at = static_cast<MPI_Offset>(head.size() + before * sizeof(double));
+    const int wrote = MPI_File_write_at_all(fh, at, records.data(), static_cast<int>(mine), MPI_DOUBLE, MPI_STATUS_IGNORE);
+    if (rc == MPI_SUCCESS) rc = wrote;
+    const int closed = MPI_File_close(&fh);
+    if (rc == MPI_SUCCESS) rc = closed;
+  }
+  int worst = rc == MPI_SUCCESS ? 0 : 1, any;
+  MPI_Allreduce(&worst, &any, 1, MPI_INT, MPI_MAX, comm);
+  if (!any) return "";
+  char text[MPI_MAX_ERROR_STRING] = "failed on another rank";
+  int length;
+  if (rc != MPI_SUCCESS) MPI_Error_string(rc, text, &length);
+  return text;
 }
 
 }  // namespace
@@ -176,92 +238,60 @@ PetscErrorCode write_checkpoint(const std::string& file, const assembly::Problem
     local[dof_record * i + 4] = run.path.x[i];
     local[dof_record * i + 5] = run.path.t[i];
   }
-  std::vector<double> body, records;
-  PetscCall(gather_to_root(comm, local, &records));
-  if (rank == 0) {
-    body = encode_run(run);
-    body.push_back(static_cast<double>(problem.global_dofs()));
-    body.insert(body.end(), records.begin(), records.end());
-  }
-  int error = 0;  // (rank 0's errno)
-  if (rank == 0) {
-    const uint64_t scene_size = run.scene.size(), body_size = body.size();
-    std::string bytes(magic, magic_size);
-    bytes.append(reinterpret_cast<const char*>(&scene_size), 8).append(run.scene);
-    bytes.append(reinterpret_cast<const char*>(&body_size), 8);
-    bytes.append(reinterpret_cast<const char*>(body.data()), body_size * sizeof(double));
-    if (!replace_file(file, bytes)) error = errno ? errno : EIO;  // the previous checkpoint or this one
-  }
-  PetscCallMPI(MPI_Bcast(&error, 1, MPI_INT, 0, comm));
-  PetscCheck(!error, comm, PETSC_ERR_FILE_WRITE, "cannot write the checkpoint %s: %s", file.c_str(), std::strerror(error));
+  // Written beside the last checkpoint and renamed over it by rank 0: the previous one or this.
+  const std::string tmp = replacement_of(file);
+  std::string failure = write_records(comm, tmp, head_bytes(run, problem.global_dofs()), local);
+  if (failure.empty() && rank == 0 && !finish_replacing(file)) failure = std::strerror(errno ? errno : EIO);
+  if (!failure.empty() && rank == 0) std::remove(tmp.c_str());
+  int length = static_cast<int>(failure.size());
+  PetscCallMPI(MPI_Bcast(&length, 1, MPI_INT, 0, comm));
+  failure.resize(static_cast<size_t>(length), '?');
+  PetscCallMPI(MPI_Bcast(failure.data(), length, MPI_CHAR, 0, comm));
+  PetscCheck(failure.empty(), comm, PETSC_ERR_FILE_WRITE, "cannot write the checkpoint %s: %s", file.c_str(), failure.c_str());
   PetscCall(PetscLogEventEnd(event, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
 namespace {
 
-// Rank 0 reads the whole file and every rank gets its bytes, so that the checks on them fail
-// alike everywhere.
-PetscErrorCode broadcast_file(MPI_Comm comm, const std::string& file, std::string* bytes) {
-  PetscMPIInt rank;
+using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+
+// Every rank reads the file itself (as MPI-IO writes it: one file system for all), the same
+// bytes, so the checks on them fail alike everywhere; only the opening can differ between ranks.
+PetscErrorCode open_everywhere(MPI_Comm comm, const std::string& file, File* f, long long* size) {
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  long long size = -1;
-  if (rank == 0) {
-    if (FILE* f = std::fopen(file.c_str(), "rb")) {
-      if (std::fseek(f, 0, SEEK_END) == 0) size = std::ftell(f);
-      if (size >= 0 && size < INT_MAX) {
-        bytes->resize(size);
-        std::rewind(f);
-        if (std::fread(&(*bytes)[0], 1, size, f) != static_cast<size_t>(size)) size = -1;
-      }
-      std::fclose(f);
-    }
-  }
-  PetscCallMPI(MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, comm));
-  PetscCheck(size >= 0 && size < INT_MAX, comm, PETSC_ERR_FILE_OPEN,
+  f->reset(std::fopen(file.c_str(), "rb"));
+  *size = -1;
+  if (*f && std::fseek(f->get(), 0, SEEK_END) == 0) *size = std::ftell(f->get());
+  if (*f && std::fseek(f->get(), 0, SEEK_SET) != 0) *size = -1;
+  long long least;
+  PetscCallMPI(MPI_Allreduce(size, &least, 1, MPI_LONG_LONG, MPI_MIN, comm));
+  PetscCheck(least >= 0, comm, PETSC_ERR_FILE_OPEN,
              "cannot read the checkpoint %s (a run writes it into its -output_dir)", file.c_str());
-  bytes->resize(size);
-  PetscCallMPI(MPI_Bcast(&(*bytes)[0], static_cast<int>(size), MPI_BYTE, 0, comm));
   PetscFunctionReturn(0);
 }
 
-}  // namespace
+// `n` bytes at the file's position, or fewer if it ends first.
+std::string bytes_of(std::FILE* f, size_t n) {
+  std::string b(n, '\0');
+  b.resize(std::fread(b.data(), 1, n, f));
+  return b;
+}
 
-PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene, const assembly::Problem& problem,
-                               SavedRun* run) {
-  MPI_Comm comm = problem.comm();
-  PetscFunctionBeginUser;
-  std::string bytes;
-  PetscCall(broadcast_file(comm, file, &bytes));
+// The format of the file that starts with `head` (magic_size bytes); 0 if not a cgc checkpoint.
+int format_of(const std::string& head) {
+  if (head.compare(0, magic_size, magic) == 0) return 4;
+  for (int k = 0; k < 3; ++k)
+    if (head.compare(0, magic_size, older_magic[k]) == 0) return k + 1;
+  return 0;
+}
 
-  // Every rank has the same bytes: the checks below fail alike on all of them.
-  uint64_t scene_size = 0, body_size = 0;
-  const bool has_magic = bytes.size() >= magic_size + 8;
-  int format = has_magic && bytes.compare(0, magic_size, magic) == 0 ? 4 : 0;
-  for (int k = 0; k < 3 && has_magic && format == 0; ++k)
-    if (bytes.compare(0, magic_size, older_magic[k]) == 0) format = k + 1;
-  const bool of_cgc = has_magic && bytes.compare(0, magic_size - 1, magic, magic_size - 1) == 0;  // (but the format digit)
-  PetscCheck(format > 0 || !of_cgc, comm, PETSC_ERR_FILE_UNEXPECTED,
-             "the checkpoint %s is of format %c, written by another version of cgc; this one reads formats 1 to 4",
-             file.c_str(), bytes[magic_size - 1]);
-  PetscCheck(format > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a cgc checkpoint", file.c_str());
-  std::memcpy(&scene_size, &bytes[magic_size], 8);
-  const size_t body_at = magic_size + 8 + scene_size + 8;
-  PetscCheck(scene_size <= bytes.size() && body_at <= bytes.size(), comm, PETSC_ERR_FILE_UNEXPECTED,
-             "the checkpoint %s is truncated", file.c_str());
-  const std::string saved_scene = bytes.substr(magic_size + 8, scene_size);  // (scene may be run->scene)
-  PetscCheck(saved_scene == scene, comm, PETSC_ERR_USER_INPUT,
-             "the checkpoint %s is of another scene: it was written by\n  %s\nthis run is\n  %s", file.c_str(),
-             saved_scene.c_str(), scene.c_str());
-  run->scene = saved_scene;
-  std::memcpy(&body_size, &bytes[body_at - 8], 8);
-  PetscCheck(body_size * sizeof(double) == bytes.size() - body_at, comm, PETSC_ERR_FILE_UNEXPECTED,
-             "the checkpoint %s is truncated", file.c_str());
-  std::vector<double> body(body_size);
-  std::memcpy(body.data(), &bytes[body_at], body_size * sizeof(double));
-  Cursor in(body.data(), body.size());
+// The run's part of the body and the dof records, this rank's taken from blocks of them.
+PetscErrorCode read_body(MPI_Comm comm, const std::string& file, std::FILE* f, size_t body_size, int format,
+                         const assembly::Problem& problem, SavedRun* run) {
+  Cursor in(f, body_size);
   size_t dofs = 0;
+  PetscFunctionBeginUser;
   PetscCall(guard(comm, [&] {
     try {
       decode_run(in, format, run);
@@ -273,10 +303,59 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   PetscCheck(dofs == static_cast<size_t>(problem.global_dofs()), comm, PETSC_ERR_USER_INPUT,
              "the checkpoint %s has %zu free dofs, this mesh %d: written on another mesh", file.c_str(), dofs,
              (int)problem.global_dofs());
-  int found = place_dofs(in.here(), dofs, problem.dof_positions(), &run->path), all;
+  OwnDofs own(problem.dof_positions(), &run->path);
+  constexpr size_t block = 4096;
+  std::vector<double> records(dof_record * block);
+  int read_all = 1;
+  for (size_t done = 0; done < dofs && read_all; done += block) {
+    const size_t n = std::min(block, dofs - done);
+    try {
+      in.read(records.data(), dof_record * n);
+    } catch (const std::runtime_error&) {
+      read_all = 0;
+    }
+    own.take(records.data(), n);
+  }
+  PetscCheck(read_all, comm, PETSC_ERR_FILE_UNEXPECTED, "the checkpoint %s is truncated", file.c_str());
+  int found = own.all_found(), all;
   PetscCallMPI(MPI_Allreduce(&found, &all, 1, MPI_INT, MPI_LAND, comm));
   PetscCheck(all, comm, PETSC_ERR_USER_INPUT,
              "the checkpoint %s does not fit this mesh: a node's position is not among its dofs", file.c_str());
+  PetscFunctionReturn(0);
+}
+
+}  // namespace
+
+PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene, const assembly::Problem& problem,
+                               SavedRun* run) {
+  MPI_Comm comm = problem.comm();
+  File f(nullptr, std::fclose);
+  long long size;
+  PetscFunctionBeginUser;
+  PetscCall(open_everywhere(comm, file, &f, &size));
+  const std::string head = bytes_of(f.get(), magic_size + 8);
+  const bool has_magic = head.size() == magic_size + 8;
+  const int format = has_magic ? format_of(head) : 0;
+  const bool of_cgc = has_magic && head.compare(0, magic_size - 1, magic, magic_size - 1) == 0;  // (but the format digit)
+  PetscCheck(format > 0 || !of_cgc, comm, PETSC_ERR_FILE_UNEXPECTED,
+             "the checkpoint %s is of format %c, written by another version of cgc; this one reads formats 1 to 4",
+             file.c_str(), head[magic_size - 1]);
+  PetscCheck(format > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a cgc checkpoint", file.c_str());
+  uint64_t scene_size = 0, body_size = 0;
+  std::memcpy(&scene_size, &head[magic_size], 8);
+  const uint64_t body_at = magic_size + 8 + scene_size + 8;
+  PetscCheck(scene_size <= static_cast<uint64_t>(size) && body_at <= static_cast<uint64_t>(size), comm,
+             PETSC_ERR_FILE_UNEXPECTED, "the checkpoint %s is truncated", file.c_str());
+  const std::string saved_scene = bytes_of(f.get(), scene_size);  // (scene may be run->scene)
+  PetscCheck(saved_scene == scene, comm, PETSC_ERR_USER_INPUT,
+             "the checkpoint %s is of another scene: it was written by\n  %s\nthis run is\n  %s", file.c_str(),
+             saved_scene.c_str(), scene.c_str());
+  run->scene = saved_scene;
+  const std::string length = bytes_of(f.get(), 8);
+  if (length.size() == 8) std::memcpy(&body_size, length.data(), 8);
+  PetscCheck(length.size() == 8 && body_size * sizeof(double) == static_cast<uint64_t>(size) - body_at, comm,
+             PETSC_ERR_FILE_UNEXPECTED, "the checkpoint %s is truncated", file.c_str());
+  PetscCall(read_body(comm, file, f.get(), body_size, format, problem, run));
   PetscFunctionReturn(0);
 }
 

@@ -1,4 +1,4 @@
-// core/gather.hpp: every rank's values in rank order, on every rank or on rank 0 only.
+// core/gather.hpp: every rank's values in rank order, on every rank.
 #include <catch2/catch.hpp>
 #include <petscsys.h>
 
@@ -15,15 +15,13 @@ TEST_CASE("gathers concatenate every rank's values in rank order") {
   std::vector<PetscInt> expected;
   for (int r = 0; r < size; ++r) expected.insert(expected.end(), r + 1, r);
 
-  std::vector<PetscInt> all, at_root;
+  std::vector<PetscInt> all;
   REQUIRE(cgc::allgather(PETSC_COMM_WORLD, mine, &all) == 0);
   CHECK(all == expected);
-  REQUIRE(cgc::gather_to_root(PETSC_COMM_WORLD, mine, &at_root) == 0);
-  CHECK(at_root == (rank == 0 ? expected : std::vector<PetscInt>{}));
 
   // A layout set up once serves repeated gathers of the same counts.
   cgc::GatherLayout layout;
-  REQUIRE(layout.setup(PETSC_COMM_WORLD, rank + 1, cgc::GatherLayout::To::all) == 0);
+  REQUIRE(layout.setup(PETSC_COMM_WORLD, rank + 1) == 0);
   CHECK(layout.total() == static_cast<int>(expected.size()));
   for (double scale : {1.0, 2.5}) {
     std::vector<double> values(rank + 1, scale * rank), gathered;

@@ -1,8 +1,8 @@
 #pragma once
-// Variable-size gathers of every rank's values, concatenated in rank order: the exchange of
-// counts and the displacements of MPI_Allgatherv / MPI_Gatherv written once. A GatherLayout
-// set up once serves repeated gathers whose counts do not change (a neighbour surface's nodes
-// at every evaluation); allgather and gather_to_root set one up per call.
+// Variable-size gathers of every rank's values on every rank, concatenated in rank order: the
+// exchange of counts and the displacements of MPI_Allgatherv written once. A GatherLayout set up
+// once serves repeated gathers whose counts do not change (a neighbour surface's nodes at every
+// evaluation); allgather sets one up per call.
 #include <petscsys.h>
 
 #include <type_traits>
@@ -20,27 +20,22 @@ MPI_Datatype mpi_type() {
 
 class GatherLayout {
 public:
-  enum class To { all, root };  // the result on every rank, or on rank 0 only
-
   // Collective: this rank sends `count` values.
-  PetscErrorCode setup(MPI_Comm comm, int count, To to) {
-    PetscMPIInt size, rank;
+  PetscErrorCode setup(MPI_Comm comm, int count) {
+    PetscMPIInt size;
     PetscFunctionBeginUser;
     comm_ = comm;
-    to_ = to;
     count_ = count;
     PetscCallMPI(MPI_Comm_size(comm, &size));
-    PetscCallMPI(MPI_Comm_rank(comm, &rank));
     counts_.assign(size, 0);
     displs_.assign(size, 0);
-    if (to == To::all) PetscCallMPI(MPI_Allgather(&count, 1, MPI_INT, counts_.data(), 1, MPI_INT, comm));
-    else PetscCallMPI(MPI_Gather(&count, 1, MPI_INT, counts_.data(), 1, MPI_INT, 0, comm));
+    PetscCallMPI(MPI_Allgather(&count, 1, MPI_INT, counts_.data(), 1, MPI_INT, comm));
     for (int r = 1; r < size; ++r) displs_[r] = displs_[r - 1] + counts_[r - 1];
-    total_ = to == To::all || rank == 0 ? displs_.back() + counts_.back() : 0;
+    total_ = displs_.back() + counts_.back();
     PetscFunctionReturn(0);
   }
 
-  // Values received on this rank (0 off rank 0 for To::root).
+  // Values received on this rank.
   int total() const { return total_; }
 
   // Collective: `mine` holds the count given to setup; *all is resized to total().
@@ -49,15 +44,12 @@ public:
     PetscFunctionBeginUser;
     all->resize(total_);
     const MPI_Datatype type = mpi_type<T>();
-    if (to_ == To::all)
-      PetscCallMPI(MPI_Allgatherv(mine, count_, type, all->data(), counts_.data(), displs_.data(), type, comm_));
-    else PetscCallMPI(MPI_Gatherv(mine, count_, type, all->data(), counts_.data(), displs_.data(), type, 0, comm_));
+    PetscCallMPI(MPI_Allgatherv(mine, count_, type, all->data(), counts_.data(), displs_.data(), type, comm_));
     PetscFunctionReturn(0);
   }
 
 private:
   MPI_Comm comm_ = MPI_COMM_NULL;
-  To to_ = To::all;
   int count_ = 0, total_ = 0;
   std::vector<int> counts_, displs_;
 };
@@ -67,17 +59,7 @@ template <class T>
 PetscErrorCode allgather(MPI_Comm comm, const std::vector<T>& mine, std::vector<T>* all) {
   GatherLayout layout;
   PetscFunctionBeginUser;
-  PetscCall(layout.setup(comm, static_cast<int>(mine.size()), GatherLayout::To::all));
-  PetscCall(layout.gather(mine.data(), all));
-  PetscFunctionReturn(0);
-}
-
-// Every rank's `mine`, in rank order, on rank 0 (empty elsewhere).
-template <class T>
-PetscErrorCode gather_to_root(MPI_Comm comm, const std::vector<T>& mine, std::vector<T>* all) {
-  GatherLayout layout;
-  PetscFunctionBeginUser;
-  PetscCall(layout.setup(comm, static_cast<int>(mine.size()), GatherLayout::To::root));
+  PetscCall(layout.setup(comm, static_cast<int>(mine.size())));
   PetscCall(layout.gather(mine.data(), all));
   PetscFunctionReturn(0);
 }

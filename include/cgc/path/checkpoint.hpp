@@ -4,8 +4,10 @@
 // of its node and its component (Problem::dof_positions), so that another partition of the
 // same mesh finds its own. `scene` names the problem the state belongs to (the options that
 // define it): a checkpoint is read only into the same scene and mesh. One binary file, written
-// by rank 0 beside the last one and renamed over it (cgc/core/replace_file.hpp), so that a run
-// killed at any moment leaves the previous checkpoint or this one.
+// collectively (MPI-IO: each rank its own dofs' records) beside the last one and renamed over it
+// by rank 0 (cgc/core/replace_file.hpp), so that a run killed at any moment leaves the previous
+// checkpoint or this one; read by every rank in blocks, each taking its own dofs. No rank holds
+// more than its own dofs and a block.
 #include <petscsys.h>
 
 #include <string>
