@@ -157,3 +157,12 @@ add_test(NAME "kill: a run killed by SIGKILL mid-path resumes to the states of o
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.py $<TARGET_FILE:indent>
                  ${CMAKE_CURRENT_BINARY_DIR}/kill_resume)
 set_tests_properties("kill: a run killed by SIGKILL mid-path resumes to the states of one never killed" PROPERTIES TIMEOUT 600)
+
+# The hard-case matrix's tiny set (bench/hard_cases.py): the strongest adhesion and nu nearest 1/2
+# on tiny meshes, each run completed or stopped with its reason, its curve whole and finite, its
+# summary and checkpoint kept.
+add_test(NAME "hard cases: each tiny case completes or stops with a diagnosis, keeping its curve"
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/hard_cases.py --build ${PROJECT_BINARY_DIR}
+                 --set tiny --work ${CMAKE_CURRENT_BINARY_DIR}/hard_cases)
+set_tests_properties("hard cases: each tiny case completes or stops with a diagnosis, keeping its curve" PROPERTIES
+                     TIMEOUT 900 ENVIRONMENT "${CGC_MPI_ENVIRONMENT}")

@@ -1,0 +1,187 @@
+#!/usr/bin/python3
+"""The hard-case matrix (issue 21): the sphere (two bodies and rigid flat, finite and small
+strain), the cone and the 3D film over the adhesion strength gamma_W, the Poisson ratio nu, the
+mesh and the path mode. Each case must end completed, or stopped with a diagnosis (the reason in
+summary.json's "completed", e.g. a step size below ds_min at a named u, max_steps, a signal), and
+keep what it had: curve.csv of whole rows without NaN, summary.json, the checkpoint (indent).
+A case that ends otherwise (no summary, no reason, NaN, a crash) is a bug and is marked FAIL.
+
+Usage: bench/hard_cases.py [--build build] [--set tiny|matrix] [--only SUBSTRING] [--timeout S]
+  --set tiny    a few seconds per case on tiny meshes (ctest runs it: "hard cases: ...")
+  --set matrix  the whole matrix (hours on 2 cores); writes bench/results/hard_cases.{md,json}
+Finished cases of the matrix in /tmp/cgc_hard are reused (delete the directory to rerun).
+Exit status 1 if any case FAILs.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n"]
+
+
+def sphere_case(body, kinematics, gamma_w, nu, h, path, steps):
+    opts = ["-options_file", os.path.join(ROOT, "data", "sphere.yaml"), "-gamma_w", gamma_w, "-nu1", nu, "-nu2", nu,
+            "-h", h, "-kinematics", kinematics, "-path", path, "-max_steps", str(steps)]
+    if body == "rigid flat":
+        opts.append("-rigid_flat")
+    name = f"sphere {body} {kinematics} gW={gamma_w} nu={nu} h={h} {path}"
+    return dict(name=name, app="sphere", opts=opts)
+
+
+def indent_case(indenter, gamma_w, nu, mesh, path, steps):
+    opts = ["-indenter", indenter, "-gamma_w", gamma_w, "-nu", nu, "-mesh", mesh, "-path", path,
+            "-max_steps", str(steps), "-checkpoint_interval", "0"]
+    if mesh.isdigit() and int(mesh) < 10:  # contact points 0.5 r0 apart at most: R0 / (mesh quadrature)
+        opts += ["-quadrature", "13"]
+    name = f"{'cone' if indenter == 'cone' else 'film 3D'} gW={gamma_w} nu={nu} mesh={mesh} {path}"
+    return dict(name=name, app="indent", opts=opts)
+
+
+def tiny_set():
+    """Seconds each: the hardest parameters on meshes too coarse to be accurate, to see the
+    stops and their diagnoses, not the numbers."""
+    return [
+        sphere_case("rigid flat", "small", "1", "0.4999", "2", "trace", 40),
+        sphere_case("rigid flat", "finite", "2.17", "0.45", "2", "jump", 8),
+        indent_case("cone", "2.17", "0.4999", "4", "trace", 20),
+        indent_case("cone", "1", "0.499", "4", "jump", 20),
+        indent_case("pyramid", "10", "0.4999", "4", "trace", 4),
+    ]
+
+
+def matrix_set():
+    cases = []
+    for gamma_w in ["1000", "10", "2.17", "1"]:
+        for nu in ["0.45", "0.499", "0.4999"]:
+            for body in ["two bodies", "rigid flat"]:
+                for kinematics in ["finite", "small"]:
+                    for h in ["1", "0.5"]:
+                        cases.append(sphere_case(body, kinematics, gamma_w, nu, h, "trace", 2000))
+            for mesh in ["10", "25"]:
+                for path in ["trace", "jump"]:
+                    cases.append(indent_case("cone", gamma_w, nu, mesh, path, 2000))
+            cases.append(indent_case("pyramid", gamma_w, nu, "coarse", "jump", 2000))
+    return cases
+
+
+def curve_ok(path):
+    """Whole rows, every number finite; (rows, reason if not)."""
+    try:
+        with open(path) as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        return 0, f"no curve.csv ({e.strerror})"
+    if not rows:
+        return 0, "curve.csv empty"
+    width = len(rows[0])
+    for k, row in enumerate(rows[1:], start=2):
+        if len(row) != width:
+            return k - 2, f"curve.csv row {k} has {len(row)} fields, the header {width}"
+        for v in row:
+            try:
+                x = float(v)
+            except ValueError:
+                continue  # a text column (the branch)
+            if not math.isfinite(x):
+                return k - 2, f"curve.csv row {k} holds {v}"
+    return len(rows) - 1, ""
+
+
+def run_case(build, case, ranks, out, timeout):
+    os.makedirs(out, exist_ok=True)
+    cmd = MPI + [str(ranks), os.path.join(build, "apps", case["app"])] + case["opts"] + ["-output_dir", out]
+    t0 = time.time()
+    with open(os.path.join(out, "log.txt"), "w") as log:
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            status = proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:  # the polite stop: the run saves what it has and says so
+            os.killpg(proc.pid, signal.SIGTERM)
+            status = proc.wait()
+    return status, time.time() - t0
+
+
+def judge(case, out, status, wall):
+    r = dict(name=case["name"], exit=status, wall=wall)
+    rows, bad_curve = curve_ok(os.path.join(out, "curve.csv"))
+    r["rows"] = rows
+    try:
+        with open(os.path.join(out, "summary.json")) as f:
+            s = json.load(f)
+    except (OSError, ValueError) as e:
+        s = None
+        r["verdict"], r["why"] = "FAIL", f"no readable summary.json ({e})"
+    if s is not None:
+        done = str(s.get("completed", ""))
+        r.update(states=s.get("steps"), its=s.get("newton_iterations"), dofs=s.get("dofs"))
+        if done == "yes":
+            r["verdict"], r["why"] = "completed", ""
+        elif done.startswith("no: ") and len(done) > 4:
+            r["verdict"], r["why"] = "stopped", done[4:]
+        else:
+            r["verdict"], r["why"] = "FAIL", f"summary.json says completed = {done!r}"
+    if bad_curve:
+        r["verdict"], r["why"] = "FAIL", bad_curve
+    if case["app"] == "indent" and rows > 0 and not os.path.exists(os.path.join(out, "checkpoint.bin")):
+        r["verdict"], r["why"] = "FAIL", "no checkpoint.bin"
+    if r["verdict"] == "completed" and status != 0:
+        r["verdict"], r["why"] = "FAIL", f"completed but exit status {status}"
+    return r
+
+
+def table(results):
+    lines = ["| case | verdict | why stopped | states | Newton its | dofs | wall s |", "|---|---|---|---|---|---|---|"]
+    for r in results:
+        lines.append(f"| {r['name']} | {r['verdict']} | {r['why']} | {r.get('states', '-')} | {r.get('its', '-')} | "
+                     f"{r.get('dofs', '-')} | {r['wall']:.1f} |")
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--set", choices=["tiny", "matrix"], default="tiny")
+    ap.add_argument("--only", default="")
+    ap.add_argument("--ranks", type=int, default=2)
+    ap.add_argument("--timeout", type=float, default=0, help="seconds per case before SIGTERM (0: tiny 120, matrix 3600)")
+    ap.add_argument("--work", default="")
+    a = ap.parse_args()
+    tiny = a.set == "tiny"
+    timeout = a.timeout or (120 if tiny else 3600)
+    work = a.work or (os.path.join("/tmp", "cgc_hard") if not tiny else os.path.join(os.getcwd(), "hard_cases"))
+    results = []
+    for case in tiny_set() if tiny else matrix_set():
+        if a.only not in case["name"]:
+            continue
+        out = os.path.join(work, case["name"].replace(" ", "_").replace("=", ""))
+        summary = os.path.join(out, "summary.json")
+        if not tiny and os.path.exists(summary) and os.path.exists(os.path.join(out, "wall.txt")):
+            with open(os.path.join(out, "wall.txt")) as f:
+                status, wall = (float(x) for x in f.read().split())
+            status = int(status)
+        else:
+            status, wall = run_case(a.build, case, a.ranks, out, timeout)
+            with open(os.path.join(out, "wall.txt"), "w") as f:
+                f.write(f"{status} {wall}\n")
+        r = judge(case, out, status, wall)
+        results.append(r)
+        print(f"{r['verdict']:9s} {r['name']}: {r['why'] or 'ok'} ({r.get('states')} states, {wall:.1f} s)", flush=True)
+    if not tiny:
+        with open(os.path.join(HERE, "results", "hard_cases.json"), "w") as f:
+            json.dump(results, f, indent=1)
+        with open(os.path.join(HERE, "results", "hard_cases.md"), "w") as f:
+            f.write("# Hard cases\n\n`bench/hard_cases.py --set matrix` (2 ranks; wall on a shared 2-core machine).\n\n")
+            f.write(table(results) + "\n")
+    sys.exit(1 if any(r["verdict"] == "FAIL" for r in results) else 0)
+
+
+if __name__ == "__main__":
+    main()
