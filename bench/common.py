@@ -1,0 +1,51 @@
+"""Running the apps for the bench studies: one run per output directory, its summary.json and
+curve.csv read back, a finished run reused unless asked to run again."""
+import csv
+import json
+import os
+import subprocess
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def run_app(build, app, out, opts, ranks=1, rerun=False, options_file=None):
+    """Runs build/apps/<app> with -output_dir out; returns its summary with the command and wall."""
+    summary = os.path.join(out, "summary.json")
+    if os.path.exists(summary) and not rerun:  # a finished run of an earlier sitting
+        with open(summary) as f:
+            s = json.load(f)
+        if "_cmd" in s:
+            return s
+    cmd = [os.path.join(build, "apps", app)]
+    if options_file:
+        cmd += ["-options_file", options_file]
+    cmd += ["-output_dir", out] + list(opts)
+    if ranks > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + cmd
+    t0 = time.time()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with open(summary) as f:
+        s = json.load(f)
+    s["_wall"] = time.time() - t0
+    s["_cmd"] = " ".join(os.path.relpath(c, ROOT) if c.startswith(build) else c for c in cmd)
+    with open(summary, "w") as f:
+        json.dump(s, f)
+    return s
+
+
+def read_curve(out):
+    """The path of a sphere or indent run: rows of curve.csv with the numbers as floats."""
+    with open(os.path.join(out, "curve.csv")) as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        for k in r:
+            if k != "branch":
+                r[k] = float(r[k])
+    return rows
+
+
+def rel(a, b):
+    """How much larger (+) or smaller (-) |a| is than |b|, relative to |b|."""
+    return (abs(a) - abs(b)) / abs(b)
