@@ -25,10 +25,11 @@ double traction(double r) { return pi * (std::pow(r, -9) / 45 - std::pow(r, -3) 
 // -T at its extremum r = 5^(-1/6): pi (sqrt5/3 - 5^1.5/45), written out rather than taken from law.cpp.
 const double T_max = pi * (std::sqrt(5.0) / 3 - std::pow(5.0, 1.5) / 45);
 
-HexCell::Nodes box(double z0, double z1, double x0 = 0, double y0 = 0) {
+// The cell [x0, x0 + side] x [y0, y0 + side] x [z0, z1] in the VTK node order.
+HexCell::Nodes box(double z0, double z1, double x0 = 0, double y0 = 0, double side = 1) {
   HexCell::Nodes x;
   const double c[8][3] = {{0, 0, z0}, {1, 0, z0}, {1, 1, z0}, {0, 1, z0}, {0, 0, z1}, {1, 0, z1}, {1, 1, z1}, {0, 1, z1}};
-  for (int i = 0; i < 8; ++i) x.col(i) << x0 + c[i][0], y0 + c[i][1], c[i][2];
+  for (int i = 0; i < 8; ++i) x.col(i) << x0 + side * c[i][0], y0 + side * c[i][1], c[i][2];
   return x;
 }
 
@@ -129,4 +130,50 @@ TEST_CASE("bodyforce convergence: a layer of cells over a flat deformable block 
     CHECK(std::abs(f / 4 - traction(h)) < (1e-4 + 1.2e-4) * T_max);
     CHECK(f / 4 - traction(h) > 0);  // and the cut-off's share is a lack of attraction (-m > 0)
   }
+}
+
+TEST_CASE("bodyforce convergence: under a tilted neighbour BF carries T(h) per area, SF T(h) cos^2(theta)", "[bodyforce][convergence]") {
+  // The model difference of SF on a curved neighbour. A vertical column of body k carries along
+  // the body's normal e_z: int B(r) n_p . e_z dz = int B dr = T(h_top) - T(h_bottom), since
+  // n_p = grad r, whatever the neighbour's shape; SF carries T(h) n_p . e_z cos(alpha) da with
+  // cos(alpha) = |n_p . e_z| = cos(theta): it lacks T sin^2(theta), theta the tilt between the
+  // body's normal and the neighbour's. A thin column (0.1 x 0.1 r0) of a flat body at the radius
+  // x0 under a rigid sphere of radius 50 r0 (gap 0.8 r0 on the axis): the references are the
+  // closed forms averaged over the column's top (and bottom) by a 100 x 100 midpoint rule.
+  const double R = 50, h0 = 0.8, a = 0.1, depth = 40, H = 0.5;
+  const double x0 = GENERATE(0.0, 5.0, 10.0);
+  CAPTURE(x0);
+  TestSphere sphere(R);
+  sphere.position = Vec3(0, 0, R + h0);
+  const InteractionLaw law = law_with(1.0);
+  auto gap = [&](double x, double y, double z) { return (Vec3(x, y, z) - sphere.position).norm() - R; };
+  double bf_ref = 0, sf_ref = 0;
+  const int m = 100;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double x = x0 - a / 2 + a * (i + 0.5) / m, y = -a / 2 + a * (j + 0.5) / m, w = a * a / (m * m);
+      const double nz = (sphere.position.z() - 0) / (gap(x, y, 0) + R);  // |n_p . e_z| at the top face
+      bf_ref += w * (traction(gap(x, y, 0)) - traction(gap(x, y, -depth)));
+      sf_ref += w * traction(gap(x, y, 0)) * nz * nz;
+    }
+  double bf = 0;
+  for (double z = -depth; z < -1e-12; z += H)
+    bf -= body_contact<HexCell>(box(z, z + H, x0 - a / 2, -a / 2, a), law, sphere, 8, Linearise::no).total_force(2);
+  QuadFace::Nodes face;  // the column's top, outward normal +z (towards the sphere)
+  face.col(0) << x0 - a / 2, -a / 2, 0;
+  face.col(1) << x0 + a / 2, -a / 2, 0;
+  face.col(2) << x0 + a / 2, a / 2, 0;
+  face.col(3) << x0 - a / 2, a / 2, 0;
+  const double sf = -face_contact<QuadFace>(face, law, sphere, 8, Linearise::no).total_force(2);
+  const double theta = std::atan2(x0, R + h0);
+  CAPTURE(bf, bf_ref, sf, sf_ref, theta);
+  // Each against its own closed form: the depth quadrature (first cell H = 0.5 at h >= 0.8, n = 8:
+  // 1e-9 T_max, above) and the midpoint rule's (a/m)^2 T''/24 ~ 1e-8 relative; 1e-6 leaves margin.
+  CHECK(bf == Approx(bf_ref).epsilon(1e-6));
+  CHECK(sf == Approx(sf_ref).epsilon(1e-6));
+  // And the difference is the tilt's: SF / BF = cos^2(theta) up to its variation over the column
+  // (|d cos^2/dx| a / 2 ~ 1e-4 at x0 = 10, averaging to second order) and T(h_bottom) / T(h_top) < 2e-4
+  // (measured 1e-5, 2e-5, 8e-5 at x0 = 0, 5, 10).
+  CHECK(sf / bf == Approx(std::pow(std::cos(theta), 2)).epsilon(3e-4));
+  if (x0 == 10.0) CHECK(1 - sf / bf > 0.03);  // sin^2(theta) = 3.7 %: a real difference, not roundoff
 }

@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""The body-force formulation (BF) converged in its own parameters and set against the surface
+force (SF) in the sphere scene (issue 20), on coarse meshes:
+
+  stiff   gamma_W = 1155 (DMT-like: the sphere hardly deforms), rigid flat;
+  soft    the default rubber (gamma_W = 11.55, nu = 0.499), rigid flat;
+  two-bodies  the default rubber on the deformable block (the neighbour curved and deforming).
+
+For each, SF without and with the cut-off, and BF over a ladder of volume quadratures
+(-body_quadrature) and cut-offs (-cutoff). Against a rigid flat BF integrates through the depth
+to E4 exactly (bench/bodyforce_column.cpp), so what is left between converged BF and SF is the
+cut-off's tail; on the block the neighbour is curved (the sphere) and deformed, and the
+difference is the model's. Writes bench/results/bodyforce_convergence.{json,md}.
+
+Usage: bench/bodyforce_convergence.py [--build build] [--cases stiff,soft,two] [--rerun] [--from-json]
+Runs go to /tmp/cgc_bfconv/<case>_<run>, one at a time on 1 rank; finished runs are reused.
+"""
+import argparse
+import json
+import os
+
+from common import HERE, ROOT, read_curve, rel, run_app
+
+COARSE = ["-h", "1", "-quadrature", "4"]
+SOFT = ["-rigid_flat", "-fine_extent", "0.5", "-growth", "1.3", "-minimum_du", "1e-3"]
+# The runs: SF (the first, the reference of P at fixed u, without cut-off), SF's own quadrature,
+# then BF's ladder of volume quadrature n and cut-off c.
+RUNS = dict([("SF", ["-formulation", "SF"]), ("SF c=20", ["-formulation", "SF", "-cutoff", "20"]),
+             ("SF q=8", ["-formulation", "SF", "-quadrature", "8"]), ("SF q=16", ["-formulation", "SF", "-quadrature", "16"])] + [
+    (f"BF n={n} c={c}", ["-formulation", "BF", "-body_quadrature", str(n), "-cutoff", str(c)])
+    for n, c in [(4, 20), (6, 20), (8, 20), (10, 20), (8, 10), (8, 40)]])
+LADDER = list(RUNS)
+CASES = {
+    # The stiff sphere as tests/mpi/test_sphere_scene.cpp has it (default grading: with growth 1.3
+    # the large tilted cells far out are under-integrated by both formulations).
+    "stiff": (COARSE + ["-rigid_flat", "-gamma_w", "1155", "-lambda", "0.1", "-fine_extent", "0.6", "-growth", "1.15",
+                        "-minimum_du", "1e-4"], LADDER),
+    "soft": (COARSE + SOFT, LADDER),
+    # Whether BF - SF on the soft sphere is the densities' (J_k) or the mesh's: the reference
+    # densities, and cells of half the depth (h = 0.5 r0, BF's n = 6 then good to 1e-6 T_max).
+    "soft-reference-densities": (COARSE + SOFT + ["-densities", "reference"], ["SF", "BF n=8 c=20"]),
+    "soft-h0.5": (COARSE + SOFT + ["-h", "0.5"], ["SF", "BF n=6 c=20", "BF n=8 c=40"]),
+    # Two deformable bodies: the sphere's neighbour is the deformed block, the block's the curved sphere.
+    "two-bodies": (COARSE + ["-fine_extent", "0.5", "-growth", "1.3", "-minimum_du", "1e-3"], ["SF", "BF n=8 c=20", "BF n=8 c=40"]),
+    "stiff-two": (COARSE + ["-gamma_w", "1155", "-lambda", "0.1", "-fine_extent", "0.6", "-growth", "1.15",
+                            "-minimum_du", "1e-4"], ["SF", "BF n=8 c=20", "BF n=8 c=40"]),
+}
+
+
+def p_at(rows, u):
+    """P on the stable contact branch of the approach at u (linear between the states about it)."""
+    unstable = [i for i, r in enumerate(rows) if r["branch"] == "approach-unstable"]  # none without a jump-in
+    contact = [r for r in rows[(unstable[-1] + 1 if unstable else 0):] if r["branch"] == "approach"]
+    for a, b in zip(contact, contact[1:]):
+        if a["u_over_R0"] <= u <= b["u_over_R0"]:
+            t = (u - a["u_over_R0"]) / (b["u_over_R0"] - a["u_over_R0"])
+            return a["P_over_ER02"] + t * (b["P_over_ER02"] - a["P_over_ER02"])
+    return float("nan")
+
+
+def u_max(rows):
+    return max(r["u_over_R0"] for r in rows)
+
+
+def measure(build, cases, rerun):
+    results = []
+    for case in cases:
+        u_fix = None
+        options, runs = CASES[case]
+        for name in runs:
+            tag = (case + "_" + name).replace(", ", "_").replace(" ", "_").replace("=", "")
+            out = os.path.join("/tmp", "cgc_bfconv", tag)
+            s = run_app(build, "sphere", out, options + RUNS[name], rerun=rerun,
+                        options_file=os.path.join(ROOT, "data", "sphere.yaml"))
+            rows = read_curve(out)
+            if u_fix is None:
+                u_fix = 0.5 * u_max(rows)  # half the reference run's deepest approach
+            p = s["pulloff_P_over_ER02"]
+            results.append(dict(case=case, run=name, cmd=s["_cmd"], dofs=s["dofs"], states=s["steps"],
+                                its=s["newton_iterations"], wall=s["_wall"], load=p["load_control"],
+                                disp=p["displacement_control"], u_fix=u_fix, P_fix=p_at(rows, u_fix)))
+            print(case, name, f"{s['_wall']:.0f} s", flush=True)
+    return results
+
+
+def cell(value, reference, fmt):
+    """A value and its difference from the reference run, or dashes where the run has none (no limit point)."""
+    if value is None or reference is None or value != value:
+        return "- | -"
+    return f"{value:{fmt}} | {100 * rel(value, reference):+.3f} %"
+
+
+def table(results):
+    lines = []
+    for case in dict.fromkeys(r["case"] for r in results):
+        rs = [r for r in results if r["case"] == case]
+        sf = rs[0]
+        lines += [f"### {case}: `{sf['cmd'].replace(' -formulation SF', '')}` plus the run's options", "",
+                  f"P at fixed u: u = {sf['u_fix']:.5f} R0 on the approach's contact branch (linear between states). "
+                  "Differences relative to SF without cut-off (+: stronger adhesion, or larger |P|).", "",
+                  "| run | pull-off, load control [E R0^2] | vs SF | pull-off, displacement control | vs SF "
+                  "| P at fixed u | vs SF | dofs | states | Newton its | wall s |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in rs:
+            lines.append(f"| {r['run']} | {cell(r['load'], sf['load'], '.6e')} | {cell(r['disp'], sf['disp'], '.6e')} | "
+                         f"{cell(r['P_fix'], sf['P_fix'], '.6e')} | {r['dofs']} | {r['states']} | {r['its']} | "
+                         f"{r['wall']:.0f} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--cases", default=",".join(CASES), help="comma list of " + ", ".join(CASES))
+    ap.add_argument("--rerun", action="store_true", help="run again even where /tmp/cgc_bfconv holds a finished run")
+    ap.add_argument("--from-json", action="store_true", help="redo the table from the last results")
+    args = ap.parse_args()
+    path = os.path.join(HERE, "results", "bodyforce_convergence.json")
+    if args.from_json:
+        with open(path) as f:
+            results = json.load(f)
+    else:
+        results = measure(args.build, [c.strip() for c in args.cases.split(",")], args.rerun)
+        with open(path, "w") as f:
+            json.dump(results, f, indent=1)
+    md = ("# Body force (BF) converged against the surface force (SF) in the sphere scene\n\n"
+          "`bench/bodyforce_convergence.py` (1 rank, one run at a time; the element-level tables are in "
+          "bench/results/bodyforce_column.md, `build/bench/bench_bodyforce_column`).\n\n" + table(results))
+    with open(os.path.join(HERE, "results", "bodyforce_convergence.md"), "w") as f:
+        f.write(md)
+    print(md)
+
+
+if __name__ == "__main__":
+    main()
