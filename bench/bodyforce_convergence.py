@@ -28,8 +28,8 @@ SOFT = ["-rigid_flat", "-fine_extent", "0.5", "-growth", "1.3", "-minimum_du", "
 RUNS = dict([("SF", ["-formulation", "SF"]), ("SF c=20", ["-formulation", "SF", "-cutoff", "20"]),
              ("SF q=8", ["-formulation", "SF", "-quadrature", "8"]), ("SF q=16", ["-formulation", "SF", "-quadrature", "16"])] + [
     (f"BF n={n} c={c}", ["-formulation", "BF", "-body_quadrature", str(n), "-cutoff", str(c)])
-    for n, c in [(4, 20), (6, 20), (8, 20), (10, 20), (8, 10), (8, 40)]])
-LADDER = list(RUNS)
+    for n, c in [(4, 20), (6, 20), (8, 20), (10, 20), (8, 10), (8, 40), (4, 40)]])
+LADDER = list(RUNS)[:-1]
 CASES = {
     # The stiff sphere as tests/mpi/test_sphere_scene.cpp has it (default grading: with growth 1.3
     # the large tilted cells far out are under-integrated by both formulations).
@@ -40,7 +40,11 @@ CASES = {
     # densities, and cells of half the depth (h = 0.5 r0, BF's n = 6 then good to 1e-6 T_max).
     "soft-reference-densities": (COARSE + SOFT + ["-densities", "reference"], ["SF", "BF n=8 c=20"]),
     "soft-h0.5": (COARSE + SOFT + ["-h", "0.5"], ["SF", "BF n=6 c=20", "BF n=8 c=40"]),
-    "soft-h0.25": (COARSE + SOFT + ["-h", "0.25"], ["SF", "BF n=4 c=20", "BF n=6 c=20"]),
+    # (n = 4 on 0.25 r0 cells: 4e-6 T_max. With n = 6 there the BF residual's roundoff, 1.7e-8,
+    # stays above the scene's SNES atol 1e-8 and the first state is refused.)
+    "soft-h0.25": (COARSE + SOFT + ["-h", "0.25"], ["SF", "BF n=4 c=20", "BF n=4 c=40"]),
+    # The compressible variant, where BF once pulled off 15 % harder than SF (docs/theory.md before issue 20).
+    "soft-nu0": (COARSE + SOFT + ["-nu1", "0", "-nu2", "0"], ["SF", "BF n=8 c=20", "BF n=8 c=40"]),
     # Between the two: 10 times stiffer than the rubber (the strain at the tension peak 10 times less).
     "mid": (COARSE + SOFT + ["-gamma_w", "115.5", "-lambda", "0.28"], ["SF", "BF n=8 c=20", "BF n=8 c=40"]),
     # Two deformable bodies: the sphere's neighbour is the deformed block, the block's the curved sphere.
@@ -82,6 +86,7 @@ def measure(build, cases, rerun):
                 u_fix = 0.5 * u_max(rows)  # half the reference run's deepest approach
             p = s["pulloff_P_over_ER02"]
             results.append(dict(case=case, run=name, cmd=s["_cmd"], dofs=s["dofs"], states=s["steps"],
+                                completed=s["completed"].split(":")[0],
                                 its=s["newton_iterations"], wall=s["_wall"], load=p["load_control"],
                                 disp=p["displacement_control"], u_fix=u_fix, P_fix=p_at(rows, u_fix)))
             print(case, name, f"{s['_wall']:.0f} s", flush=True)
@@ -100,15 +105,18 @@ def table(results):
     for case in dict.fromkeys(r["case"] for r in results):
         rs = [r for r in results if r["case"] == case]
         sf = rs[0]
-        lines += [f"### {case}: `{sf['cmd'].replace(' -formulation SF', '')}` plus the run's options", "",
-                  f"P at fixed u: u = {sf['u_fix']:.5f} R0 on the approach's contact branch (linear between states). "
+        cmd = sf["cmd"].replace(" -formulation SF", "").replace(ROOT + "/", "")
+        lines += [f"### {case}: `{cmd}` plus the run's options", "",
+                  f"P at fixed u: u = {sf['u_fix']:.5f} R0 on the approach's contact branch, linear between states "
+                  "(its sampling error: ~0.5 %, SF q=8 against q=4 and q=16). The displacement-control pull-off is the "
+                  "state before the limit point, sampled (a few per cent); the load-control one is located. "
                   "Differences relative to SF without cut-off (+: stronger adhesion, or larger |P|).", "",
                   "| run | pull-off, load control [E R0^2] | vs SF | pull-off, displacement control | vs SF "
-                  "| P at fixed u | vs SF | dofs | states | Newton its | wall s |",
-                  "|---|---|---|---|---|---|---|---|---|---|---|"]
+                  "| P at fixed u | vs SF | dofs | states | completed | Newton its | wall s |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in rs:
             lines.append(f"| {r['run']} | {cell(r['load'], sf['load'], '.6e')} | {cell(r['disp'], sf['disp'], '.6e')} | "
-                         f"{cell(r['P_fix'], sf['P_fix'], '.6e')} | {r['dofs']} | {r['states']} | {r['its']} | "
+                         f"{cell(r['P_fix'], sf['P_fix'], '.6e')} | {r['dofs']} | {r['states']} | {r['completed']} | {r['its']} | "
                          f"{r['wall']:.0f} |")
         lines.append("")
     return "\n".join(lines)
@@ -131,7 +139,10 @@ def main():
             json.dump(results, f, indent=1)
     md = ("# Body force (BF) converged against the surface force (SF) in the sphere scene\n\n"
           "`bench/bodyforce_convergence.py` (1 rank, one run at a time; the element-level tables are in "
-          "bench/results/bodyforce_column.md, `build/bench/bench_bodyforce_column`).\n\n" + table(results))
+          "bench/results/bodyforce_column.md, `build/bench/bench_bodyforce_column`; what the numbers mean: "
+          "docs/theory.md, \"When SF approximates BF\"). Wall times on a shared 2-core machine (load average 2-8 "
+          "while measured): compare them only within a case. A run whose path stopped early (completed: no) "
+          "still has its least load if it lies before the stop.\n\n" + table(results))
     with open(os.path.join(HERE, "results", "bodyforce_convergence.md"), "w") as f:
         f.write(md)
     print(md)
