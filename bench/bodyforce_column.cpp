@@ -3,8 +3,7 @@
 // (E3 integrated through the depth). Measures the column's error against the closed form as a
 // function of the volume quadrature (Gauss points per direction), the cells' depth and the law's
 // cut-off, with its cost in kernel evaluations (quadrature points inside the cut-off), and the
-// cut-off's effect on a rigid sphere over the flat in the Derjaguin sum (what the sphere scene's
-// DMT-like case sees). Errors are in units of the maximum tension T_max = 0.497 pi w0, the scale of
+// cut-off's effect on a rigid sphere over the flat (what the sphere scene's DMT-like case sees). Errors are in units of the maximum tension T_max = 0.497 pi w0, the scale of
 // the contact tractions; the results are in bench/results/bodyforce_convergence.md.
 #include <algorithm>
 #include <cmath>
@@ -118,23 +117,30 @@ double integrate(F f, double a, double b) {
   return sum;
 }
 
-// A rigid sphere of radius R over the flat at the smallest gap h0 (Derjaguin, R >> r0):
-// P(h0) = 2 pi R int_{h0} f(h) dh with f the force per area of a column at gap h. SF: f = T(h) s(h);
-// BF: f = int_h B s dz, so P_BF = 2 pi R int_{h0} B s (z - h0) dz. The pull-off is the least P.
-void derjaguin_table() {
-  std::printf("\n## Rigid sphere over the flat (Derjaguin): least P / (2 pi R dgamma), BF and SF with the same cut-off\n\n");
-  std::printf("| cut-off c [r0] | SF | BF | BF / SF - 1 |\n|---|---|---|---|\n");
-  for (double c : {10.0, 15.0, 20.0, 30.0, 40.0, 60.0, 1e300}) {
+// A rigid sphere of radius R over the flat at the smallest gap h0: its columns at radius rho see
+// the gap h with 2 pi rho d rho = 2 pi (R - (h - h0)) dh (exact for the lower hemisphere; the
+// Derjaguin sum for R >> r0). SF: P = 2 pi int T s (R - h + h0) dh; BF, a column at gap h carrying
+// int_h B s dz, summed with the order swapped: P = 2 pi int B s [R (z - h0) - (z - h0)^2 / 2] dz.
+// The pull-off is the least P over h0; R = 52.5 r0 is the sphere scene's gamma_L.
+void sphere_table() {
+  const double R = 52.5;
+  std::printf("\n## Rigid sphere (R = 52.5 r0) over the flat: least P / (2 pi R dgamma), BF and SF with the cut-off c\n\n");
+  std::printf("| cut-off c [r0] | SF | BF | BF / SF(c) - 1 | BF / SF(none) - 1 |\n|---|---|---|---|---|\n");
+  auto least = [&](const InteractionLaw& law, bool body) {
+    const double end = std::min(law.cutoff, R);  // the hemisphere's columns reach h - h0 = R at most
+    double p = std::numeric_limits<double>::infinity();
+    for (double h0 = 0.55; h0 <= 1.0; h0 += 0.0025)
+      p = std::min(p, body ? integrate([&](double z) { return body_force(law, z).value * (R * (z - h0) - 0.5 * (z - h0) * (z - h0)); }, h0, h0 + end)
+                           : integrate([&](double h) { return surface_traction(law, h).value * (R - h + h0); }, h0, h0 + end));
+    return p / (R * work_of_adhesion(law));
+  };
+  const double sf_none = least(InteractionLaw{}, false);
+  for (double c : {10.0, 15.0, 20.0, 30.0, 40.0, 1e300}) {
     const InteractionLaw law = scene_law(1.0, c);
-    const double end = std::min(c, 400.0), dgamma = work_of_adhesion(law);
-    double sf = std::numeric_limits<double>::infinity(), bf = sf;
-    for (double h0 = 0.55; h0 <= 1.0; h0 += 0.0025) {
-      sf = std::min(sf, integrate([&](double h) { return surface_traction(law, h).value; }, h0, end));
-      bf = std::min(bf, integrate([&](double z) { return body_force(law, z).value * (z - h0); }, h0, end));
-    }
-    if (c > 1e299) std::printf("| none (400 r0) |");
+    const double sf = least(law, false), bf = least(law, true);
+    if (c > 1e299) std::printf("| none |");
     else std::printf("| %.0f |", c);
-    std::printf(" %.5f | %.5f | %+.2e |\n", sf / dgamma, bf / dgamma, bf / sf - 1);
+    std::printf(" %.5f | %.5f | %+.2e | %+.2e |\n", sf, bf, bf / sf - 1, bf / sf_none - 1);
   }
 }
 
@@ -144,6 +150,6 @@ int main() {
   quadrature_table();
   cost_table();
   cutoff_table();
-  derjaguin_table();
+  sphere_table();
   return 0;
 }

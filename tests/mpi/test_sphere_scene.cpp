@@ -334,11 +334,12 @@ TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
 TEST_CASE("coarse sphere scene: body-force and surface-force formulations agree for a stiff sphere") {
   // A stiff sphere (gamma_W = 1155, the DMT limit) hardly deforms: each point of its surface
   // sees a nearly flat, parallel neighbour, where integrating (E3) through the depth gives (E4)
-  // exactly. Both runs use the same cut-off (20 r0): the remaining difference is the taper,
-  // applied to B and to T separately (a tail beyond 18 r0). The least P sits at a sharp kink
+  // exactly. Both runs use the same cut-off (20 r0): the remaining difference is the cut's tail,
+  // which BF's columns miss about three times as much as SF's traction (the rigid sphere's sum:
+  // BF 0.24 % weaker at 20 r0, bench_bodyforce_column). The least P sits at a sharp kink
   // (the contact zone closing): the states alone sample it to several per cent, so it is
-  // located to 1e-4 r0 in u between them. Measured: 0.04 % (the least states alone: 2.3 %, the
-  // two paths' states falling differently about the kink); tolerance 0.5 %.
+  // located to 1e-4 r0 in u between them. Measured: BF 0.21 % weaker (the least states alone:
+  // 2.3 %, the two paths' states falling differently about the kink); tolerance 0.5 %.
   auto run = [](cgc::assembly::Formulation f) {
     cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
     o.numbers.gamma_W = 1155;
