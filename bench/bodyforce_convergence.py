@@ -16,10 +16,9 @@ Usage: bench/bodyforce_convergence.py [--build build] [--cases stiff,soft,two] [
 Runs go to /tmp/cgc_bfconv/<case>_<run>, one at a time on 1 rank; finished runs are reused.
 """
 import argparse
-import json
 import os
 
-from common import HERE, ROOT, read_curve, rel, run_app
+from common import HERE, ROOT, measured, read_curve, rel, run_app, write_result
 
 COARSE = ["-h", "1", "-quadrature", "4"]
 SOFT = ["-rigid_flat", "-fine_extent", "0.5", "-growth", "1.3", "-minimum_du", "1e-3"]
@@ -129,23 +128,16 @@ def main():
     ap.add_argument("--rerun", action="store_true", help="run again even where /tmp/cgc_bfconv holds a finished run")
     ap.add_argument("--from-json", action="store_true", help="redo the table from the last results")
     args = ap.parse_args()
-    path = os.path.join(HERE, "results", "bodyforce_convergence.json")
-    if args.from_json:
-        with open(path) as f:
-            results = json.load(f)
-    else:
-        results = measure(args.build, [c.strip() for c in args.cases.split(",")], args.rerun)
-        with open(path, "w") as f:
-            json.dump(results, f, indent=1)
+    cases = [c.strip() for c in args.cases.split(",")]
+    results = measured(os.path.join(HERE, "results", "bodyforce_convergence.json"), args.from_json,
+                       lambda: measure(args.build, cases, args.rerun))
     md = ("# Body force (BF) converged against the surface force (SF) in the sphere scene\n\n"
           "`bench/bodyforce_convergence.py` (1 rank, one run at a time; the element-level tables are in "
           "bench/results/bodyforce_column.md, `build/bench/bench_bodyforce_column`; what the numbers mean: "
           "docs/theory.md, \"When SF approximates BF\"). Wall times on a shared 2-core machine (load average 2-8 "
           "while measured): compare them only within a case. A run whose path stopped early (completed: no) "
           "still has its least load if it lies before the stop.\n\n" + table(results))
-    with open(os.path.join(HERE, "results", "bodyforce_convergence.md"), "w") as f:
-        f.write(md)
-    print(md)
+    write_result("bodyforce_convergence.md", md)
 
 
 if __name__ == "__main__":

@@ -49,3 +49,21 @@ def read_curve(out):
 def rel(a, b):
     """How much larger (+) or smaller (-) |a| is than |b|, relative to |b|."""
     return (abs(a) - abs(b)) / abs(b)
+
+
+def measured(json_path, from_json, measure):
+    """The study's results: read back from json_path, or measured now and kept there."""
+    if from_json:
+        with open(json_path) as f:
+            return json.load(f)
+    results = measure()
+    with open(json_path, "w") as f:
+        json.dump(results, f, indent=1)
+    return results
+
+
+def write_result(name, text):
+    """bench/results/<name>, also printed."""
+    with open(os.path.join(HERE, "results", name), "w") as f:
+        f.write(text)
+    print(text)
