@@ -47,9 +47,9 @@ CASES = {
     # Between the two: 10 times stiffer than the rubber (the strain at the tension peak 10 times less).
     "mid": (COARSE + SOFT + ["-gamma_w", "115.5", "-lambda", "0.28"], ["SF", "BF n=8 c=20", "BF n=8 c=40"]),
     # Two deformable bodies: the sphere's neighbour is the deformed block, the block's the curved sphere.
-    # (BF against a deformable neighbour costs a closest-point search per quadrature point: one
-    # cut-off only, compared with SF at the same cut-off.)
-    "two-bodies": (COARSE + ["-fine_extent", "0.5", "-growth", "1.3", "-minimum_du", "1e-3"], ["SF", "SF c=20", "BF n=8 c=20"]),
+    # (BF against a deformable neighbour costs a closest-point search per quadrature point: the
+    # coarse mesh only, and on the stiff sphere one cut-off.)
+    "two-bodies": (COARSE + ["-fine_extent", "0.5", "-growth", "1.3", "-minimum_du", "1e-3"], ["SF", "SF c=20", "BF n=8 c=20", "BF n=8 c=40"]),
     "stiff-two": (COARSE + ["-gamma_w", "1155", "-lambda", "0.1", "-fine_extent", "0.6", "-growth", "1.15",
                             "-minimum_du", "1e-4"], ["SF", "SF c=20", "BF n=8 c=20"]),
 }
