@@ -4,10 +4,30 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <unistd.h>
+
 #include "cgc/model/obstacle.hpp"
 #include "cgc/core/options.hpp"
+#include "cgc/mesh/mesh_quality.hpp"
 
 namespace cgc::scene {
+
+double machine_memory_gb() {
+  return static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e9;
+}
+
+// Measured peak resident memory of whole runs over their dofs (all ranks, /usr/bin/time -v,
+// bench/results/refinement.md): the sparse direct factorisation dominates, and its fill per dof
+// grows with the separators, far more in 3D than in 2D.
+double estimated_memory_gb(const IndentSceneOptions& o) {
+  IndentMeshOptions m = o.mesh;
+  m.R0 = o.R0();
+  m.axisymmetric = o.indenter == IndentSceneOptions::Indenter::cone;
+  m.validate();
+  const double dofs = static_cast<double>(indent_scene_nodes(m)) * (m.axisymmetric ? 2 : 3);
+  const double bytes_per_dof = m.axisymmetric ? 2000.0 : 6000.0;
+  return dofs * bytes_per_dof / 1e9;
+}
 
 void IndentSceneOptions::validate() const {
   numbers.validate();
@@ -19,9 +39,19 @@ void IndentSceneOptions::validate() const {
   need(quadrature >= 1 && quadrature <= element::max_contact_gauss,
        "-quadrature must be in [1, " + std::to_string(element::max_contact_gauss) + "]", quadrature);
   // The traction changes over a fraction of r0: the contact points must be closer than that.
-  need(R0() / mesh.elements_per_R0 / quadrature <= 0.5,
-       "-mesh / -quadrature: contact point spacing R0/(N q) must be <= 0.5 r0 to resolve the law",
-       R0() / mesh.elements_per_R0 / quadrature);
+  if (mesh.refine_h == 0)
+    need(R0() / mesh.elements_per_R0 / quadrature <= 0.5,
+         "-mesh / -quadrature: contact point spacing R0/(N q) must be <= 0.5 r0 to resolve the law",
+         R0() / mesh.elements_per_R0 / quadrature);
+  else
+    need(mesh.refine_h / quadrature <= 0.5, "-refine_h / -quadrature: contact point spacing h/q must be <= 0.5 r0 to resolve the law",
+         mesh.refine_h / quadrature);
+  need(memory_limit >= 0, "-memory_limit (GB) must be >= 0 (0: the machine's memory)", memory_limit);
+  const double limit = memory_limit > 0 ? memory_limit : machine_memory_gb();
+  const double estimate = estimated_memory_gb(*this);
+  need(estimate <= limit,
+       "-mesh / -refine_h / -refine_radius / -refine_depth / -segment: the film mesh would need about " +
+           std::to_string(estimate) + " GB, over -memory_limit (GB)", limit);
   need(gap * R0() >= 1 && gap < 0.5, "-gap (initial gap, R0) must be in [r0/R0, 0.5): the tip starts outside the law's core", gap);
   need(u_max > gap && u_max < 0.9, "-u_max (indenter travel, R0) must be in (gap, 0.9)", u_max);
   need(u_end < gap, "-u_end must lie below the initial gap (the indenter ends apart)", u_end);
@@ -64,6 +94,14 @@ PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, MPI_Comm comm
                                  &o->mesh.far_side));
   PetscCall(PetscOptionsReal("-fine_extent", "half-width of the uniform zone under the indenter, R0", "", o->mesh.fine_extent, &o->mesh.fine_extent, nullptr));
   PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", o->mesh.growth, &o->mesh.growth, nullptr));
+  PetscCall(PetscOptionsReal("-refine_h", "local refinement: the finest element size at the surface, r0, [0.05, 1] (0: off, the -mesh film)",
+                             "", o->mesh.refine_h, &o->mesh.refine_h, nullptr));
+  PetscCall(PetscOptionsReal("-refine_radius", "local refinement: radius of the zone of size -refine_h about the axis, R0", "",
+                             o->mesh.refine_radius, &o->mesh.refine_radius, nullptr));
+  PetscCall(PetscOptionsReal("-refine_depth", "local refinement: depth of the finest layer, R0; coarser by 3 per level below, to the -mesh size",
+                             "", o->mesh.refine_depth, &o->mesh.refine_depth, nullptr));
+  PetscCall(PetscOptionsReal("-memory_limit", "refuse a mesh estimated to need more memory, GB (0: the machine's)", "",
+                             o->memory_limit, &o->memory_limit, nullptr));
   PetscFunctionReturn(0);
 }
 
@@ -135,6 +173,9 @@ PetscErrorCode make_indent_problem(MPI_Comm comm, const IndentSceneOptions& o, s
   mesh::CellMesh mesh;
   PetscFunctionBeginUser;
   PetscCall(guard(comm, [&] { mesh = indent_mesh(o); }));
+  const mesh::MeshQuality q = mesh::mesh_quality(mesh);
+  PetscCall(PetscPrintf(comm, "mesh: %d cells, %d nodes; largest aspect ratio %.3g, smallest scaled Jacobian %.3g\n",
+                        mesh.num_cells(), mesh.num_nodes(), q.max_aspect_ratio, q.min_scaled_jacobian));
   PetscCall(assembly::make_problem(comm, mesh, o.partitioner, indent_problem_spec(o), problem));
   PetscFunctionReturn(0);
 }
@@ -173,6 +214,10 @@ std::string indent_scene_name(const IndentSceneOptions& o) {
   if (o.indenter == IndentSceneOptions::Indenter::cone) name += " indenter cone";
   if (o.densities == assembly::Densities::current && o.kinematics == element::Kinematics::finite) name += " densities current";
   if (m.far_side != FarSide::free) name += std::string(" far_side ") + far_side_name(m.far_side);
+  if (m.refine_h > 0) {
+    std::snprintf(line, sizeof line, " refine_h %.15g refine_radius %.15g refine_depth %.15g", m.refine_h, m.refine_radius, m.refine_depth);
+    name += line;
+  }
   return name;
 }
 

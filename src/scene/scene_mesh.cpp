@@ -10,6 +10,7 @@
 #include "cgc/core/math.hpp"
 #include "cgc/core/options.hpp"
 #include "cgc/mesh/faces.hpp"
+#include "cgc/scene/refined_mesh.hpp"
 
 namespace cgc::scene {
 
@@ -225,8 +226,17 @@ void IndentMeshOptions::validate() const {
   need(R0 > 0, "indent mesh: R0 (gamma_L) must be > 0");
   need(elements_per_R0 >= 2 && elements_per_R0 <= 200, "indent mesh: elements along R0 must be in [2, 200]");
   need(width >= 1 && width <= 20, "-segment (the segment's half-width, R0) must be in [1, 20]", width);
-  need(fine_extent > 0 && fine_extent <= width, "-fine_extent must be in (0, -segment] R0", fine_extent);
   need(growth >= 1 && growth <= 2, "indent mesh: growth must be in [1, 2]");
+  if (refine_h == 0) {
+    need(fine_extent > 0 && fine_extent <= width, "-fine_extent must be in (0, -segment] R0", fine_extent);
+    return;
+  }
+  // The law changes over a fraction of r0 (-quadrature places the contact points within it).
+  need(refine_h >= 0.05 && refine_h <= 1, "-refine_h (the finest element size, r0) must be 0 (off) or in [0.05, 1] to resolve r0", refine_h);
+  need(refine_h <= R0 / elements_per_R0, "-refine_h must not exceed the -mesh element size R0/N it refines", refine_h);
+  need(refine_radius > 0 && refine_radius <= width, "-refine_radius must be in (0, -segment] R0", refine_radius);
+  need(refine_depth * R0 >= refine_h && refine_depth < 1,
+       "-refine_depth (R0) must hold one element of -refine_h and lie within the film (< 1)", refine_depth);
 }
 
 namespace {
@@ -268,11 +278,27 @@ mesh::CellMesh axisymmetric_film(const std::vector<double>& rs, const std::vecto
 }
 }  // namespace
 
+namespace {
+std::vector<double> film_lateral(const IndentMeshOptions& o) {
+  return graded_nodes(o.width * o.R0, o.R0 / o.elements_per_R0, o.fine_extent * o.R0, o.growth);
+}
+std::vector<double> film_depth(const IndentMeshOptions& o) {
+  const double h = o.R0 / o.elements_per_R0;
+  return graded_nodes(o.R0, h, o.grade_depth ? 0.3 * o.R0 : o.R0, o.growth);
+}
+}  // namespace
+
+long long indent_scene_nodes(const IndentMeshOptions& o) {
+  o.validate();
+  if (o.refine_h > 0) return refined_film_nodes(refined_film_plan(o), o.axisymmetric);
+  const long long nx = static_cast<long long>(film_lateral(o).size()), nz = static_cast<long long>(film_depth(o).size());
+  return (o.axisymmetric ? nx : nx * nx) * nz;
+}
+
 mesh::CellMesh indent_scene_mesh(const IndentMeshOptions& o) {
   o.validate();
-  const double h = o.R0 / o.elements_per_R0;
-  const std::vector<double> xs = graded_nodes(o.width * o.R0, h, o.fine_extent * o.R0, o.growth);
-  const std::vector<double> ds = graded_nodes(o.R0, h, o.grade_depth ? 0.3 * o.R0 : o.R0, o.growth);
+  if (o.refine_h > 0) return refined_film_mesh(o);
+  const std::vector<double> xs = film_lateral(o), ds = film_depth(o);
   if (o.axisymmetric) return axisymmetric_film(xs, ds, o.far_side);
   const int nx = static_cast<int>(xs.size()), nz = static_cast<int>(ds.size());
   mesh::CellMesh m;

@@ -39,6 +39,7 @@ struct IndentSceneOptions {
   std::string output_dir = "results/indent";
   PetscBool resume = PETSC_FALSE;   // go on from output_dir/checkpoint.bin (cgc/checkpoint.hpp)
   double checkpoint_interval = 60;  // seconds between checkpoints (0: after every state)
+  double memory_limit = 0;          // GB a mesh may be estimated to need (0: the machine's memory)
   // 3D: a factorisation costs about 50 triangular solves (docs/performance.md), so it is kept
   // while GMRES needs at most 10 iterations more than right after it. The least forces (before
   // contact, on unloading) are located to 1e-3 r0 in u: on the coarse gamma_W = 1000 film that
@@ -56,6 +57,9 @@ struct IndentSceneOptions {
 };
 
 PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* opt);
+// The memory a run of `opt` is estimated to need (all ranks), from its dofs; and the machine's.
+double estimated_memory_gb(const IndentSceneOptions& opt);
+double machine_memory_gb();
 mesh::CellMesh indent_mesh(const IndentSceneOptions& opt);
 assembly::ProblemSpec indent_problem_spec(const IndentSceneOptions& opt);
 // Collective: the mesh and the problem spec as a distributed problem.

@@ -61,6 +61,13 @@ struct IndentMeshOptions {
   bool grade_depth = false;     // uniform through the thickness unless set
   bool axisymmetric = false;
   FarSide far_side = FarSide::free;
+  // Local refinement (refined_mesh.hpp), off when refine_h = 0: size refine_h (r0) at the surface
+  // within refine_radius (R0) of the axis, to refine_depth (R0), coarsening by 3 per level into
+  // the depth down to the -mesh size R0/elements_per_R0. fine_extent and grade_depth are then
+  // not used.
+  double refine_h = 0;
+  double refine_radius = 1.5;
+  double refine_depth = 0.1;
 
   void validate() const;        // throws std::invalid_argument naming the option
 };
@@ -68,5 +75,7 @@ struct IndentMeshOptions {
 constexpr int film_body = 1;
 
 mesh::CellMesh indent_scene_mesh(const IndentMeshOptions& opt);
+// The node count of indent_scene_mesh(opt), without building it (for the memory estimate).
+long long indent_scene_nodes(const IndentMeshOptions& opt);
 
 }  // namespace cgc::scene
