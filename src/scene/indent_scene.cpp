@@ -16,17 +16,20 @@ double machine_memory_gb() {
   return static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e9;
 }
 
-// Measured peak resident memory of whole runs over their dofs (all ranks, /usr/bin/time -v,
-// bench/results/refinement.md): the sparse direct factorisation dominates, and its fill per dof
-// grows with the separators, far more in 3D than in 2D.
+// Peak resident memory over the dofs, from whole runs on 2 ranks (docs/performance.md,
+// /usr/bin/time -v): the 3D fine film, 185,000 dofs, 2 x 3.3 GB, 36 kB per dof, nearly all of
+// it the MUMPS factorisation's fill; the cone's 33,700 dofs, 2 x 110 MB less PETSc's own ~50 MB
+// per rank, some 4 kB per dof. A nested-dissection factorisation fills as n^(4/3) in 3D (so the
+// cost per dof grows as n^(1/3)) and as n log n in 2D (kept at the measured cost); 0.1 GB per
+// rank on top for PETSc itself.
 double estimated_memory_gb(const IndentSceneOptions& o) {
   IndentMeshOptions m = o.mesh;
   m.R0 = o.R0();
   m.axisymmetric = o.indenter == IndentSceneOptions::Indenter::cone;
   m.validate();
   const double dofs = static_cast<double>(indent_scene_nodes(m)) * (m.axisymmetric ? 2 : 3);
-  const double bytes_per_dof = m.axisymmetric ? 2000.0 : 6000.0;
-  return dofs * bytes_per_dof / 1e9;
+  const double bytes_per_dof = m.axisymmetric ? 4e3 : 36e3 * std::cbrt(dofs / 185000.0);
+  return 0.2 + dofs * bytes_per_dof / 1e9;
 }
 
 void IndentSceneOptions::validate() const {
@@ -49,9 +52,12 @@ void IndentSceneOptions::validate() const {
   need(memory_limit >= 0, "-memory_limit (GB) must be >= 0 (0: the machine's memory)", memory_limit);
   const double limit = memory_limit > 0 ? memory_limit : machine_memory_gb();
   const double estimate = estimated_memory_gb(*this);
-  need(estimate <= limit,
-       "-mesh / -refine_h / -refine_radius / -refine_depth / -segment: the film mesh would need about " +
-           std::to_string(estimate) + " GB, over -memory_limit (GB)", limit);
+  char too_large[256];
+  std::snprintf(too_large, sizeof too_large,
+                "-mesh / -refine_h / -refine_radius / -refine_depth / -segment: the film mesh would need some %.3g GB, "
+                "over -memory_limit %.3g GB",
+                estimate, limit);
+  need(estimate <= limit, too_large);
   need(gap * R0() >= 1 && gap < 0.5, "-gap (initial gap, R0) must be in [r0/R0, 0.5): the tip starts outside the law's core", gap);
   need(u_max > gap && u_max < 0.9, "-u_max (indenter travel, R0) must be in (gap, 0.9)", u_max);
   need(u_end < gap, "-u_end must lie below the initial gap (the indenter ends apart)", u_end);
