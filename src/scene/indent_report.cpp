@@ -8,6 +8,7 @@
 #include "cgc/core/options.hpp"
 #include "cgc/assembly/field_sampler.hpp"
 #include "cgc/io/fields.hpp"
+#include "cgc/mesh/mesh_quality.hpp"
 
 namespace cgc::scene {
 
@@ -184,6 +185,11 @@ PetscErrorCode IndentReport::finish(const assembly::Problem& problem, const path
   io::Json summary = indent_summary(comm_, opt_, path, whole);
   summary.set("runs", run.runs());
   summary.set("dofs", static_cast<long>(problem.global_dofs()));
+  if (opt_.mesh.refine_h > 0)
+    summary.set("refine_h", opt_.mesh.refine_h).set("refine_radius_over_R0", opt_.mesh.refine_radius).set("refine_depth_over_R0", opt_.mesh.refine_depth);
+  // (The mesh again, as the problem has it only distributed: a fraction of a second.)
+  const mesh::MeshQuality quality = mesh::mesh_quality(indent_mesh(opt_));
+  summary.set("mesh_max_aspect_ratio", quality.max_aspect_ratio).set("mesh_min_scaled_jacobian", quality.min_scaled_jacobian);
   PetscCall(io::write_text(comm_, opt_.output_dir + "/summary.json", summary.str() + "\n"));
   PetscCall(PetscPrintf(comm_, "indent: %s, %d states, %.1f s\n", path.completed() ? "completed" : path.diagnosis().c_str(),
                         static_cast<int>(path.path().size()), piece));

@@ -145,9 +145,25 @@ void set_film_conditions(mesh::CellMesh& m, const IndentMeshOptions& o) {
 
 }  // namespace
 
+std::vector<double> capped_graded_nodes(double length, double h, double uniform_length, double growth, double cap) {
+  std::vector<double> x{0.0};
+  double size = h;
+  while (x.back() + size < length) {
+    x.push_back(x.back() + size);
+    if (x.back() >= uniform_length) size = std::min(size * growth, cap);
+  }
+  if (length - x.back() < 0.5 * size && x.size() > 1) x.pop_back();  // as graded_nodes
+  // A last element above the cap (up to 1.5 of it) is halved: both halves lie in (cap/2, cap].
+  const double last = length - x.back();
+  if (last > cap) x.push_back(x.back() + 0.5 * last);
+  x.push_back(length);
+  return x;
+}
+
 std::vector<double> lateral_lines(double length, double h, double uniform_length, double growth, int multiple) {
+  const double cap = lateral_size_cap * h;
   for (double uniform = uniform_length; uniform < length; uniform += h) {
-    std::vector<double> x = graded_nodes(length, h, uniform, growth);
+    std::vector<double> x = capped_graded_nodes(length, h, uniform, growth, cap);
     if ((x.size() - 1) % multiple == 0) return x;
   }
   const long long steps = std::max(1LL, std::llround(std::ceil(length / h / multiple - 1e-9)));

@@ -86,6 +86,7 @@ TEST_CASE("refined film: lateral lines are graded and divisible", "[mesh][refine
     CHECK(x.back() == Approx(75).epsilon(1e-14));
     for (size_t i = 1; i < x.size(); ++i) {
       CHECK(x[i] > x[i - 1]);
+      CHECK(x[i] - x[i - 1] <= scene::lateral_size_cap * 0.5 * (1 + 1e-12));  // capped
       if (x[i] <= 37.5) CHECK(x[i] - x[i - 1] == Approx(0.5).epsilon(1e-12));  // the zone keeps size h
     }
   }
@@ -138,6 +139,11 @@ TEST_CASE("refined film: conforming, positively oriented, the template's quality
   const mesh::MeshQuality q = mesh::mesh_quality(m);
   CAPTURE(q.max_aspect_ratio, q.min_scaled_jacobian);
   CHECK(q.min_scaled_jacobian > 0);
+  // Everywhere, under lateral sizes s <= 2 h_l (lateral_size_cap): the bottom quad's corners
+  // h_l / sqrt(s^2 + h_l^2) >= 1/sqrt(5); its bottom edge 3 s <= 6 h_l over edges >= h_l.
+  REQUIRE(scene::lateral_size_cap == 2);
+  CHECK(q.min_scaled_jacobian >= 1 / std::sqrt(5.0) - 1e-12);
+  CHECK(q.max_aspect_ratio <= 6 + 1e-12);
   const double radius = o.refine_radius * o.R0;
   int zone = 0;
   for (int c = 0; c < m.num_cells(); ++c) {

@@ -20,9 +20,9 @@
 // and the bottom quad). In 3D the same template is used twice, extruded: first along y over the
 // fine y lines (coarsening x), then along x over the coarse x lines (coarsening y); an extruded
 // valid quad is a valid hexahedron with the quad's corner angles, so one template serves both
-// dimensions and its quality bound carries over. Where the lateral size s equals h_l the template's
-// quads have scaled Jacobians >= 1/sqrt(2) and aspect ratios <= 3; where s > h_l (the graded far
-// region) the bottom quad flattens towards angle atan(h_l / s), positive for any s.
+// dimensions and its quality bound carries over. Where the lateral size s equals h_l the
+// template's quads have scaled Jacobians >= 1/sqrt(2) and aspect ratios <= 3; the graded lateral
+// sizes are capped at 2 h_l (lateral_size_cap below), which keeps them >= 1/sqrt(5) and <= 6.
 #include <vector>
 
 #include "cgc/mesh/cell_mesh.hpp"
@@ -44,8 +44,17 @@ struct RefinedFilmPlan {
   int levels = 0;                // the number of transitions
 };
 
-// The lines 0 = x_0 < ... < x_N = length: size h up to `uniform_length`, graded beyond
-// (graded_nodes), N a multiple of `multiple` (the uniform zone widened by a few h to get it).
+// The largest lateral size, in h (at every level: 3^l h at level l). A transition 2 h_l high
+// under lateral sizes s >> h_l flattens its bottom quad (corner angle atan(h_l / s)), and flat
+// Q1P0 cells lock: on the cone (gamma_W = 1000, refine_h 0.5 r0, -mesh 4) P(0.5 R0) came out
+// +2.5 % from the converged value with the free grading (s up to 13 h_l), +0.75 % capped at
+// 4 h_l, +0.55 % at 3, +0.43 % at 2, +0.31 % with no grading at all (bench/results/refinement.md).
+// At 2 the corners keep scaled Jacobians >= 1/sqrt(5) (h_l over sqrt(s^2 + h_l^2)).
+constexpr double lateral_size_cap = 2;
+
+// The lines 0 = x_0 < ... < x_N = length: size h up to `uniform_length`, growing by `growth`
+// beyond up to lateral_size_cap h (graded_nodes, capped), N a multiple of `multiple` (the uniform
+// zone widened by a few h to get it).
 std::vector<double> lateral_lines(double length, double h, double uniform_length, double growth, int multiple);
 
 RefinedFilmPlan refined_film_plan(const IndentMeshOptions& opt);
