@@ -8,7 +8,6 @@
 #include "cgc/core/options.hpp"
 #include "cgc/assembly/field_sampler.hpp"
 #include "cgc/io/fields.hpp"
-#include "cgc/mesh/mesh_quality.hpp"
 
 namespace cgc::scene {
 
@@ -128,6 +127,13 @@ PetscErrorCode IndentReport::open(const CheckpointedRun& run) {
   std::vector<std::string> rows;  // (the file a killed run left is replaced at once)
   for (const path::PathPoint& p : before.path.path) rows.push_back(row(p));
   PetscCall(curve_.open(comm_, opt_.output_dir + "/curve.csv", columns, rows));
+  {
+    // (The mesh again, as the problem has it only distributed: a fraction of a second.)
+    const mesh::CellMesh m = indent_mesh(opt_);
+    quality_ = mesh::mesh_quality(m);
+    PetscCall(PetscPrintf(comm_, "mesh: %d cells, %d nodes; largest aspect ratio %.3g, smallest scaled Jacobian %.3g\n",
+                          m.num_cells(), m.num_nodes(), quality_.max_aspect_ratio, quality_.min_scaled_jacobian));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -187,9 +193,7 @@ PetscErrorCode IndentReport::finish(const assembly::Problem& problem, const path
   summary.set("dofs", static_cast<long>(problem.global_dofs()));
   if (opt_.mesh.refine_h > 0)
     summary.set("refine_h", opt_.mesh.refine_h).set("refine_radius_over_R0", opt_.mesh.refine_radius).set("refine_depth_over_R0", opt_.mesh.refine_depth);
-  // (The mesh again, as the problem has it only distributed: a fraction of a second.)
-  const mesh::MeshQuality quality = mesh::mesh_quality(indent_mesh(opt_));
-  summary.set("mesh_max_aspect_ratio", quality.max_aspect_ratio).set("mesh_min_scaled_jacobian", quality.min_scaled_jacobian);
+  summary.set("mesh_max_aspect_ratio", quality_.max_aspect_ratio).set("mesh_min_scaled_jacobian", quality_.min_scaled_jacobian);
   PetscCall(io::write_text(comm_, opt_.output_dir + "/summary.json", summary.str() + "\n"));
   PetscCall(PetscPrintf(comm_, "indent: %s, %d states, %.1f s\n", path.completed() ? "completed" : path.diagnosis().c_str(),
                         static_cast<int>(path.path().size()), piece));

@@ -8,7 +8,6 @@
 
 #include "cgc/model/obstacle.hpp"
 #include "cgc/core/options.hpp"
-#include "cgc/mesh/mesh_quality.hpp"
 
 namespace cgc::scene {
 
@@ -179,9 +178,6 @@ PetscErrorCode make_indent_problem(MPI_Comm comm, const IndentSceneOptions& o, s
   mesh::CellMesh mesh;
   PetscFunctionBeginUser;
   PetscCall(guard(comm, [&] { mesh = indent_mesh(o); }));
-  const mesh::MeshQuality q = mesh::mesh_quality(mesh);
-  PetscCall(PetscPrintf(comm, "mesh: %d cells, %d nodes; largest aspect ratio %.3g, smallest scaled Jacobian %.3g\n",
-                        mesh.num_cells(), mesh.num_nodes(), q.max_aspect_ratio, q.min_scaled_jacobian));
   PetscCall(assembly::make_problem(comm, mesh, o.partitioner, indent_problem_spec(o), problem));
   PetscFunctionReturn(0);
 }

@@ -177,14 +177,20 @@ std::vector<double> internal_force(const mesh::CellMesh& m, const std::vector<do
     if (dim == 2) {
       element::AxisymCoords X, xc;
       for (int a = 0; a < nn; ++a)
-        for (int d = 0; d < dim; ++d) X(d, a) = m.coords[cell[a] * dim + d], xc(d, a) = x[cell[a] * dim + d];
+        for (int d = 0; d < dim; ++d) {
+          X(d, a) = m.coords[cell[a] * dim + d];
+          xc(d, a) = x[cell[a] * dim + d];
+        }
       element::AxisymVector fa;
       REQUIRE(element::axisym_q1p0(film, kin, X, xc, energy, fa) == element::ElementStatus::ok);
       fe = fa;
     } else {
       element::HexCoords X, xc;
       for (int a = 0; a < nn; ++a)
-        for (int d = 0; d < dim; ++d) X(d, a) = m.coords[cell[a] * dim + d], xc(d, a) = x[cell[a] * dim + d];
+        for (int d = 0; d < dim; ++d) {
+          X(d, a) = m.coords[cell[a] * dim + d];
+          xc(d, a) = x[cell[a] * dim + d];
+        }
       element::HexVector fh;
       REQUIRE(element::hex_q1p0(film, kin, X, xc, energy, fh) == element::ElementStatus::ok);
       fe = fh;

@@ -9,6 +9,7 @@
 
 #include "cgc/assembly/problem.hpp"
 #include "cgc/io/output.hpp"
+#include "cgc/mesh/mesh_quality.hpp"
 #include "cgc/path/follower.hpp"
 #include "cgc/scene/checkpointed_run.hpp"
 #include "cgc/scene/indent_scene.hpp"
@@ -21,7 +22,8 @@ io::Json indent_summary(MPI_Comm comm, const IndentSceneOptions& opt, const path
 class IndentReport {
 public:
   IndentReport(MPI_Comm comm, const IndentSceneOptions& opt);
-  // Creates the output directory and curve.csv with the states of `run`'s pieces before.
+  // Creates the output directory and curve.csv with the states of `run`'s pieces before; prints
+  // the mesh's size and quality.
   PetscErrorCode open(const CheckpointedRun& run);
   PetscErrorCode point(const path::PathPoint& p);
   // A recorded state: the fields at the turn (the target "u_max").
@@ -36,6 +38,7 @@ private:
   MPI_Comm comm_;
   const IndentSceneOptions& opt_;
   io::CsvFile curve_;
+  mesh::MeshQuality quality_;  // of the scene's mesh (mesh_quality.hpp)
 };
 
 }  // namespace cgc::scene
