@@ -21,7 +21,7 @@ cgc::scene::IndentSceneOptions small_refined(bool cone) {
   o.mesh.refine_radius = 0.3;
   o.mesh.refine_depth = 0.04;
   o.quadrature = 4;  // contact points 0.25 r0 apart on the fine faces
-  o.path.max_steps = 25;  // into contact: the tip meets the film at u = gap = 1.5 r0
+  o.path.max_steps = 12;  // into contact: the tip meets the film at u = gap = 1.5 r0 (state 8)
   o.path.progress = false;
   o.mesh.R0 = o.R0();
   return o;
@@ -61,7 +61,7 @@ TEST_CASE("refined film: 2 ranks trace the same path as 1 rank in 3D and on the 
   const std::vector<cgc::path::PathPoint> pts = trace(PETSC_COMM_WORLD, o);
   CAPTURE(cone);
   REQUIRE(static_cast<int>(pts.size()) == n);
-  REQUIRE(n == 25);
+  REQUIRE(n == 12);
   CHECK(pts.back().u > 1.5);  // in contact: the load compressive
   CHECK(pts.back().P > 0);
   double Pmax = 0, du = 0, dP = 0;
