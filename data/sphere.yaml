@@ -20,5 +20,7 @@ lambda: 1.3          # Maugis parameter of the comparison
 record_a: 0.050,0.186,0.329,0.420   # Maugis contact radii of the recorded states, R0
 u_start: -5.0        # first approach, r0 (apart, before the jump-in)
 ds_max: 0.25
+predictor: quadratic  # or tangent, the path control before issue 19
+residual_floor: true # Newton converged at the roundoff floor (false: at -snes_atol only)
 partitioner: metis
 output_dir: results/sphere

@@ -3,12 +3,17 @@
 #include <petscmat.h>
 #include <petscpc.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 namespace cgc::path {
 
 namespace {
+// The roundoff floor (BorderedSystem::converged): a residual below floor_margin times it has
+// converged; a stalled residual above floor_most times -snes_atol is not taken for the floor.
+constexpr double floor_margin = 2.0, floor_most = 100.0;
+
 // f() with `view` showing the x part of X's array (read only).
 template <class F>
 PetscErrorCode viewing_x(Vec X, Vec view, F&& f) {
@@ -87,7 +92,7 @@ PetscErrorCode BorderedSystem::create_solver() {
   PetscCall(SNESSetTolerances(snes_, 1e-8, 1e-10, 1e-12, 30, 100000));
   PetscCall(SNESSetFromOptions(snes_));
   PetscCall(set_convergence_test());
-  PetscCall(SNESGetTolerances(snes_, nullptr, &snes_rtol_, nullptr, &snes_max_its_, nullptr));
+  PetscCall(SNESGetTolerances(snes_, &snes_atol_, &snes_rtol_, nullptr, &snes_max_its_, nullptr));
   PetscBool split;
   PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split));
   if (split) PetscCall(split_border(pc));
@@ -164,6 +169,12 @@ PetscErrorCode BorderedSystem::choose_rebuild() {
 // up once it stalls: from the third iteration on, a residual that fell by less than half in one
 // iteration is not converging quadratically, and the step is repeated shorter or jumps anyway,
 // so the iterations up to max_iterations would be spent for nothing.
+// With the floor on, a residual within floor_margin of the roundoff floor converges too: the
+// floor is the residual of solves that ended at SNES's step tolerance above its absolute one
+// (their corrections at roundoff, the residual no longer falling). On large meshes of nearly
+// incompressible bodies it lies above -snes_atol (4-5e-8 E r0^2 on the sphere scene's default
+// mesh: the bulk modulus times roundoff of the dilatation, times the outer cells' volumes), and
+// without it Newton spends one or two iterations per state at it.
 PetscErrorCode BorderedSystem::converged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal step, PetscReal fnorm,
                                          SNESConvergedReason* reason, void* ctx) {
   auto* self = static_cast<BorderedSystem*>(ctx);
@@ -171,6 +182,12 @@ PetscErrorCode BorderedSystem::converged(SNES snes, PetscInt it, PetscReal xnorm
   PetscCall(SNESConvergedDefault(snes, it, xnorm, step, fnorm, reason, nullptr));
   if (*reason == SNES_CONVERGED_ITERATING && self->give_up_stalled_ && it >= 3 && fnorm > 0.5 * self->last_fnorm_)
     *reason = SNES_DIVERGED_DTOL;
+  if (self->use_floor_) {
+    if (*reason == SNES_CONVERGED_ITERATING && it > 0 && fnorm < floor_margin * self->floor_)
+      *reason = SNES_CONVERGED_FNORM_ABS;
+    if (*reason == SNES_CONVERGED_SNORM_RELATIVE && fnorm > self->snes_atol_ && fnorm < floor_most * self->snes_atol_)
+      self->floor_ = std::max(self->floor_, static_cast<double>(fnorm));
+  }
   self->last_fnorm_ = fnorm;
   PetscFunctionReturn(0);
 }

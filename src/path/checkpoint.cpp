@@ -20,13 +20,16 @@ namespace {
 // The file: this magic, the scene's length (uint64) and text, the body's length in doubles
 // (uint64) and the body: the run's scalars, the states, the jumps, the record flags, the
 // located minima, the softening, and the free dofs as (x, y, z, component, value,
-// tangent). Older formats are read as runs without what they lack: format 1 without minima,
-// formats 1 and 2 without the softening, formats 1 to 3 without the jumps' force at the limit
-// point.
-constexpr char magic[] = "cgc checkpoint 4";
-constexpr const char* older_magic[] = {"cgc checkpoint 1", "cgc checkpoint 2", "cgc checkpoint 3"};
+// tangent, the state before). Older formats are read as runs without what they lack: format 1
+// without minima, formats 1 and 2 without the softening, formats 1 to 3 without the jumps' force
+// at the limit point, formats 1 to 4 without the state before the last and the residual floor.
+constexpr char magic[] = "cgc checkpoint 5";
+constexpr int format_now = 5;
+constexpr const char* older_magic[] = {"cgc checkpoint 1", "cgc checkpoint 2", "cgc checkpoint 3", "cgc checkpoint 4"};
 constexpr size_t magic_size = sizeof magic - 1;
-constexpr int point_record = 9, jump_record = 8, dof_record = 6;  // doubles each (jumps: 7 before format 4)
+// Doubles each (jumps: 7 before format 4; dofs: 6 before format 5).
+constexpr int point_record = 9, jump_record = 8, dof_record = 7;
+int dof_record_of(int format) { return format >= 5 ? dof_record : dof_record - 1; }
 
 void put(std::vector<double>* b, std::initializer_list<double> values) { b->insert(b->end(), values); }
 
@@ -49,6 +52,7 @@ std::vector<double> encode_run(const SavedRun& r) {
   for (bool done : c.recorded) b.push_back(done);
   put_points(c.minima);
   put(&b, {c.softness, c.softness_before});
+  put(&b, {double(c.before), c.u_before, c.residual_floor});
   return b;
 }
 
@@ -109,6 +113,8 @@ void decode_run(Cursor& in, int format, SavedRun* r) {
   if (format >= 2) decode_points(in, &c.minima);
   c.softness = c.softness_before = 0;
   if (format >= 3) c.softness = in.next(), c.softness_before = in.next();
+  c.before = false, c.u_before = 0, c.residual_floor = 0;
+  if (format >= 5) c.before = in.next() != 0, c.u_before = in.next(), c.residual_floor = in.next();
 }
 
 // A dof's key: its node's reference position and its component. The positions come from the
@@ -128,21 +134,23 @@ struct DofKeyHash {
 
 // Fills the checkpoint's x and t of this rank's dofs from the file's dof records; false if a
 // dof of this mesh is not among them.
-bool place_dofs(const double* records, size_t n, const std::vector<double>& keys, PathCheckpoint* c) {
+bool place_dofs(const double* records, size_t n, int record, const std::vector<double>& keys, PathCheckpoint* c) {
   std::unordered_map<DofKey, size_t, DofKeyHash> where;
   where.reserve(n);
   for (size_t i = 0; i < n; ++i) {
-    const double* r = records + dof_record * i;
+    const double* r = records + record * i;
     where.emplace(DofKey{r[0], r[1], r[2], r[3]}, i);
   }
   const size_t mine = keys.size() / 4;
   c->x.resize(mine);
   c->t.resize(mine);
+  c->x_before.assign(record > 6 && c->before ? mine : 0, 0.0);
   for (size_t i = 0; i < mine; ++i) {
     const auto it = where.find(DofKey{keys[4 * i], keys[4 * i + 1], keys[4 * i + 2], keys[4 * i + 3]});
     if (it == where.end()) return false;
-    c->x[i] = records[dof_record * it->second + 4];
-    c->t[i] = records[dof_record * it->second + 5];
+    const double* r = records + record * it->second;
+    c->x[i] = r[4], c->t[i] = r[5];
+    if (!c->x_before.empty()) c->x_before[i] = r[6];
   }
   return true;
 }
@@ -168,13 +176,16 @@ PetscErrorCode write_checkpoint(const std::string& file, const assembly::Problem
   PetscCall(PetscLogEventBegin(event, 0, 0, 0, 0));
   const std::vector<double> keys = problem.dof_positions();
   const size_t mine = keys.size() / 4;
-  PetscCheck(run.path.x.size() == mine && run.path.t.size() == mine, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+  const bool before = run.path.before;
+  PetscCheck(run.path.x.size() == mine && run.path.t.size() == mine && (!before || run.path.x_before.size() == mine),
+             PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
              "write_checkpoint: the state has %d entries on this rank, the problem %d", (int)run.path.x.size(), (int)mine);
   std::vector<double> local(dof_record * mine);
   for (size_t i = 0; i < mine; ++i) {
     std::memcpy(&local[dof_record * i], &keys[4 * i], 4 * sizeof(double));
     local[dof_record * i + 4] = run.path.x[i];
     local[dof_record * i + 5] = run.path.t[i];
+    local[dof_record * i + 6] = before ? run.path.x_before[i] : 0.0;
   }
   std::vector<double> body, records;
   PetscCall(gather_to_root(comm, local, &records));
@@ -238,12 +249,12 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   // Every rank has the same bytes: the checks below fail alike on all of them.
   uint64_t scene_size = 0, body_size = 0;
   const bool has_magic = bytes.size() >= magic_size + 8;
-  int format = has_magic && bytes.compare(0, magic_size, magic) == 0 ? 4 : 0;
-  for (int k = 0; k < 3 && has_magic && format == 0; ++k)
+  int format = has_magic && bytes.compare(0, magic_size, magic) == 0 ? format_now : 0;
+  for (int k = 0; k < format_now - 1 && has_magic && format == 0; ++k)
     if (bytes.compare(0, magic_size, older_magic[k]) == 0) format = k + 1;
   const bool of_cgc = has_magic && bytes.compare(0, magic_size - 1, magic, magic_size - 1) == 0;  // (but the format digit)
   PetscCheck(format > 0 || !of_cgc, comm, PETSC_ERR_FILE_UNEXPECTED,
-             "the checkpoint %s is of format %c, written by another version of cgc; this one reads formats 1 to 4",
+             "the checkpoint %s is of format %c, written by another version of cgc; this one reads formats 1 to 5",
              file.c_str(), bytes[magic_size - 1]);
   PetscCheck(format > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a cgc checkpoint", file.c_str());
   std::memcpy(&scene_size, &bytes[magic_size], 8);
@@ -265,7 +276,7 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   PetscCall(guard(comm, [&] {
     try {
       decode_run(in, format, run);
-      dofs = in.count(dof_record);
+      dofs = in.count(dof_record_of(format));
     } catch (const std::runtime_error&) {
       throw std::runtime_error("the checkpoint " + file + " is truncated");
     }
@@ -273,7 +284,7 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   PetscCheck(dofs == static_cast<size_t>(problem.global_dofs()), comm, PETSC_ERR_USER_INPUT,
              "the checkpoint %s has %zu free dofs, this mesh %d: written on another mesh", file.c_str(), dofs,
              (int)problem.global_dofs());
-  int found = place_dofs(in.here(), dofs, problem.dof_positions(), &run->path), all;
+  int found = place_dofs(in.here(), dofs, dof_record_of(format), problem.dof_positions(), &run->path), all;
   PetscCallMPI(MPI_Allreduce(&found, &all, 1, MPI_INT, MPI_LAND, comm));
   PetscCheck(all, comm, PETSC_ERR_USER_INPUT,
              "the checkpoint %s does not fit this mesh: a node's position is not among its dofs", file.c_str());

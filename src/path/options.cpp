@@ -12,6 +12,8 @@ namespace cgc::path {
 namespace {
 // -path's choices, in the order of PathOptions::Following.
 constexpr const char* following_names[] = {"trace", "jump"};
+// -predictor's, in the order of PathOptions::Prediction.
+constexpr const char* prediction_names[] = {"tangent", "quadratic"};
 }  // namespace
 
 const char* to_string(RecordTarget::Quantity q) {
@@ -59,7 +61,7 @@ void PathOptions::validate() const {
 }
 
 PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm, PathOptions* p) {
-  PetscInt following = static_cast<PetscInt>(p->following);
+  PetscInt following = static_cast<PetscInt>(p->following), prediction = static_cast<PetscInt>(p->prediction);
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsReal("-ds_max", "largest path step (trace: deformation metric, r0; jump: in u), > ds_min", "", p->ds_max, &p->ds_max, nullptr));
   PetscCall(PetscOptionsReal("-ds_min", "smallest path step before the run stops", "", p->ds_min, &p->ds_min, nullptr));
@@ -68,7 +70,15 @@ PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm,
   PetscCall(read_choice_index(PetscOptionsObject, "-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", {std::begin(following_names), std::end(following_names)}, &following));
   PetscCall(PetscOptionsReal("-jump_du", "path jump: limit points located to this step in u, r0", "", p->jump_du, &p->jump_du, nullptr));
   PetscCall(PetscOptionsReal("-minimum_du", "local minima of P (pull-off, attraction) located to this tolerance in u, r0 (0: off)", "", p->minimum_du, &p->minimum_du, nullptr));
+  PetscBool monitor = p->monitor ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsBool("-path_monitor", "path trace: print every step tried, its Newton iterations and its predictor's error", "", monitor, &monitor, nullptr));
+  p->monitor = monitor;
+  PetscBool floor = p->residual_floor ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsBool("-residual_floor", "Newton converged where the residual meets the roundoff floor earlier solves stalled at (false: at -snes_atol only)", "", floor, &floor, nullptr));
+  p->residual_floor = floor;
+  PetscCall(read_choice_index(PetscOptionsObject, "-predictor", "path trace: the next state along the tangent, or on the parabola through the state before too", {std::begin(prediction_names), std::end(prediction_names)}, &prediction));
   p->following = static_cast<PathOptions::Following>(following);
+  p->prediction = static_cast<PathOptions::Prediction>(prediction);
   PetscFunctionReturn(0);
 }
 

@@ -232,6 +232,7 @@ PetscErrorCode Strategy::checkpoint(PathCheckpoint* cp) const {
   saved.completed = completed_;
   saved.u_started = u_started_;
   saved.step = step_;
+  saved.residual_floor = b_.residual_floor();
   PetscCall(b_.layout().split(Xk_, &saved.x, &saved.u));
   PetscCall(b_.layout().split(T_, &saved.t, &saved.t_u));
   PetscCall(save(&saved));
@@ -259,6 +260,7 @@ PetscErrorCode Strategy::resume(const PathCheckpoint& cp) {
   completed_ = cp.completed;
   u_started_ = cp.u_started;
   step_ = cp.step;
+  b_.set_residual_floor(cp.residual_floor);
   PetscCall(layout.join(cp.x, cp.u, Xk_));
   PetscCall(layout.join(cp.t, cp.t_u, T_));
   PetscCall(restore(cp));

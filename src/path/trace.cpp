@@ -12,17 +12,28 @@ PetscErrorCode TraceStrategy::setup() {
   PetscCall(Strategy::setup());
   PetscCall(b_.duplicate(&Tc_));
   PetscCall(b_.duplicate(&secant_));
+  PetscCall(b_.duplicate(&Xbefore_));
+  PetscCall(predictor_.setup(Xk_));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode TraceStrategy::save(PathCheckpoint* cp) const {
+  PetscFunctionBeginUser;
   cp->orientation = orientation_;
-  return 0;
+  cp->x_before.clear();
+  cp->before = before_;
+  if (before_) PetscCall(b_.layout().split(Xbefore_, &cp->x_before, &cp->u_before));
+  PetscFunctionReturn(0);
 }
 
+// (After Strategy::resume has set the last state and its tangent.)
 PetscErrorCode TraceStrategy::restore(const PathCheckpoint& cp) {
+  PetscFunctionBeginUser;
   orientation_ = cp.orientation;
-  return 0;
+  before_ = cp.before && cp.x_before.size() == cp.x.size();
+  if (before_) PetscCall(b_.layout().join(cp.x_before, cp.u_before, Xbefore_));
+  PetscCall(bend());
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode TraceStrategy::minimum_direction(Vec dir) {
@@ -54,6 +65,7 @@ PetscErrorCode TraceStrategy::advance(Outcome* outcome) {
   }
   if (crosses_limit(c) && ds > opt_.limit_ds) {
     PetscCall(PetscInfo(b_.snes(), "step ds %g crosses a limit point: shortened\n", ds));
+    if (opt_.monitor) PetscCall(PetscPrintf(b_.layout().comm, "  (crosses a limit point: shortened)\n"));
     ds = std::max(0.25 * ds, opt_.limit_ds);
     PetscFunctionReturn(0);
   }
@@ -145,10 +157,13 @@ PetscErrorCode TraceStrategy::solve_from_guess(double u, Vec guess, bool* ok) {
 
 PetscErrorCode TraceStrategy::try_step(double ds, Candidate* c, bool* ok) {
   double t0, t1;
+  const char* why = "accepted";
   PetscFunctionBeginUser;
   PetscCall(PetscLogStagePush(b_.stages().step));
   PetscCall(PetscTime(&t0));
-  PetscCall(parametrised_step(ds, &c->its, ok));
+  c->ds = ds;
+  c->predictor_error = 0;
+  PetscCall(parametrised_step(ds, c, &why, ok));
   if (*ok) PetscCall(b_.observe(b_.state(), &c->u, &c->obs));
   // The tangent at the end of the step must agree with the secant as the one at its start does
   // (parametrised_step): otherwise the path turned sharply near the end, and the secant would
@@ -158,29 +173,37 @@ PetscErrorCode TraceStrategy::try_step(double ds, Candidate* c, bool* ok) {
     if (c->tangent && std::abs(c->cos_secant) < opt_.turn_cos && ds > opt_.limit_ds) {
       PetscCall(PetscInfo(b_.snes(), "step ds %g rejected: the tangent at its end turns %g from it\n", ds,
                           c->cos_secant));
+      why = "end turned";
       *ok = false;
     }
   }
   PetscCall(PetscTime(&t1));
   c->seconds = t1 - t0;
   PetscCall(PetscLogStagePop());
+  PetscCall(monitor_attempt(*c, why));
   PetscFunctionReturn(0);
 }
 
 // One step of length ds from the last accepted state Xk along T, with the fastest-changing
-// entry of T held at its predicted value.
-PetscErrorCode TraceStrategy::parametrised_step(double ds, int* its, bool* ok) {
+// entry of T held at its predicted value; why it was rejected, if it was, in *why.
+PetscErrorCode TraceStrategy::parametrised_step(double ds, Candidate* c, const char** why, bool* ok) {
   double norm, along;
   PetscFunctionBeginUser;
-  PetscCall(VecWAXPY(Xpred_, ds, T_, Xk_));
+  PetscCall(predictor_.predict(ds, Xk_, T_, Xpred_));
   PetscCall(b_.control_locally(T_, Xpred_));
-  PetscCall(b_.solve(its, ok));
-  // A corrector that needs many iterations has usually left the branch it started on.
-  if (!*ok || *its > opt_.max_iterations) {
-    PetscCall(PetscInfo(b_.snes(), "step ds %g failed: converged %d after %d iterations\n", ds, (int)*ok, *its));
+  // A corrector that needs many iterations has usually left the branch it started on: it is
+  // not let run past them.
+  PetscCall(b_.limit_iterations(opt_.max_iterations));
+  PetscCall(b_.solve(&c->its, ok));
+  PetscCall(b_.limit_iterations(b_.max_iterations()));
+  if (!*ok || c->its > opt_.max_iterations) {
+    PetscCall(PetscInfo(b_.snes(), "step ds %g failed: converged %d after %d iterations\n", ds, (int)*ok, c->its));
+    *why = "diverged";
     *ok = false;
     PetscFunctionReturn(0);
   }
+  PetscCall(VecWAXPY(secant_, -1.0, Xpred_, b_.state()));
+  PetscCall(b_.metric().norm(secant_, &c->predictor_error));
   PetscCall(VecWAXPY(secant_, -1.0, Xk_, b_.state()));
   PetscCall(b_.metric().norm(secant_, &norm));
   PetscCall(b_.metric().dot(secant_, T_, &along));
@@ -189,8 +212,19 @@ PetscErrorCode TraceStrategy::parametrised_step(double ds, int* its, bool* ok) {
   // (a sharp limit point), and a corrector that fell onto another part of the path turns it
   // even further or lands far from the predictor.
   *ok = norm > 0 && along > opt_.turn_cos * norm && norm < 3 * ds;
-  if (!*ok)
+  if (!*ok) {
     PetscCall(PetscInfo(b_.snes(), "step ds %g rejected: length %g, along the tangent %g\n", ds, norm, along));
+    *why = "turned";
+  }
+  PetscFunctionReturn(0);
+}
+
+// -path_monitor: a line per step tried, how it ended.
+PetscErrorCode TraceStrategy::monitor_attempt(const Candidate& c, const char* why) const {
+  PetscFunctionBeginUser;
+  if (opt_.monitor)
+    PetscCall(PetscPrintf(b_.layout().comm, "  try ds %.4e  its %2d  predictor error %.3e  u %+.6f  %s\n", c.ds, c.its,
+                          c.predictor_error, c.u, why));
   PetscFunctionReturn(0);
 }
 
@@ -256,8 +290,20 @@ PetscErrorCode TraceStrategy::accept_traced(const Candidate& c) {
     Candidate t = c;
     if (c.its > 0 && !c.tangent) PetscCall(raw_tangent(&t));  // states not reached by try_step
     if (t.tangent) PetscCall(orient_tangent(t));
+    PetscCall(VecCopy(Xk_, Xbefore_));
+    before_ = true;
   }
   PetscCall(accept(c, stable));
+  PetscCall(bend());
+  PetscFunctionReturn(0);
+}
+
+// The prediction from the new state (Xk_, T_) and the one before it.
+PetscErrorCode TraceStrategy::bend() {
+  const auto kind = opt_.prediction == PathOptions::Prediction::quadratic ? Predictor::Kind::quadratic
+                                                                          : Predictor::Kind::tangent;
+  PetscFunctionBeginUser;
+  PetscCall(predictor_.bend(kind, opt_.turn_cos, b_.metric(), Xk_, T_, before_ ? Xbefore_.get() : nullptr));
   PetscFunctionReturn(0);
 }
 

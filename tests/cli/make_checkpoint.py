@@ -15,7 +15,7 @@ with open(path, "rb") as f:
 if kind == "truncated":
     data = data[: len(data) // 2]
 elif kind == "other_version":
-    assert data.startswith(b"cgc checkpoint 4"), data[:16]
+    assert data.startswith(b"cgc checkpoint 5"), data[:16]
     data = b"cgc checkpoint 9" + data[16:]
 else:
     sys.exit(f"make_checkpoint.py: unknown kind {kind}")

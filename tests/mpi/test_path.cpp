@@ -13,6 +13,7 @@
 #include "cgc/core/owned.hpp"
 #include "cgc/model/law.hpp"
 #include "cgc/path/follower.hpp"
+#include "cgc/path/predictor.hpp"
 
 namespace {
 
@@ -116,8 +117,11 @@ cgc::path::PathOptions springs_path(double du, double ds_max) {
 }  // namespace
 
 TEST_CASE("path follower traces an S-shaped path through both limit points") {
+  const auto prediction = GENERATE(cgc::path::PathOptions::Prediction::tangent, cgc::path::PathOptions::Prediction::quadratic);
+  CAPTURE(static_cast<int>(prediction));
   SpringsOnWall sys(3);
   cgc::path::PathOptions opt = springs_path(0.02, 0.02);
+  opt.prediction = prediction;
   opt.limit_ds = 4e-4;
   // States to record: u = 2 on the unstable part (u decreases there), and height 0.74 in contact (below the pull-off height).
   using T = cgc::path::RecordTarget;
@@ -184,9 +188,12 @@ TEST_CASE("path follower turns at limit points that its steps jump over") {
   // point a bifurcation point too (all masses can snap independently), where the bordered
   // determinant changes sign. The path must still trace the whole S: every state an
   // equilibrium, approach and retraction completed, both jumps found.
+  const auto prediction = GENERATE(cgc::path::PathOptions::Prediction::tangent, cgc::path::PathOptions::Prediction::quadratic);
+  CAPTURE(static_cast<int>(prediction));
   SpringsOnWall sys(2);
   cgc::path::PathOptions opt = springs_path(0.1, 0.2);
   opt.limit_ds = 0.05;
+  opt.prediction = prediction;
   cgc::path::PathFollower path(sys, opt);
   REQUIRE(path.setup() == 0);
   REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; },
@@ -436,5 +443,63 @@ TEST_CASE("a path resumed from a checkpoint goes on as if it had not stopped") {
       if (following == cgc::path::PathOptions::Following::trace) REQUIRE(!rest.minima().empty());  // (previous test)
       for (size_t i = 0; i < rest.minima().size(); ++i) CHECK(rest.minima()[i].P == Approx(whole.minima()[i].P).margin(1e-12));
     }
+  }
+}
+
+TEST_CASE("the quadratic prediction is exact to second order along a known curve") {
+  // A curve in the plane of the metric's deformation (a, b) = (z + u, u) of SpringsOnWall (its
+  // rigid motion is -1 per unit u on every z, its weights 1/n on z and 1 on u, so the plane is
+  // Euclidean): b = a^2 / 2 + q a^3, passing the origin with the tangent (1, 0). From the states
+  // at a = 0 and a = -h, the prediction at s along the tangent lies at a = s (its correction is
+  // normal to the tangent) and b = s^2 (1/2 - q h): it misses the curve by exactly q s^2 (s + h),
+  // third order, and reproduces a parabola (q = 0) exactly; along the tangent alone it misses
+  // by s^2 / 2 + q s^3. Compared to roundoff (the entries are of order 1).
+  SpringsOnWall sys(2);
+  cgc::path::BorderedLayout layout;
+  REQUIRE(cgc::path::BorderedLayout::around(PETSC_COMM_WORLD, sys.template_vector(), &layout) == 0);
+  cgc::path::Metric metric;
+  REQUIRE(metric.setup(layout, sys) == 0);
+  cgc::OwnedVec Xk, T, before, out;
+  for (cgc::OwnedVec* v : {&Xk, &T, &before, &out}) REQUIRE(layout.create(v) == 0);
+  auto point = [&](Vec X, double a, double b) {  // X with the deformation (a, b)
+    VecSet(X, a - b);
+    return layout.set_u(X, b);
+  };
+  auto deformation = [&](Vec X, double* a, double* b) {
+    REQUIRE(layout.component(X, 0, a) == 0);
+    REQUIRE(layout.get_u(X, b) == 0);
+    *a += *b;
+  };
+  for (double q : {0.0, 0.7}) {
+    const double h = 0.1;
+    REQUIRE(point(Xk, 0.0, 0.0) == 0);
+    REQUIRE(point(T, 1.0, 0.0) == 0);
+    REQUIRE(point(before, -h, h * h / 2 - q * h * h * h) == 0);
+    double t_norm;
+    REQUIRE(metric.norm(T, &t_norm) == 0);
+    CHECK(t_norm == Approx(1.0).margin(1e-15));  // (a unit tangent, as the follower's)
+    for (auto kind : {cgc::path::Predictor::Kind::tangent, cgc::path::Predictor::Kind::quadratic}) {
+      cgc::path::Predictor predictor;
+      REQUIRE(predictor.setup(Xk) == 0);
+      REQUIRE(predictor.bend(kind, 0.9, metric, Xk, T, before) == 0);
+      CHECK(predictor.curved() == (kind == cgc::path::Predictor::Kind::quadratic));
+      for (double s : {0.05, 0.1, 0.15}) {
+        CAPTURE(q, s, static_cast<int>(kind));
+        REQUIRE(predictor.predict(s, Xk, T, out) == 0);
+        double a, b;
+        deformation(out, &a, &b);
+        CHECK(a == Approx(s).margin(1e-14));
+        const double on_curve = s * s / 2 + q * s * s * s;
+        const double miss = kind == cgc::path::Predictor::Kind::quadratic ? q * s * s * (s + h) : on_curve;
+        CHECK(on_curve - b == Approx(miss).margin(1e-14));
+      }
+    }
+    // A state before that lies off the tangent's line by more than the turn limit (here 45
+    // degrees, cos 0.71 < 0.9) says nothing about the path ahead: the prediction is the tangent's.
+    REQUIRE(point(before, -h, h) == 0);
+    cgc::path::Predictor predictor;
+    REQUIRE(predictor.setup(Xk) == 0);
+    REQUIRE(predictor.bend(cgc::path::Predictor::Kind::quadratic, 0.9, metric, Xk, T, before) == 0);
+    CHECK_FALSE(predictor.curved());
   }
 }

@@ -151,6 +151,41 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
   CHECK((paired->P - oracle.recorded[1]->state.P) / std::abs(Pc) == Approx(0).margin(0.01));
 }
 
+TEST_CASE("coarse sphere scene: the quadratic predictor and the residual floor trace the same path") {
+  // The path control of issue 19 (-predictor quadratic -residual_floor true) against the
+  // tangent predictor and SNES's own test (coarse_traced): other states along the same path.
+  cgc::scene::SphereSceneOptions o = coarse_scene();
+  o.path.prediction = cgc::path::PathOptions::Prediction::quadratic;
+  o.path.residual_floor = true;
+  const Traced t = trace(PETSC_COMM_WORLD, o);
+  const Traced& old = coarse_traced();
+  REQUIRE(t.completed);
+  REQUIRE(old.completed);
+  for (size_t i = 0; i < t.residual.size(); ++i) {
+    CAPTURE(i, t.path[i].u);
+    CHECK(t.residual[i] < 1e-8);  // as in the first test: SNES's atol (this mesh's floor is below it)
+  }
+  // The same jumps, at the same u: each is the last stable state before a limit point, which
+  // steps of at most limit_ds = 0.01 r0 cross, so either lies within |u''| limit_ds^2 / 2 of the
+  // limit point; jump_du (1e-3 r0) is the tolerance of the experiment's jumps.
+  REQUIRE(t.jumps.size() == old.jumps.size());
+  for (size_t i = 0; i < t.jumps.size(); ++i) {
+    CAPTURE(i, t.jumps[i].u, old.jumps[i].u);
+    CHECK(t.jumps[i].kind == old.jumps[i].kind);
+    CHECK(t.jumps[i].u == Approx(old.jumps[i].u).margin(o.path.jump_du));
+    CHECK(t.jumps[i].landed == old.jumps[i].landed);
+  }
+  // The least load, located between states to minimum_du = 1e-3 r0 (within 2e-3 in u) in both:
+  // P'' there is about 0.4 |P_c| per r0^2 (the states' sampling error of the first test), so
+  // each is within 0.4 (2e-3)^2 / 2 = 1e-6 |P_c| of the minimum.
+  const auto model = cgc::scene::sphere_maugis(o);
+  const double Pc = std::abs(model.load_control_pulloff().P);
+  const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, model, o.R(), t.minima);
+  const auto c_old = cgc::scene::compare_with_maugis(old.path, old.jumps, model, o.R(), old.minima);
+  REQUIRE(!t.minima.empty());
+  CHECK(c.pulloff_load == Approx(c_old.pulloff_load).margin(5e-6 * Pc));
+}
+
 TEST_CASE("coarse sphere scene: each state is paired on Maugis' part of the path, or not at all") {
   using T = cgc::path::RecordTarget;
   const cgc::scene::SphereSceneOptions o = coarse_scene();

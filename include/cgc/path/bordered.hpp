@@ -67,6 +67,11 @@ public:
   void damp(double coefficient, Vec weights, Vec anchor);
   // A Newton that stalls gives up (converged()).
   void give_up_stalled(bool on) { give_up_stalled_ = on; }
+  // Newton converges at the residual's roundoff floor, as earlier solves met it (converged());
+  // the floor so far (0: not met), for a checkpoint, and set back from one.
+  void converge_at_floor(bool on) { use_floor_ = on; }
+  double residual_floor() const { return floor_; }
+  void set_residual_floor(double floor) { floor_ = floor; }
   void refactor_next() { rebuild_ = true; }  // the next Jacobian is factored afresh
   // SNES's iteration limit (its relative tolerance as set up); max_iterations(): as set up.
   PetscErrorCode limit_iterations(PetscInt max_its);
@@ -112,7 +117,9 @@ private:
   bool give_up_stalled_ = false;
   PetscReal last_fnorm_ = 0;
   PetscInt snes_max_its_ = 30;  // SNES's own limits (as set up and by -snes_*)
-  PetscReal snes_rtol_ = 1e-8;
+  PetscReal snes_rtol_ = 1e-8, snes_atol_ = 1e-8;
+  bool use_floor_ = false;
+  double floor_ = 0;
 };
 
 }  // namespace cgc::path

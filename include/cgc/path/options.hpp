@@ -40,6 +40,10 @@ struct PathOptions {
   // experiment starting at u_start then jumps at once, which the traced path shows. 0: off.
   double start_backoff = 0.0;
   int max_backoff = 10;
+  // trace: the next state predicted along the tangent at the last one, or on the parabola
+  // with that tangent through the state before it too (cgc/path/predictor.hpp).
+  enum class Prediction { tangent, quadratic };
+  Prediction prediction = Prediction::tangent;
   double du_first = 0.05;     // first step in u, in r0
   double ds_max = 0.25;       // largest step, in the metric W (jump: in u, r0)
   double ds_min = 1e-5;       // below this the run stops with a diagnosis
@@ -63,11 +67,15 @@ struct PathOptions {
   std::vector<RecordTarget> record;  // states to record on approach
   double record_tol = 1e-4;   // tolerance of their values (absolute: r0, or E r0^2 for P)
   bool progress = true;       // print a line per accepted state
+  bool monitor = false;       // trace: and a line per step tried (-path_monitor)
   // Linear solves: 0 factors the Jacobian at every Newton iteration (LU, KSPPREONLY). K > 0
   // keeps the preconditioner (the LU of an earlier Jacobian, or whatever -pc_type builds) as
   // long as GMRES on the current Jacobian needs at most K iterations, and rebuilds it at the
   // next Jacobian otherwise, or at once when a linear solve fails.
   int reuse_its = 0;
+  // Newton converges where the residual meets the roundoff floor that earlier solves stalled at
+  // above -snes_atol (cgc/path/bordered.hpp), not only below -snes_atol. false: as SNES alone.
+  bool residual_floor = false;
   // Each local minimum of P that three successive states bracket on one smooth stretch of the
   // path (u monotone, no jump between them: the most attractive force before contact, a
   // pull-off without a jump) is located to this tolerance in u (r0) by solves at fixed u

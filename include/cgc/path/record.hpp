@@ -51,10 +51,14 @@ struct PathCheckpoint {
   double u_started = 0;
   double orientation = 0;      // sign of det[J; t^T] along the traced path (0: not known)
   double step = 0;             // the next step: ds (trace) or du (jump)
+  double residual_floor = 0;   // the roundoff floor Newton met so far (0: none)
   bool tangent = false;        // jump: t holds dX/du (trace: t is always the oriented tangent)
   double softness = 0, softness_before = 0;  // jump: lambda_min(K)^2 at the last two states (0: unknown)
   std::vector<double> x, t;
   double u = 0, t_u = 0;
+  bool before = false;           // trace: the state before the last one is known:
+  std::vector<double> x_before;  // (as x)
+  double u_before = 0;
 };
 
 }  // namespace cgc::path

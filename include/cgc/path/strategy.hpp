@@ -31,6 +31,8 @@ struct Candidate {
   bool tangent = false;    // trace: the tangent at the state is known, unoriented, with:
   double cos_secant = 0;   // its cosine with the secant from the last accepted state
   double det_sign = 0;     // the sign of the bordered determinant (0: unknown)
+  double ds = 0;               // trace: the step's length ...
+  double predictor_error = 0;  // ... and the distance of its prediction from the state (metric)
 };
 
 class Strategy {

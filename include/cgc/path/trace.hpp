@@ -6,6 +6,7 @@
 // whose end tangent turns from the secant are repeated shorter), and by the sign of the
 // bordered determinant where even a shortest step cannot tell; steps across a limit point are
 // repeated shorter down to limit_ds, which locates the jumps (find_jumps).
+#include "cgc/path/predictor.hpp"
 #include "cgc/path/strategy.hpp"
 
 namespace cgc::path {
@@ -25,14 +26,19 @@ private:
   PetscErrorCode minimum_direction(Vec dir) override;
   PetscErrorCode solve_from_guess(double u, Vec guess, bool* ok);
   PetscErrorCode try_step(double ds, Candidate* c, bool* ok);
-  PetscErrorCode parametrised_step(double ds, int* its, bool* ok);
+  PetscErrorCode parametrised_step(double ds, Candidate* c, const char** why, bool* ok);
+  PetscErrorCode monitor_attempt(const Candidate& c, const char* why) const;
   PetscErrorCode raw_tangent(Candidate* c);
   PetscErrorCode orient_tangent(const Candidate& c);
   PetscErrorCode accept_traced(const Candidate& c);
+  PetscErrorCode bend();
   bool crosses_limit(const Candidate& c) const;
 
   OwnedVec Tc_;      // the tangent at the candidate state (raw_tangent)
   OwnedVec secant_;  // from the last accepted state to the candidate
+  OwnedVec Xbefore_;      // the accepted state before the last one ...
+  bool before_ = false;   // ... if there is one
+  Predictor predictor_;   // from the last state, its tangent and the state before
   double orientation_ = 0;  // sign of det[J; t^T] along the path (0: not known yet)
   double last_ds_ = 0;      // weighted length of the last accepted step
 };
