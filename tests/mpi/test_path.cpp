@@ -398,9 +398,12 @@ TEST_CASE("a path resumed from a checkpoint goes on as if it had not stopped") {
   // after the turn, traced and followed as the experiment. The same factorisations see the same
   // matrices, so the states agree to rounding (1e-12: a fresh matrix assembles its entries in
   // another order than one kept since the start).
+  // The quadratic prediction needs the state before the last one, which the checkpoint keeps.
+  const auto prediction = GENERATE(cgc::path::PathOptions::Prediction::tangent, cgc::path::PathOptions::Prediction::quadratic);
   for (auto following : {cgc::path::PathOptions::Following::trace, cgc::path::PathOptions::Following::jump}) {
     cgc::path::PathOptions opt = springs_path(0.02, 0.05);
     opt.following = following;
+    opt.prediction = prediction;
     opt.minimum_du = 1e-6;  // the located minima (traced: two) are part of the checkpoint too
     auto no_point = [](const cgc::path::PathPoint&) { return PetscErrorCode(0); };
     auto no_state = [](const cgc::path::RecordTarget&, const cgc::path::PathPoint&, Vec) { return PetscErrorCode(0); };
@@ -412,7 +415,7 @@ TEST_CASE("a path resumed from a checkpoint goes on as if it had not stopped") {
     const auto& ref = whole.path();
     const int n = static_cast<int>(ref.size());
     for (int m : {3, n / 2, n - 4}) {
-      CAPTURE(static_cast<int>(following), m, n);
+      CAPTURE(static_cast<int>(following), static_cast<int>(prediction), m, n);
       cgc::path::PathOptions first_part = opt;
       first_part.max_steps = m;
       cgc::path::PathCheckpoint cp;
