@@ -166,13 +166,17 @@ TEST_CASE("coarse sphere scene: the quadratic predictor and the residual floor t
     CHECK(t.residual[i] < 1e-8);  // as in the first test: SNES's atol (this mesh's floor is below it)
   }
   // The same jumps, at the same u: each is the last stable state before a limit point, which
-  // steps of at most limit_ds = 0.01 r0 cross, so either lies within |u''| limit_ds^2 / 2 of the
-  // limit point; jump_du (1e-3 r0) is the tolerance of the experiment's jumps.
+  // a step of at most limit_ds = 0.01 r0 crosses, its state at most 3 limit_ds from the last
+  // (the corrector's landing limit), and u counts fully in the metric: each lies within
+  // 3 limit_ds in u of the limit point. On this coarse mesh the folds are sharp (the surface
+  // snaps ring by ring), so the states fall anywhere in that range: measured 2.1e-3 and 6.6e-3
+  // r0 apart for the first two jumps. (On the default mesh the two controls' jump-in and
+  // pull-off are 1.2e-4 and 3.9e-4 r0 apart, bench/results/path_control.md.)
   REQUIRE(t.jumps.size() == old.jumps.size());
   for (size_t i = 0; i < t.jumps.size(); ++i) {
     CAPTURE(i, t.jumps[i].u, old.jumps[i].u);
     CHECK(t.jumps[i].kind == old.jumps[i].kind);
-    CHECK(t.jumps[i].u == Approx(old.jumps[i].u).margin(o.path.jump_du));
+    CHECK(t.jumps[i].u == Approx(old.jumps[i].u).margin(3 * o.path.limit_ds));
     CHECK(t.jumps[i].landed == old.jumps[i].landed);
   }
   // The least load, located between states to minimum_du = 1e-3 r0 (within 2e-3 in u) in both:
