@@ -22,13 +22,16 @@ namespace {
 // The file: this magic, the scene's length (uint64) and text, the body's length in doubles
 // (uint64) and the body: the run's scalars, the states, the jumps, the record flags, the
 // located minima, the softening, and the free dofs as (x, y, z, component, value,
-// tangent). Older formats are read as runs without what they lack: format 1 without minima,
-// formats 1 and 2 without the softening, formats 1 to 3 without the jumps' force at the limit
-// point.
-constexpr char magic[] = "cgc checkpoint 4";
-constexpr const char* older_magic[] = {"cgc checkpoint 1", "cgc checkpoint 2", "cgc checkpoint 3"};
+// tangent, the state before). Older formats are read as runs without what they lack: format 1
+// without minima, formats 1 and 2 without the softening, formats 1 to 3 without the jumps' force
+// at the limit point, formats 1 to 4 without the state before the last and the residual floor.
+constexpr char magic[] = "cgc checkpoint 5";
+constexpr int format_now = 5;
+constexpr const char* older_magic[] = {"cgc checkpoint 1", "cgc checkpoint 2", "cgc checkpoint 3", "cgc checkpoint 4"};
 constexpr size_t magic_size = sizeof magic - 1;
-constexpr int point_record = 9, jump_record = 8, dof_record = 6;  // doubles each (jumps: 7 before format 4)
+// Doubles each (jumps: 7 before format 4; dofs: 6 before format 5).
+constexpr int point_record = 9, jump_record = 8, dof_record = 7;
+int dof_record_of(int format) { return format >= 5 ? dof_record : dof_record - 1; }
 
 void put(std::vector<double>* b, std::initializer_list<double> values) { b->insert(b->end(), values); }
 
@@ -51,6 +54,7 @@ std::vector<double> encode_run(const SavedRun& r) {
   for (bool done : c.recorded) b.push_back(done);
   put_points(c.minima);
   put(&b, {c.softness, c.softness_before});
+  put(&b, {double(c.before), c.u_before, c.residual_floor});
   return b;
 }
 
@@ -116,6 +120,8 @@ void decode_run(Cursor& in, int format, SavedRun* r) {
   if (format >= 2) decode_points(in, &c.minima);
   c.softness = c.softness_before = 0;
   if (format >= 3) c.softness = in.next(), c.softness_before = in.next();
+  c.before = false, c.u_before = 0, c.residual_floor = 0;
+  if (format >= 5) c.before = in.next() != 0, c.u_before = in.next(), c.residual_floor = in.next();
 }
 
 // A dof's key: its node's reference position and its component. The positions come from the
@@ -133,23 +139,27 @@ struct DofKeyHash {
   }
 };
 
-// This rank's dofs by key, to be found among the file's records.
+// This rank's dofs by key, to be found among the file's records of `record` doubles (the state
+// before the last in the seventh, from format 5).
 class OwnDofs {
 public:
-  explicit OwnDofs(const std::vector<double>& keys, PathCheckpoint* c) : c_(c), missing_(keys.size() / 4) {
+  OwnDofs(const std::vector<double>& keys, int record, PathCheckpoint* c)
+      : c_(c), record_(record), missing_(keys.size() / 4) {
     where_.reserve(missing_);
     for (size_t i = 0; i < keys.size() / 4; ++i) where_.emplace(DofKey{keys[4 * i], keys[4 * i + 1], keys[4 * i + 2], keys[4 * i + 3]}, i);
     c->x.assign(missing_, 0.0);
     c->t.assign(missing_, 0.0);
+    c->x_before.assign(record > 6 && c->before ? missing_ : 0, 0.0);
   }
-  // Takes x and t of the records that are this rank's.
+  // Takes x, t (and the state before) of the records that are this rank's.
   void take(const double* records, size_t n) {
     for (size_t i = 0; i < n; ++i) {
-      const double* r = records + dof_record * i;
+      const double* r = records + record_ * i;
       const auto it = where_.find(DofKey{r[0], r[1], r[2], r[3]});
       if (it == where_.end()) continue;
       c_->x[it->second] = r[4];
       c_->t[it->second] = r[5];
+      if (!c_->x_before.empty()) c_->x_before[it->second] = r[6];
       where_.erase(it);
       --missing_;
     }
@@ -159,6 +169,7 @@ public:
 private:
   std::unordered_map<DofKey, size_t, DofKeyHash> where_;
   PathCheckpoint* c_;
+  int record_;
   size_t missing_;
 };
 
@@ -230,13 +241,16 @@ PetscErrorCode write_checkpoint(const std::string& file, const assembly::Problem
   PetscCall(PetscLogEventBegin(event, 0, 0, 0, 0));
   const std::vector<double> keys = problem.dof_positions();
   const size_t mine = keys.size() / 4;
-  PetscCheck(run.path.x.size() == mine && run.path.t.size() == mine, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+  const bool before = run.path.before;
+  PetscCheck(run.path.x.size() == mine && run.path.t.size() == mine && (!before || run.path.x_before.size() == mine),
+             PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
              "write_checkpoint: the state has %d entries on this rank, the problem %d", (int)run.path.x.size(), (int)mine);
   std::vector<double> local(dof_record * mine);
   for (size_t i = 0; i < mine; ++i) {
     std::memcpy(&local[dof_record * i], &keys[4 * i], 4 * sizeof(double));
     local[dof_record * i + 4] = run.path.x[i];
     local[dof_record * i + 5] = run.path.t[i];
+    local[dof_record * i + 6] = before ? run.path.x_before[i] : 0.0;
   }
   // Written beside the last checkpoint and renamed over it by rank 0: the previous one or this.
   const std::string tmp = replacement_of(file);
@@ -280,8 +294,8 @@ std::string bytes_of(std::FILE* f, size_t n) {
 
 // The format of the file that starts with `head` (magic_size bytes); 0 if not a cgc checkpoint.
 int format_of(const std::string& head) {
-  if (head.compare(0, magic_size, magic) == 0) return 4;
-  for (int k = 0; k < 3; ++k)
+  if (head.compare(0, magic_size, magic) == 0) return format_now;
+  for (int k = 0; k < format_now - 1; ++k)
     if (head.compare(0, magic_size, older_magic[k]) == 0) return k + 1;
   return 0;
 }
@@ -295,7 +309,7 @@ PetscErrorCode read_body(MPI_Comm comm, const std::string& file, std::FILE* f, s
   PetscCall(guard(comm, [&] {
     try {
       decode_run(in, format, run);
-      dofs = in.count(dof_record);
+      dofs = in.count(dof_record_of(format));
     } catch (const std::runtime_error&) {
       throw std::runtime_error("the checkpoint " + file + " is truncated");
     }
@@ -303,14 +317,15 @@ PetscErrorCode read_body(MPI_Comm comm, const std::string& file, std::FILE* f, s
   PetscCheck(dofs == static_cast<size_t>(problem.global_dofs()), comm, PETSC_ERR_USER_INPUT,
              "the checkpoint %s has %zu free dofs, this mesh %d: written on another mesh", file.c_str(), dofs,
              (int)problem.global_dofs());
-  OwnDofs own(problem.dof_positions(), &run->path);
+  const int record = dof_record_of(format);
+  OwnDofs own(problem.dof_positions(), record, &run->path);
   constexpr size_t block = 4096;
-  std::vector<double> records(dof_record * block);
+  std::vector<double> records(record * block);
   int read_all = 1;
   for (size_t done = 0; done < dofs && read_all; done += block) {
     const size_t n = std::min(block, dofs - done);
     try {
-      in.read(records.data(), dof_record * n);
+      in.read(records.data(), record * n);
     } catch (const std::runtime_error&) {
       read_all = 0;
     }
@@ -338,7 +353,7 @@ PetscErrorCode read_checkpoint(const std::string& file, const std::string& scene
   const int format = has_magic ? format_of(head) : 0;
   const bool of_cgc = has_magic && head.compare(0, magic_size - 1, magic, magic_size - 1) == 0;  // (but the format digit)
   PetscCheck(format > 0 || !of_cgc, comm, PETSC_ERR_FILE_UNEXPECTED,
-             "the checkpoint %s is of format %c, written by another version of cgc; this one reads formats 1 to 4",
+             "the checkpoint %s is of format %c, written by another version of cgc; this one reads formats 1 to 5",
              file.c_str(), head[magic_size - 1]);
   PetscCheck(format > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a cgc checkpoint", file.c_str());
   uint64_t scene_size = 0, body_size = 0;
