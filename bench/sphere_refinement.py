@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Mesh and quadrature refinement of the sphere scene: error and cost of each run.
 
-Runs apps/sphere for every (model, kinematics, h, quadrature) in the study, reads each
+Runs apps/sphere (data/sphere.yaml, the default run, with the mesh size h and the contact
+quadrature changed) for every (model, h, quadrature) in the study, reads each
 summary.json and writes bench/results/sphere_refinement.csv, a Markdown table
 (bench/results/sphere_refinement.md) and the speed-versus-error plot
 (bench/results/sphere_speed_vs_error.png). Errors are taken against the finest run of the same
@@ -26,7 +27,8 @@ ROOT = os.path.dirname(HERE)
 
 
 def run(build, ranks, out, opts):
-    cmd = [os.path.join(build, "apps", "sphere"), "-output_dir", out] + opts
+    cmd = [os.path.join(build, "apps", "sphere"), "-options_file", os.path.join(ROOT, "data", "sphere.yaml"),
+           "-output_dir", out] + opts
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + cmd
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -95,9 +97,11 @@ def main():
                 "err vs finest | P_c displ. ctrl | err vs finest | vs Maugis |\n")
         f.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
+            def fmt(x, spec):  # a run that stopped before its pull-off under displacement control has none
+                return "-" if x is None or x != x else format(x, spec)
             f.write(f"| {r['model']} | {r['h']} | {int(r['quadrature'])} | {int(r['dofs'])} | {int(r['steps'])} | {int(r['newton'])} | "
-                    f"{r['wall']:.1f} | {r['P_lc']:.5e} | {r['err_lc']:.2e} | {r['P_dc']:.5e} | {r['err_dc']:.2e} | "
-                    f"{r['vs_maugis_lc']:+.3f} |\n")
+                    f"{r['wall']:.1f} | {r['P_lc']:.5e} | {r['err_lc']:.2e} | {fmt(r['P_dc'], '.5e')} | {fmt(r['err_dc'], '.2e')} | "
+                    f"{fmt(r['vs_maugis_lc'], '+.3f')} |\n")
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for model, _ in studies:
         for q in quads:

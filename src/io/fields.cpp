@@ -13,8 +13,11 @@
 #include <stdexcept>
 
 #include "cgc/core/replace_file.hpp"
+#include "fields_detail.hpp"
 
 namespace cgc::io {
+
+using namespace detail;
 
 namespace {
 
@@ -74,12 +77,6 @@ public:
 private:
   hid_t id_;
   Close close_;
-};
-
-// Where this process's piece of one state sits in the whole: its first node and cell, and the
-// totals. A whole mesh written from one process: offsets 0, totals its own counts.
-struct Extent {
-  hsize_t first_node = 0, nodes = 0, first_cell = 0, cells = 0;
 };
 
 // The rows [first, first + count) of a dataset's first dimension.
@@ -225,10 +222,6 @@ private:
 
 int nodes_per_cell(int dim) { return dim == 2 ? 4 : 8; }
 
-[[noreturn]] void invalid(const std::string& where, const std::string& what) {
-  throw std::invalid_argument("write_xdmf: " + where + " " + what);
-}
-
 bool valid_name(const std::string& name) {
   auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
   auto digit = [](char c) { return c >= '0' && c <= '9'; };
@@ -253,8 +246,6 @@ void check_fields(const std::vector<mesh::Field>& fields, std::size_t count, con
   }
 }
 
-std::size_t node_count(const mesh::FieldMesh& m) { return m.coords.size() / static_cast<std::size_t>(m.dim); }
-std::size_t cell_count(const mesh::FieldMesh& m) { return m.cells.size() / static_cast<std::size_t>(nodes_per_cell(m.dim)); }
 
 // A piece whose cells name nodes of [0, nodes); a whole mesh has at least one node and one cell.
 void check_mesh(const mesh::FieldMesh& m, const std::string& where, bool whole, std::size_t nodes) {
@@ -272,20 +263,6 @@ void check_mesh(const mesh::FieldMesh& m, const std::string& where, bool whole, 
                          std::to_string(m.cells[k]));
   check_fields(m.point_fields, node_count(m), where + ".point_fields");
   check_fields(m.cell_fields, cell_count(m), where + ".cell_fields");
-}
-
-// `nodes`: the whole mesh's node count of each state (a whole mesh: its own).
-void check_states(const std::vector<std::pair<double, mesh::FieldMesh>>& states, bool whole,
-                  const std::vector<std::size_t>& nodes) {
-  if (states.empty()) invalid("states", "must hold at least one state");
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    const std::string where = "states[" + std::to_string(i) + "]";
-    const double value = states[i].first;
-    if (!std::isfinite(value)) invalid(where, "value must be finite");
-    if (i > 0 && !(value > states[i - 1].first))
-      invalid(where, "value must exceed the previous state's (ParaView orders grids by time)");
-    check_mesh(states[i].second, where, whole, nodes[i]);
-  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -423,74 +400,40 @@ void write_h5(const std::string& h5path, const std::vector<std::pair<double, mes
   if (root && !finish_replacing(h5path)) throw std::runtime_error("HDF5: cannot write " + h5path + ": " + std::strerror(errno));
 }
 
-std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
-
-// Each state's extent of this process's piece: offsets are the sums over the lower ranks.
-std::vector<Extent> distributed_extents(MPI_Comm comm, const std::vector<std::pair<double, mesh::FieldMesh>>& pieces) {
-  const std::size_t n = pieces.size();
-  std::vector<unsigned long long> counts(2 * n), before(2 * n, 0), total(2 * n);
-  for (std::size_t i = 0; i < n; ++i) counts[2 * i] = node_count(pieces[i].second), counts[2 * i + 1] = cell_count(pieces[i].second);
-  MPI_Exscan(counts.data(), before.data(), static_cast<int>(2 * n), MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
-  MPI_Allreduce(counts.data(), total.data(), static_cast<int>(2 * n), MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
-  int rank;
-  MPI_Comm_rank(comm, &rank);
-  if (rank == 0) std::fill(before.begin(), before.end(), 0ULL);  // (MPI_Exscan leaves rank 0's undefined)
-  std::vector<Extent> e(n);
-  for (std::size_t i = 0; i < n; ++i) e[i] = {before[2 * i], total[2 * i], before[2 * i + 1], total[2 * i + 1]};
-  return e;
-}
-
-// Runs f on every process; if it throws on any, it throws on all (the first message of the
-// lowest rank that failed), so that no process goes on into a collective call alone.
-template <class Exception, class F>
-void on_all_or_none(MPI_Comm comm, F&& f) {
-  std::string what;
-  try {
-    f();
-  } catch (const std::exception& e) {
-    what = e.what();
-    if (what.empty()) what = "write_xdmf failed";
-  }
-  int rank, failed_rank, size;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
-  const int mine = what.empty() ? size : rank;
-  MPI_Allreduce(&mine, &failed_rank, 1, MPI_INT, MPI_MIN, comm);
-  if (failed_rank == size) return;
-  int length = static_cast<int>(what.size());
-  MPI_Bcast(&length, 1, MPI_INT, failed_rank, comm);
-  what.resize(static_cast<std::size_t>(length));
-  MPI_Bcast(what.data(), length, MPI_CHAR, failed_rank, comm);
-  throw Exception(what);
-}
-
-// The layout every process must share: the number of states, and per state dim and the fields'
-// components (names are checked on each process alone).
-std::vector<int> shared_layout(const std::vector<std::pair<double, mesh::FieldMesh>>& pieces) {
-  std::vector<int> layout{static_cast<int>(pieces.size())};
-  for (const auto& [value, m] : pieces) {
-    layout.push_back(m.dim);
-    for (const auto* fields : {&m.point_fields, &m.cell_fields}) {
-      layout.push_back(static_cast<int>(fields->size()));
-      for (const mesh::Field& f : *fields) layout.push_back(f.components);
-    }
-  }
-  return layout;
-}
-
-void check_shared(MPI_Comm comm, const std::vector<std::pair<double, mesh::FieldMesh>>& pieces) {
-  const std::vector<int> mine = shared_layout(pieces);
-  int length = static_cast<int>(mine.size()), lo, hi;
-  MPI_Allreduce(&length, &lo, 1, MPI_INT, MPI_MIN, comm);
-  MPI_Allreduce(&length, &hi, 1, MPI_INT, MPI_MAX, comm);
-  if (lo != hi) invalid("pieces", "must hold the same states and fields on every process");
-  std::vector<int> least(mine.size()), most(mine.size());
-  MPI_Allreduce(mine.data(), least.data(), length, MPI_INT, MPI_MIN, comm);
-  MPI_Allreduce(mine.data(), most.data(), length, MPI_INT, MPI_MAX, comm);
-  if (least != most) invalid("pieces", "must hold the same states and fields on every process");
-}
-
 }  // namespace
+
+namespace detail {
+
+[[noreturn]] void invalid(const std::string& where, const std::string& what) {
+  throw std::invalid_argument("write_xdmf: " + where + " " + what);
+}
+
+std::size_t node_count(const mesh::FieldMesh& m) { return m.coords.size() / static_cast<std::size_t>(m.dim); }
+std::size_t cell_count(const mesh::FieldMesh& m) { return m.cells.size() / static_cast<std::size_t>(nodes_per_cell(m.dim)); }
+
+// `nodes`: the whole mesh's node count of each state (a whole mesh: its own).
+void check_states(const std::vector<std::pair<double, mesh::FieldMesh>>& states, bool whole,
+                  const std::vector<std::size_t>& nodes) {
+  if (states.empty()) invalid("states", "must hold at least one state");
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const std::string where = "states[" + std::to_string(i) + "]";
+    const double value = states[i].first;
+    if (!std::isfinite(value)) invalid(where, "value must be finite");
+    if (i > 0 && !(value > states[i - 1].first))
+      invalid(where, "value must exceed the previous state's (ParaView orders grids by time)");
+    check_mesh(states[i].second, where, whole, nodes[i]);
+  }
+}
+
+void write_files(const std::string& path_without_extension, const std::vector<std::pair<double, mesh::FieldMesh>>& states,
+                 const std::vector<Extent>& extents, MPI_Comm comm, bool root) {
+  const std::string h5path = path_without_extension + ".h5";
+  write_h5(h5path, states, extents, comm, root);
+  if (root)
+    write_xmf(path_without_extension + ".xmf", std::filesystem::path(h5path).filename().string(), states, extents);
+}
+
+}  // namespace detail
 
 void write_xdmf(const std::string& path_without_extension, const std::vector<std::pair<double, mesh::FieldMesh>>& states) {
   if (path_without_extension.empty()) invalid("path_without_extension", "must not be empty");
@@ -501,37 +444,7 @@ void write_xdmf(const std::string& path_without_extension, const std::vector<std
     extents.push_back({0, nodes.back(), 0, m.dim == 2 || m.dim == 3 ? cell_count(m) : 0});
   }
   check_states(states, true, nodes);
-  const std::string h5path = path_without_extension + ".h5";
-  write_h5(h5path, states, extents, MPI_COMM_NULL, true);
-  write_xmf(path_without_extension + ".xmf", file_name(h5path), states, extents);
-}
-
-void write_xdmf(MPI_Comm comm, const std::string& path_without_extension,
-                const std::vector<std::pair<double, mesh::FieldMesh>>& pieces) {
-  int rank;
-  MPI_Comm_rank(comm, &rank);
-  std::vector<Extent> extents;
-  on_all_or_none<std::invalid_argument>(comm, [&] {
-    if (path_without_extension.empty()) invalid("path_without_extension", "must not be empty");
-    for (const auto& [value, m] : pieces)
-      if (m.dim != 2 && m.dim != 3) invalid("pieces", "dim must be 2 or 3, got " + std::to_string(m.dim));
-  });
-  on_all_or_none<std::invalid_argument>(comm, [&] { check_shared(comm, pieces); });
-  extents = distributed_extents(comm, pieces);
-  on_all_or_none<std::invalid_argument>(comm, [&] {
-    std::vector<std::size_t> nodes;
-    for (std::size_t i = 0; i < pieces.size(); ++i) {
-      if (extents[i].nodes == 0 || extents[i].cells == 0)
-        invalid("states[" + std::to_string(i) + "]", "must hold at least one node and one cell over the processes");
-      nodes.push_back(extents[i].nodes);
-    }
-    check_states(pieces, false, nodes);
-  });
-  const std::string h5path = path_without_extension + ".h5";
-  on_all_or_none<std::runtime_error>(comm, [&] { write_h5(h5path, pieces, extents, comm, rank == 0); });
-  on_all_or_none<std::runtime_error>(comm, [&] {
-    if (rank == 0) write_xmf(path_without_extension + ".xmf", file_name(h5path), pieces, extents);
-  });
+  write_files(path_without_extension, states, extents, MPI_COMM_NULL, true);
 }
 
 H5Array read_h5_dataset(const std::string& file, const std::string& dataset) {
