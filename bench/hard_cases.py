@@ -9,7 +9,11 @@ A case that ends otherwise (no summary, no reason, NaN, a crash) is a bug and is
 Usage: bench/hard_cases.py [--build build] [--set tiny|matrix] [--only SUBSTRING] [--timeout S]
   --set tiny    a few seconds per case on tiny meshes (ctest runs it: "hard cases: ...")
   --set matrix  the whole matrix (hours on 2 cores); writes bench/results/hard_cases.{md,json}
-Finished cases of the matrix in /tmp/cgc_hard are reused (delete the directory to rerun).
+The matrix takes longer than a session: each judged case is added to bench/results/hard_cases.json
+(and the table hard_cases.md rewritten) as soon as it ends, and a case already there is not run
+again (--rerun runs it anyway), so the matrix is run in parts (e.g. --only sphere, --only cone).
+A case still running at --timeout is stopped by SIGTERM, saves what it has, and is marked stopped
+at the matrix's time limit: a cost, not a diagnosis, which the table shows as such.
 Exit status 1 if any case FAILs.
 """
 import argparse
@@ -99,6 +103,7 @@ def run_case(build, case, ranks, out, timeout):
     os.makedirs(out, exist_ok=True)
     cmd = MPI + [str(ranks), os.path.join(build, "apps", case["app"])] + case["opts"] + ["-output_dir", out]
     t0 = time.time()
+    timed_out = False
     with open(os.path.join(out, "log.txt"), "w") as log:
         proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         try:
@@ -106,10 +111,11 @@ def run_case(build, case, ranks, out, timeout):
         except subprocess.TimeoutExpired:  # the polite stop: the run saves what it has and says so
             os.killpg(proc.pid, signal.SIGTERM)
             status = proc.wait()
-    return status, time.time() - t0
+            timed_out = True
+    return status, time.time() - t0, timed_out
 
 
-def judge(case, out, status, wall):
+def judge(case, out, status, wall, timed_out, timeout):
     r = dict(name=case["name"], exit=status, wall=wall)
     rows, bad_curve = curve_ok(os.path.join(out, "curve.csv"))
     r["rows"] = rows
@@ -134,15 +140,34 @@ def judge(case, out, status, wall):
         r["verdict"], r["why"] = "FAIL", "no checkpoint.bin"
     if r["verdict"] == "completed" and status != 0:
         r["verdict"], r["why"] = "FAIL", f"completed but exit status {status}"
+    if timed_out and r["verdict"] == "stopped":
+        r["verdict"], r["why"] = "time limit", f"{r['why']} (SIGTERM at the matrix's {timeout:.0f} s limit)"
     return r
 
 
 def table(results):
-    lines = ["| case | verdict | why stopped | states | Newton its | dofs | wall s |", "|---|---|---|---|---|---|---|"]
+    lines = ["| case | verdict | why stopped | states | Newton its | dofs | ranks | wall s |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in results:
         lines.append(f"| {r['name']} | {r['verdict']} | {r['why']} | {r.get('states', '-')} | {r.get('its', '-')} | "
-                     f"{r.get('dofs', '-')} | {r['wall']:.1f} |")
+                     f"{r.get('dofs', '-')} | {r.get('ranks', '-')} | {r['wall']:.1f} |")
     return "\n".join(lines)
+
+
+def save_matrix(order, judged):
+    """The judged cases in the matrix's order, the json and the table, rewritten whole each time."""
+    results = [judged[c["name"]] for c in order if c["name"] in judged]
+    with open(os.path.join(HERE, "results", "hard_cases.json"), "w") as f:
+        json.dump(results, f, indent=1)
+    counts = {}
+    for r in results:
+        counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
+    with open(os.path.join(HERE, "results", "hard_cases.md"), "w") as f:
+        f.write("# Hard cases\n\n`bench/hard_cases.py --set matrix` (wall on a shared 2-core machine, other work "
+                "running beside it: indicative only; states, Newton iterations and dofs do not depend on it).\n\n")
+        f.write(f"{len(results)} of {len(order)} cases judged: " +
+                ", ".join(f"{n} {v}" for v, n in sorted(counts.items())) + ".\n\n")
+        f.write(table(results) + "\n")
 
 
 def main():
@@ -151,35 +176,33 @@ def main():
     ap.add_argument("--set", choices=["tiny", "matrix"], default="tiny")
     ap.add_argument("--only", default="")
     ap.add_argument("--ranks", type=int, default=2)
-    ap.add_argument("--timeout", type=float, default=0, help="seconds per case before SIGTERM (0: tiny 120, matrix 3600)")
+    ap.add_argument("--timeout", type=float, default=0, help="seconds per case before SIGTERM (0: tiny 120, matrix 1800)")
     ap.add_argument("--work", default="")
+    ap.add_argument("--rerun", action="store_true", help="run cases already in hard_cases.json again")
     a = ap.parse_args()
     tiny = a.set == "tiny"
-    timeout = a.timeout or (120 if tiny else 3600)
+    timeout = a.timeout or (120 if tiny else 1800)
     work = a.work or (os.path.join("/tmp", "cgc_hard") if not tiny else os.path.join(os.getcwd(), "hard_cases"))
+    cases = tiny_set() if tiny else matrix_set()
+    judged = {}
+    if not tiny and os.path.exists(os.path.join(HERE, "results", "hard_cases.json")):
+        with open(os.path.join(HERE, "results", "hard_cases.json")) as f:
+            judged = {r["name"]: r for r in json.load(f)}
     results = []
-    for case in tiny_set() if tiny else matrix_set():
+    for case in cases:
         if a.only not in case["name"]:
             continue
+        if not tiny and case["name"] in judged and not a.rerun:
+            continue
         out = os.path.join(work, case["name"].replace(" ", "_").replace("=", ""))
-        summary = os.path.join(out, "summary.json")
-        if not tiny and os.path.exists(summary) and os.path.exists(os.path.join(out, "wall.txt")):
-            with open(os.path.join(out, "wall.txt")) as f:
-                status, wall = (float(x) for x in f.read().split())
-            status = int(status)
-        else:
-            status, wall = run_case(a.build, case, a.ranks, out, timeout)
-            with open(os.path.join(out, "wall.txt"), "w") as f:
-                f.write(f"{status} {wall}\n")
-        r = judge(case, out, status, wall)
+        status, wall, timed_out = run_case(a.build, case, a.ranks, out, timeout)
+        r = judge(case, out, status, wall, timed_out, timeout)
+        r["ranks"] = a.ranks
         results.append(r)
         print(f"{r['verdict']:9s} {r['name']}: {r['why'] or 'ok'} ({r.get('states')} states, {wall:.1f} s)", flush=True)
-    if not tiny:
-        with open(os.path.join(HERE, "results", "hard_cases.json"), "w") as f:
-            json.dump(results, f, indent=1)
-        with open(os.path.join(HERE, "results", "hard_cases.md"), "w") as f:
-            f.write("# Hard cases\n\n`bench/hard_cases.py --set matrix` (2 ranks; wall on a shared 2-core machine).\n\n")
-            f.write(table(results) + "\n")
+        if not tiny:
+            judged[r["name"]] = r
+            save_matrix(cases, judged)
     sys.exit(1 if any(r["verdict"] == "FAIL" for r in results) else 0)
 
 
