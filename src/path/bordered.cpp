@@ -189,6 +189,7 @@ PetscErrorCode BorderedSystem::converged(SNES snes, PetscInt it, PetscReal xnorm
       self->floor_ = std::max(self->floor_, static_cast<double>(fnorm));
   }
   self->last_fnorm_ = fnorm;
+  if (it == 0) self->first_fnorm_ = fnorm;
   PetscFunctionReturn(0);
 }
 

@@ -54,10 +54,10 @@ PetscErrorCode TraceStrategy::advance(Outcome* outcome) {
   *outcome = Outcome::retry;
   PetscCall(try_step(ds, &c, &ok));
   if (!ok) {
+    failed_first_residual_ = {failed_first_residual_[1], c.first_residual};
     ds *= 0.5;
     if (ds < opt_.ds_min) {
-      diagnosis_ = "step size fell below ds_min = " + std::to_string(opt_.ds_min) +
-                   " after u = " + std::to_string(path_.back().u) + ": no converged state beyond it";
+      diagnosis_ = ds_min_diagnosis();
       PetscCall(VecCopy(Xk_, b_.state()));
       *outcome = Outcome::stop;
     }
@@ -81,6 +81,7 @@ PetscErrorCode TraceStrategy::advance(Outcome* outcome) {
     }
   }
   PetscCall(accept_traced(c));
+  failed_first_residual_ = {};
   PetscCall(record(landed ? target : nullptr));
   ds = next_step(ds, c.its, opt_.ds_min);
   PetscCall(locate_minimum());
@@ -93,9 +94,7 @@ PetscErrorCode TraceStrategy::after_state(bool* done) {
   const PathPoint& p = path_.back();
   PetscFunctionBeginUser;
   *done = true;
-  // Back below the start on the approach: the corrector turned onto the part already traced
-  // (a tangent oriented the wrong way at a sharp limit point). Stop rather than retrace it.
-  if (!retracting_ && p.u < u_started_) {
+  if (!retracting_ && retraces_approach()) {
     diagnosis_ = "the path turned back below its start (u = " + std::to_string(p.u) +
                  ") before reaching the turn: a limit point too sharp for the step control";
     PetscFunctionReturn(0);
@@ -110,6 +109,41 @@ PetscErrorCode TraceStrategy::after_state(bool* done) {
   }
   *done = false;
   PetscFunctionReturn(0);
+}
+
+// Back across the start on the approach at the start's load: the corrector turned onto the
+// part already traced (a tangent oriented the wrong way at a sharp limit point), to be stopped
+// rather than retraced. Strong adhesion's unstable branch after the jump-in goes below the start
+// too, on its way to the displacement-controlled pull-off, but crosses it at a load far from the
+// start's: that path goes on. On a retrace the load at the crossing, interpolated linearly
+// between the two states either side, is the approach's own to the interpolation error (a small
+// part of the range of P traced so far); the branches differ by a large part of it.
+bool TraceStrategy::retraces_approach() const {
+  constexpr double same_load = 0.05;  // of the range of P traced so far
+  const size_t n = path_.size();
+  if (n < 3) return false;
+  const PathPoint &a = path_[n - 2], &b = path_[n - 1];
+  if (!(b.u < u_started_ && a.u >= u_started_)) return false;
+  const double P_cross = a.P + (u_started_ - a.u) / (b.u - a.u) * (b.P - a.P);
+  const double P_start = path_.front().P;
+  double range = 0;
+  for (const PathPoint& q : path_) range = std::max(range, std::abs(q.P - P_start));
+  return std::abs(P_cross - P_start) <= same_load * range;
+}
+
+// Why the steps fell below ds_min. Along a smooth path the residual at the prediction shrinks
+// like ds^2 (ds^3 with the quadratic predictor) as the step is halved; a residual that does not
+// shrink (by less than shrink_least from one halving to the next) is not continuous in the
+// state there, and no shorter step can converge.
+std::string TraceStrategy::ds_min_diagnosis() const {
+  constexpr double shrink_least = 1.5;
+  std::string why = "step size fell below ds_min = " + std::to_string(opt_.ds_min) + " after u = " +
+                    std::to_string(path_.back().u) + ": no converged state beyond it";
+  const double longer = failed_first_residual_[0], shorter = failed_first_residual_[1];
+  if (shorter > 0 && longer > 0 && longer < shrink_least * shorter)
+    why += "; the residual at the prediction does not shrink with the step (" + std::to_string(longer) + " and " +
+           std::to_string(shorter) + " at the two shortest): the residual is not continuous in the state there";
+  return why;
 }
 
 // Two states at fixed u start the path; their secant is the first tangent, its length the first
@@ -195,6 +229,7 @@ PetscErrorCode TraceStrategy::parametrised_step(double ds, Candidate* c, const c
   // not let run past them.
   PetscCall(b_.limit_iterations(opt_.max_iterations));
   PetscCall(b_.solve(&c->its, ok));
+  c->first_residual = b_.first_residual();
   PetscCall(b_.limit_iterations(b_.max_iterations()));
   if (!*ok || c->its > opt_.max_iterations) {
     PetscCall(PetscInfo(b_.snes(), "step ds %g failed: converged %d after %d iterations\n", ds, (int)*ok, c->its));

@@ -181,6 +181,35 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
   CHECK(jumps[1].a_to > z_in);
 }
 
+TEST_CASE("a path started between its limit points passes below its start on the unstable branch") {
+  // Started at a u between the pull-off and the jump-in, the unstable branch after the jump-in
+  // goes back below the start on its way to the pull-off's limit point (as strong adhesion's
+  // does in the scenes), at a load far from the start's: the path goes on through it instead
+  // of taking it for a retrace of the approach.
+  const double z_in = limit_height(0.891, 3.0), z_off = limit_height(0.766, 0.891);
+  const double u_in = u_of_height(z_in), u_off = u_of_height(z_off);
+  REQUIRE(u_off < u_in - 0.5);  // room for a start between them
+  SpringsOnWall sys(3);
+  cgc::path::PathOptions opt = springs_path(0.02, 0.02);
+  opt.u_start = u_in - 0.5;
+  opt.limit_ds = 4e-4;
+  cgc::path::PathFollower path(sys, opt);
+  REQUIRE(path.setup() == 0);
+  REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; }, nullptr) == 0);
+  CAPTURE(path.diagnosis());
+  REQUIRE(path.completed());
+  const auto& pts = path.path();
+  double least_u = opt.u_start;  // on the approach
+  for (const auto& p : pts)
+    if (!p.retracting) least_u = std::min(least_u, p.u);
+  CHECK(least_u < opt.u_start - 0.4);  // the unstable branch went well below the start
+  // The same limit points as from a start far apart, to what limit_ds leaves (first test case).
+  const auto jumps = cgc::path::find_jumps(pts);
+  REQUIRE(jumps.size() == 2);
+  CHECK(jumps[0].u == Approx(u_in).margin(1e-4));
+  CHECK(jumps[1].u == Approx(u_off).margin(1e-4));
+}
+
 TEST_CASE("path follower turns at limit points that its steps jump over") {
   // Steps 10 times longer than above (ds_max 0.2, limit_ds 0.05): a step can land past a limit
   // point, where the tangent turns from the secant (such steps are repeated shorter) or the

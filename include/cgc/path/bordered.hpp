@@ -71,6 +71,8 @@ public:
   // the floor so far (0: not met), for a checkpoint, and set back from one.
   void converge_at_floor(bool on) { use_floor_ = on; }
   double residual_floor() const { return floor_; }
+  // The residual norm the last solve started from (at its prediction).
+  double first_residual() const { return first_fnorm_; }
   void set_residual_floor(double floor) { floor_ = floor; }
   void refactor_next() { rebuild_ = true; }  // the next Jacobian is factored afresh
   // SNES's iteration limit (its relative tolerance as set up); max_iterations(): as set up.
@@ -115,7 +117,7 @@ private:
   double damping_ = 0;
   Vec damping_weights_ = nullptr, anchor_ = nullptr;  // (not owned)
   bool give_up_stalled_ = false;
-  PetscReal last_fnorm_ = 0;
+  PetscReal last_fnorm_ = 0, first_fnorm_ = 0;
   PetscInt snes_max_its_ = 30;  // SNES's own limits (as set up and by -snes_*)
   PetscReal snes_rtol_ = 1e-8, snes_atol_ = 1e-8;
   bool use_floor_ = false;

@@ -33,6 +33,7 @@ struct Candidate {
   double det_sign = 0;     // the sign of the bordered determinant (0: unknown)
   double ds = 0;               // trace: the step's length ...
   double predictor_error = 0;  // ... and the distance of its prediction from the state (metric)
+  double first_residual = 0;   // the corrector's residual norm at the prediction
 };
 
 class Strategy {

@@ -6,6 +6,9 @@
 // whose end tangent turns from the secant are repeated shorter), and by the sign of the
 // bordered determinant where even a shortest step cannot tell; steps across a limit point are
 // repeated shorter down to limit_ds, which locates the jumps (find_jumps).
+#include <array>
+#include <string>
+
 #include "cgc/path/predictor.hpp"
 #include "cgc/path/strategy.hpp"
 
@@ -33,6 +36,8 @@ private:
   PetscErrorCode accept_traced(const Candidate& c);
   PetscErrorCode bend();
   bool crosses_limit(const Candidate& c) const;
+  bool retraces_approach() const;
+  std::string ds_min_diagnosis() const;
 
   OwnedVec Tc_;      // the tangent at the candidate state (raw_tangent)
   OwnedVec secant_;  // from the last accepted state to the candidate
@@ -41,6 +46,9 @@ private:
   Predictor predictor_;   // from the last state, its tangent and the state before
   double orientation_ = 0;  // sign of det[J; t^T] along the path (0: not known yet)
   double last_ds_ = 0;      // weighted length of the last accepted step
+  // The first residuals of the last two failed steps (the shorter last): how the residual at
+  // the prediction shrinks with the step (ds_min_diagnosis).
+  std::array<double, 2> failed_first_residual_{};
 };
 
 }  // namespace cgc::path
