@@ -194,6 +194,77 @@ TEST_CASE("Q2P1 small kinematics is the linearisation of the finite element at r
   CHECK(rel_error(K_fin, K0, m.mu()) < 1e-13);
 }
 
+namespace {
+
+// The element energy and pressures computed from their definition (q2p1.hpp), independently of
+// the kernel: 3x3 Gauss, F at each point from the Q2 map, theta the weighted least-squares fit
+// (QR on rows scaled by sqrt(dV)) of J by a + b R + c Z, the pressure the same fit of U'(theta).
+struct Definition {
+  double energy = 0;
+  std::array<double, 9> pressure;  // in the kernel's Gauss point order
+};
+
+Definition from_definition(const NeoHookean& m, Kinematics kin, const AxisymQ2Coords& X,
+                           const AxisymQ2Coords& x) {
+  Eigen::Matrix<double, 9, 3> A;
+  Eigen::Matrix<double, 9, 1> J, dV;
+  std::array<Mat3, 9> F;
+  for (int q = 0; q < 9; ++q) {
+    const Q2::Point xi = std::sqrt(0.6) * Q2::node(q);
+    const Q2::Values N = Q2::values(xi);
+    const Q2::Gradients dN = Q2::gradients(xi);
+    const Eigen::Matrix2d dX = X * dN.transpose(), dx = x * dN.transpose();
+    const double R = X.row(0).dot(N), Z = X.row(1).dot(N);
+    F[q] = Mat3::Zero();
+    F[q].topLeftCorner<2, 2>() = dx * dX.inverse();
+    F[q](2, 2) = x.row(0).dot(N) / R;
+    const double w = (xi(0) == 0 ? 8.0 : 5.0) / 9 * (xi(1) == 0 ? 8.0 : 5.0) / 9;
+    dV(q) = 2 * pi * R * dX.determinant() * w;
+    J(q) = kin == Kinematics::finite ? F[q].determinant() : 1 + (F[q] - Mat3::Identity()).trace();
+    A.row(q) = std::sqrt(dV(q)) * Eigen::RowVector3d(1.0, R, Z);
+  }
+  const auto fit = A.colPivHouseholderQr();
+  using Values = Eigen::Matrix<double, 9, 1>;
+  const Eigen::Vector3d theta_c = fit.solve(Values(dV.cwiseSqrt().cwiseProduct(J)));
+  Values dU;
+  Definition d;
+  for (int q = 0; q < 9; ++q) {
+    const double theta = A.row(q).dot(theta_c) / std::sqrt(dV(q)), e = theta - 1;
+    const Mat3 H = F[q] - Mat3::Identity();
+    const bool finite = kin == Kinematics::finite;
+    d.energy += dV(q) * (finite ? isochoric_energy(m, F[q]) + volumetric_energy(m, theta)
+                                : small_strain_deviatoric_energy(m, H) + 0.5 * m.K() * e * e);
+    dU(q) = finite ? volumetric_pressure(m, theta) : m.K() * e;
+  }
+  const Eigen::Vector3d p_c = fit.solve(Values(dV.cwiseSqrt().cwiseProduct(dU)));
+  for (int q = 0; q < 9; ++q) d.pressure[q] = A.row(q).dot(p_c) / std::sqrt(dV(q));
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("Q2P1 energy and pressure match their definition on a curved element", "[q2p1]") {
+  const int seed = GENERATE(range(1, 4));
+  const double nu = GENERATE(0.3, 0.4999);
+  const Kinematics kin = GENERATE(Kinematics::finite, Kinematics::small);
+  std::mt19937 gen(60 + seed);
+  AxisymQ2Coords X, x;
+  random_element(gen, X, x);
+  const NeoHookean m{1.0, nu};
+  double e;
+  AxisymQ2Vector f;
+  AxisymQ2P1Stress s;
+  REQUIRE(axisym_q2p1(m, kin, X, x, e, f) == ElementStatus::ok);
+  REQUIRE(axisym_q2p1_stress(m, kin, X, x, s) == ElementStatus::ok);
+  const Definition d = from_definition(m, kin, X, x);
+  CAPTURE(seed, nu, name(kin), e, d.energy);
+  // Two algorithms (normal equations in a scaled basis; QR in the raw one) for the same
+  // well-conditioned 9 x 3 fit: roundoff, relative to the energy and to the pressure scale K
+  // times the dilatation's spread (~0.3 here).
+  CHECK(rel_error(e, d.energy, 0.0) < 1e-12);
+  for (int q = 0; q < 9; ++q) CHECK(std::abs(s.pressure[q] - d.pressure[q]) < 1e-12 * m.K());
+}
+
 TEST_CASE("Q2P1 homogeneous stretch: energy is W(F) times the ring volume", "[q2p1]") {
   const double nu = GENERATE(0.3, 0.4999);
   const Kinematics kin = GENERATE(Kinematics::finite, Kinematics::small);
