@@ -3,11 +3,17 @@
 #include <cmath>
 #include <limits>
 
+#include "bulk_point.hpp"
+
 #include "cgc/element/shape.hpp"
 
 namespace cgc::element {
 
 namespace {
+using bulk::point_stress;
+using bulk::volumetric;
+using bulk::Volumetric;
+
 constexpr double gauss_abscissa = 0.57735026918962576451;  // 1/sqrt(3): 2-point Gauss-Legendre
 
 constexpr int flat(int i, int j) { return 3 * i + j; }
@@ -125,20 +131,6 @@ struct Axisym {
   static void complete_tangent(Matrix&) {}  // add_tangent fills all of K
 };
 
-// The condensed volumetric energy of the element as a function of theta, with its derivatives:
-// finite (E8) U(theta); small K/2 (theta - 1)^2.
-struct Volumetric {
-  double U, dU, d2U;
-};
-
-Volumetric volumetric(const model::NeoHookean& m, Kinematics kin, double theta) {
-  if (kin == Kinematics::finite)
-    return {model::volumetric_energy(m, theta), model::volumetric_pressure(m, theta),
-            model::volumetric_modulus(m, theta)};
-  const double K = m.K(), e = theta - 1.0;
-  return {0.5 * K * e * e, K * e, K};
-}
-
 // Reference geometry and deformation at the Gauss points, reference volume V and current
 // (finite) or linearised (small) volume v.
 template <class El>
@@ -212,12 +204,6 @@ ElementStatus evaluate(const model::NeoHookean& m, Kinematics kin, const typenam
     *K += (vol.d2U / s.V) * b * b.transpose();
   }
   return ElementStatus::ok;
-}
-
-Mat3 point_stress(const model::NeoHookean& m, Kinematics kin, double pressure, const Mat3& F) {
-  const Mat3 I = Mat3::Identity();
-  if (kin == Kinematics::small) return pressure * I + model::small_strain_deviatoric_stress(m, F - I);
-  return pressure * I + isochoric_cauchy_stress(m, F);
 }
 
 template <class El, int NG>

@@ -3,11 +3,17 @@
 #include <cmath>
 #include <limits>
 
+#include "bulk_point.hpp"
+
 #include "cgc/element/shape_q2.hpp"
 
 namespace cgc::element {
 
 namespace {
+using bulk::point_stress;
+using bulk::volumetric;
+using bulk::Volumetric;
+
 using Shape = BiquadraticQuad;
 using Coords = AxisymQ2Coords;
 using Vector = AxisymQ2Vector;
@@ -76,20 +82,6 @@ Eigen::Matrix<double, 5, 5> active_part(const model::Mat9& A) {
   for (int r = 0; r < 5; ++r)
     for (int c = 0; c < 5; ++c) A5(r, c) = A(active[r], active[c]);
   return A5;
-}
-
-// The volumetric energy density as a function of theta, with its derivatives: finite (E8)
-// U(theta); small K/2 (theta - 1)^2.
-struct Volumetric {
-  double U, dU, d2U;
-};
-
-Volumetric volumetric(const model::NeoHookean& m, Kinematics kin, double theta) {
-  if (kin == Kinematics::finite)
-    return {model::volumetric_energy(m, theta), model::volumetric_pressure(m, theta),
-            model::volumetric_modulus(m, theta)};
-  const double K = m.K(), e = theta - 1.0;
-  return {0.5 * K * e * e, K * e, K};
 }
 
 // Reference geometry, deformation and the dilatation J (finite det F, small 1 + tr(grad u)) at
@@ -223,12 +215,6 @@ ElementStatus evaluate(const model::NeoHookean& m, Kinematics kin, const Coords&
   return ElementStatus::ok;
 }
 
-Mat3 point_stress(const model::NeoHookean& m, Kinematics kin, double pressure, const Mat3& F) {
-  const Mat3 I = Mat3::Identity();
-  if (kin == Kinematics::small)
-    return pressure * I + model::small_strain_deviatoric_stress(m, F - I);
-  return pressure * I + model::isochoric_cauchy_stress(m, F);
-}
 }  // namespace
 
 ElementStatus axisym_q2p1(const model::NeoHookean& mat, Kinematics kin, const AxisymQ2Coords& X,
