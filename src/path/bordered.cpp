@@ -193,6 +193,24 @@ PetscErrorCode BorderedSystem::converged(SNES snes, PetscInt it, PetscReal xnorm
   PetscFunctionReturn(0);
 }
 
+// A line search that cannot lower a residual within floor_most of -snes_atol has met the
+// roundoff floor before it was learned (the first solves of a run, where SNES's step test did not
+// end them: small strain at nu = 0.499 stalls at 4e-8 E r0^2 with atol 1e-8): the residual of the
+// state it left is the floor.
+PetscErrorCode BorderedSystem::accept_at_floor(SNESConvergedReason* reason) {
+  Vec F;
+  PetscReal fnorm;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetFunction(snes_, &F, nullptr, nullptr));
+  PetscCall(SNESComputeFunction(snes_, X_, F));
+  PetscCall(VecNorm(F, NORM_2, &fnorm));
+  if (fnorm > snes_atol_ && fnorm < floor_most * snes_atol_) {
+    floor_ = std::max(floor_, static_cast<double>(fnorm));
+    *reason = SNES_CONVERGED_FNORM_ABS;
+  }
+  PetscFunctionReturn(0);
+}
+
 // c(X): u - u_target, or the held entry of the deformation less its predicted value.
 PetscErrorCode BorderedSystem::constraint(Vec X, double u, double* c) {
   PetscFunctionBeginUser;
@@ -295,6 +313,7 @@ PetscErrorCode BorderedSystem::solve(int* its, bool* ok) {
     PetscCall(SNESSolve(snes_, nullptr, X_));
     PetscCall(SNESGetConvergedReason(snes_, &reason));
   }
+  if (reason == SNES_DIVERGED_LINE_SEARCH && use_floor_) PetscCall(accept_at_floor(&reason));
   PetscCall(SNESGetIterationNumber(snes_, &n));
   *its = static_cast<int>(n);
   *ok = reason > 0;

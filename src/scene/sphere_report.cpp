@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
 
 #include "cgc/assembly/field_sampler.hpp"
 #include "cgc/core/options.hpp"
@@ -10,6 +13,12 @@ namespace cgc::scene {
 
 namespace {
 double gap() { return model::equilibrium_gap(model::InteractionLaw{}); }
+
+std::string format_e(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6e", v);
+  return text;
+}
 }  // namespace
 
 MaugisByContactRadius maugis_by_contact_radius(const model::maugis::Model& model, double a_max) {
@@ -40,7 +49,7 @@ MaugisComparison compare_with_maugis(const std::vector<path::PathPoint>& path, c
   MaugisComparison c;
   const MaugisByContactRadius m = maugis_by_contact_radius(model, 0.6 * R);
   const double Pc = std::abs(model.load_control_pulloff().P);
-  c.pulloff_load = 1e300;
+  c.pulloff_load = std::numeric_limits<double>::infinity();
   for (const path::PathPoint& p : minima) c.pulloff_load = std::min(c.pulloff_load, p.P);
   for (const path::PathPoint& p : path) {
     c.pulloff_load = std::min(c.pulloff_load, p.P);
@@ -50,6 +59,7 @@ MaugisComparison compare_with_maugis(const std::vector<path::PathPoint>& path, c
     c.u_error_max = std::max(c.u_error_max, std::abs(p.u - uM) / R);
     ++c.compared_states;
   }
+  if (!std::isfinite(c.pulloff_load)) c.pulloff_load = std::numeric_limits<double>::quiet_NaN();  // no state
   for (const path::Jump& j : jumps) {
     if (j.kind == path::Jump::Kind::pull_off && !c.has_pulloff_displacement) {
       c.pulloff_displacement = std::isfinite(j.P_limit) ? j.P_limit : j.P_from;  // at the limit point if known
@@ -199,8 +209,10 @@ PetscErrorCode SphereReport::finish(assembly::Problem& problem, const path::Path
   // Recorded in path order; ParaView wants the state values increasing.
   std::sort(fields_.begin(), fields_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   if (!fields_.empty()) PetscCall(guard(comm_, [&] { io::write_xdmf(comm_, dir_ + "fields", fields_); }));
-  PetscCall(PetscPrintf(comm_, "sphere: %s; pull-off P/(E R0^2) = %.6e (Maugis %.6e), %ld Newton iterations, %.1f s\n",
-                        path.completed() ? "completed" : path.diagnosis().c_str(), c.pulloff_load / F, pl.P / F, its,
+  const std::string least = std::isnan(c.pulloff_load) ? std::string("no state, so no pull-off")
+                                                       : "pull-off P/(E R0^2) = " + format_e(c.pulloff_load / F);
+  PetscCall(PetscPrintf(comm_, "sphere: %s; %s (Maugis %.6e), %ld Newton iterations, %.1f s\n",
+                        path.completed() ? "completed" : path.diagnosis().c_str(), least.c_str(), pl.P / F, its,
                         wall_seconds));
   PetscCall(report_pairing(path.path()));
   PetscFunctionReturn(0);

@@ -210,6 +210,63 @@ TEST_CASE("a path started between its limit points passes below its start on the
   CHECK(jumps[1].u == Approx(u_off).margin(1e-4));
 }
 
+namespace {
+// The springs with a residual that cannot fall below `floor`: a rough term of that size, as
+// roundoff in the assembled residual of a large nearly incompressible body (the sphere scene at
+// nu = 0.499, small strain: 4e-8 E r0^2), above SNES's absolute tolerance of 1e-8.
+class RoughSprings : public SpringsOnWall {
+public:
+  RoughSprings(PetscInt n_local, double floor) : SpringsOnWall(n_local), floor_(floor) {}
+  PetscErrorCode residual(Vec x, double u, Vec r, bool* dom) override {
+    const PetscScalar* z;
+    PetscScalar* out;
+    PetscInt n;
+    PetscFunctionBeginUser;
+    PetscCall(SpringsOnWall::residual(x, u, r, dom));
+    PetscCall(VecGetLocalSize(x, &n));
+    PetscCall(VecGetArrayRead(x, &z));
+    PetscCall(VecGetArray(r, &out));
+    for (PetscInt i = 0; i < n; ++i) out[i] += floor_ * std::sin(1e9 * PetscRealPart(z[i]));
+    PetscCall(VecRestoreArray(r, &out));
+    PetscCall(VecRestoreArrayRead(x, &z));
+    PetscFunctionReturn(0);
+  }
+
+private:
+  double floor_;
+};
+}  // namespace
+
+TEST_CASE("a residual floor above -snes_atol is met from the first state on, with the floor on") {
+  // The first solve has no floor learned yet: Newton stalls at the rough term and its line
+  // search fails; with the floor on that state is taken as converged at its floor (and the floor
+  // learned), so the path starts and completes; without it no state converges.
+  const bool floor_on = GENERATE(true, false);
+  CAPTURE(floor_on);
+  RoughSprings sys(3, 4e-8);
+  cgc::path::PathOptions opt = springs_path(0.02, 0.02);
+  opt.residual_floor = floor_on;
+  opt.limit_ds = 4e-4;
+  cgc::path::PathFollower path(sys, opt);
+  REQUIRE(path.setup() == 0);
+  REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; }, nullptr) == 0);
+  CAPTURE(path.diagnosis());
+  if (!floor_on) {  // the path does not get past its two starting states
+    CHECK_FALSE(path.completed());
+    CHECK(path.path().size() < 2);
+    return;
+  }
+  REQUIRE(path.completed());
+  // Still the springs' path: a state accepted at the floor (within floor_margin = 2 of it, with
+  // the rough term itself 4e-8 per mass) has a residual of at most 1.2e-7 per mass, which moves
+  // u(z) = H - z + T(z)/k by at most 1.2e-7 / k = 2.4e-7.
+  for (const auto& p : path.path()) CHECK(std::abs(u_of_height(p.a) - p.u) < 2.5e-7);
+  const auto jumps = cgc::path::find_jumps(path.path());
+  REQUIRE(jumps.size() == 2);
+  CHECK(jumps[0].kind == cgc::path::Jump::Kind::jump_in);
+  CHECK(jumps[1].kind == cgc::path::Jump::Kind::pull_off);
+}
+
 TEST_CASE("path follower turns at limit points that its steps jump over") {
   // Steps 10 times longer than above (ds_max 0.2, limit_ds 0.05): a step can land past a limit
   // point, where the tangent turns from the secant (such steps are repeated shorter) or the

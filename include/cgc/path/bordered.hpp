@@ -83,6 +83,7 @@ private:
   enum class Mode { displacement, local };
   static PetscErrorCode form_function(SNES, Vec X, Vec F, void* ctx);
   static PetscErrorCode form_jacobian(SNES, Vec X, Mat J, Mat P, void* ctx);
+  PetscErrorCode accept_at_floor(SNESConvergedReason* reason);
   static PetscErrorCode converged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal step, PetscReal fnorm,
                                   SNESConvergedReason* reason, void* ctx);
   PetscErrorCode create_solver();
