@@ -174,6 +174,17 @@ TEST_CASE("path follower traces an S-shaped path through both limit points") {
   // the sampled limit lies within 130 * limit_ds^2 / 2 = 1e-5 of the true one.
   CHECK(jumps[0].u == Approx(u_of_height(z_in)).margin(1e-4));
   CHECK(jumps[1].u == Approx(u_of_height(z_off)).margin(1e-4));
+  // The load at each limit point, T at its height, located by the parabola u(P) through three
+  // states around it: the extremum of a parabola through points dP apart is off by
+  // ~ |u_PPP / (6 u_PP)| dP^2, here dP ~ 5e-3 (what the last stable state's own load P_from
+  // misses by) and the coefficient ~2 for this law (measured errors 2e-6 to 7e-5): within 1e-4,
+  // and never further than the sampled P_from.
+  for (size_t i = 0; i < 2; ++i) {
+    const double P_exact = cgc::model::surface_traction(law, i == 0 ? z_in : z_off).value;
+    CAPTURE(i, jumps[i].P_limit - P_exact, jumps[i].P_from - P_exact);
+    CHECK(jumps[i].P_limit == Approx(P_exact).margin(1e-4));
+    CHECK(std::abs(jumps[i].P_limit - P_exact) < std::abs(jumps[i].P_from - P_exact));
+  }
   CHECK(jumps[0].landed);
   CHECK(jumps[1].landed);
   // The jump-in lands in contact (below the pull-off height), the pull-off lands far away.

@@ -22,8 +22,9 @@ struct PathPoint {
 
 // A jump of the displacement-controlled experiment: at the limit point u the state leaves
 // (P_from, a_from) for the stable state at the same u (P_to, a_to). P_limit: P at the limit
-// point itself, extrapolated from the states before it along their softening (Following::jump;
-// NaN where the last two states do not extrapolate to a limit point within reach).
+// point itself: in a traced path located between the states either side of it (find_jumps: the
+// extremum of u(P) through three neighbouring states), in Following::jump extrapolated from the
+// states before it along their softening; NaN where neither reaches it.
 struct Jump {
   enum class Kind { jump_in, pull_off };  // on approach, on retraction
   Kind kind = Kind::jump_in;
