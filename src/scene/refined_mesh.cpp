@@ -4,9 +4,12 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
+#include "cgc/core/math.hpp"
 #include "cgc/mesh/faces.hpp"
 
 namespace cgc::scene {
@@ -48,8 +51,23 @@ void transition_quads(const std::vector<double>& s, double zt, double zb, std::v
   }
 }
 
+double signed_area(const SectionQuad& q) {
+  double a = 0;
+  for (int k = 0; k < 4; ++k) a += q[k].s * q[(k + 1) % 4].z - q[(k + 1) % 4].s * q[k].z;
+  return 0.5 * a;
+}
+
+// The same quad counterclockwise, its first corner kept.
+SectionQuad counterclockwise(SectionQuad q) {
+  if (signed_area(q) < 0) std::swap(q[1], q[3]);
+  return q;
+}
+
+using Point3 = std::array<double, 3>;
+
 // Cells by their corner positions; nodes at one position are one node (the positions come from
-// the same line arrays, so shared corners are bitwise equal; the key rounds to 1e-9 R0 anyway).
+// the same line arrays and the same arithmetic, so shared corners are bitwise equal; the key rounds
+// to 1e-9 R0 anyway).
 class FilmBuilder {
 public:
   FilmBuilder(int dim, double tol) : tol_(tol) { mesh_.dim = dim; }
@@ -58,30 +76,36 @@ public:
     for (const SectionPoint& p : q) mesh_.cells.push_back(node({p.s, p.z, 0}));
     mesh_.cell_body.push_back(film_body);
   }
-  // The section quad swept between e0 < e1: along y with s = x (along_y), or along x with s = y.
-  // Either way the hexahedron's (xi, eta, zeta) frame is right-handed when the quad is
-  // counterclockwise, so the extruded cell is positively oriented.
-  void add_extruded(const SectionQuad& q, double e0, double e1, bool along_y) {
-    auto at = [&](const SectionPoint& p, double e) {
-      return along_y ? std::array<double, 3>{p.s, e, p.z} : std::array<double, 3>{e, p.s, p.z};
-    };
-    const std::array<std::array<double, 3>, 8> corners =
-        along_y ? std::array<std::array<double, 3>, 8>{at(q[0], e0), at(q[1], e0), at(q[1], e1), at(q[0], e1),
-                                                       at(q[3], e0), at(q[2], e0), at(q[2], e1), at(q[3], e1)}
-                : std::array<std::array<double, 3>, 8>{at(q[0], e0), at(q[0], e1), at(q[1], e1), at(q[1], e0),
-                                                       at(q[3], e0), at(q[3], e1), at(q[2], e1), at(q[2], e0)};
-    for (const auto& x : corners) mesh_.cells.push_back(node(x));
+  // The hexahedron of corners c in kernel order (0-3 a face counterclockwise, 4-7 above them),
+  // mirrored across its second axis if that order is left-handed.
+  void add_hex(std::array<Point3, 8> c) {
+    auto edge = [&](int a, int b) { return Vec3(c[b][0] - c[a][0], c[b][1] - c[a][1], c[b][2] - c[a][2]); };
+    if (edge(0, 1).cross(edge(0, 3)).dot(edge(0, 4)) < 0) c = {c[3], c[2], c[1], c[0], c[7], c[6], c[5], c[4]};
+    for (const Point3& x : c) mesh_.cells.push_back(node(x));
     mesh_.cell_body.push_back(film_body);
   }
-  void add_swept(const std::vector<SectionQuad>& quads, const std::vector<double>& e, bool along_y) {
-    for (size_t j = 0; j + 1 < e.size(); ++j)
-      for (const SectionQuad& q : quads) add_extruded(q, e[j], e[j + 1], along_y);
+  // The section quad q (counterclockwise in (x, z)) swept along y over each interval of `y`.
+  void add_swept(const SectionQuad& q, const std::vector<double>& y) {
+    auto at = [](const SectionPoint& p, double e) { return Point3{p.s, e, p.z}; };
+    for (size_t j = 0; j + 1 < y.size(); ++j)
+      add_hex({at(q[0], y[j]), at(q[1], y[j]), at(q[1], y[j + 1]), at(q[0], y[j + 1]), at(q[3], y[j]), at(q[2], y[j]),
+               at(q[2], y[j + 1]), at(q[3], y[j + 1])});
   }
-  int num_cells() const { return mesh_.num_cells(); }
+  // A chord cell (inner side q[0] q[1], outer q[3] q[2]) swept with the (y, -across) template
+  // quads `t`: a template point (y, -v) lies at y, a fraction v across the chord on its rung.
+  void add_chord(const SectionQuad& q, const std::vector<SectionQuad>& t) {
+    auto at = [&](const SectionPoint& p, int e) {
+      const SectionPoint& in = q[e], out = q[3 - e];
+      const double v = -p.z;
+      return Point3{(1 - v) * in.s + v * out.s, p.s, (1 - v) * in.z + v * out.z};
+    };
+    for (const SectionQuad& tq : t)
+      add_hex({at(tq[0], 0), at(tq[1], 0), at(tq[1], 1), at(tq[0], 1), at(tq[3], 0), at(tq[2], 0), at(tq[2], 1), at(tq[3], 1)});
+  }
   mesh::CellMesh& mesh() { return mesh_; }
 
 private:
-  int node(const std::array<double, 3>& x) {
+  int node(const Point3& x) {
     const auto key = std::make_tuple(std::llround(x[0] / tol_), std::llround(x[1] / tol_), std::llround(x[2] / tol_));
     const auto it = index_.find(key);
     if (it != index_.end()) return it->second;
@@ -96,30 +120,177 @@ private:
   std::map<std::tuple<long long, long long, long long>, int> index_;
 };
 
-// The layers from the surface down: n0 layers of each level's size h_l = 3^l refine_h, then its
-// transition, while level l + 1 is no coarser than the -mesh size R0/N and a transition and three
-// of its layers still fit; the last level fills the film to the substrate.
-std::vector<FilmLayer> film_layers(const IndentMeshOptions& o, int* levels) {
-  const double h = o.refine_h, coarsest = o.R0 / o.elements_per_R0;
-  const double transition = o.axisymmetric ? 2.0 : 4.0;  // 2 h_l per template sheet
-  const int n0 = std::max(1, static_cast<int>(std::lround(o.refine_depth * o.R0 / h)));
-  std::vector<FilmLayer> layers;
-  double depth = 0;
-  for (int l = 0;; ++l) {
-    const double hl = h * power_of_3(l), band = n0 * hl;
-    const bool coarsen = 3 * hl <= coarsest * (1 + 1e-9) && depth + band + (transition + 3) * hl <= o.R0 * (1 - 1e-9);
-    if (!coarsen) {
-      const double rest = o.R0 - depth;
-      const int k = std::max(1, static_cast<int>(std::lround(rest / hl)));
-      for (int i = 0; i < k; ++i) layers.push_back({l, depth + rest * i / k, i + 1 == k ? o.R0 : depth + rest * (i + 1) / k, false});
-      *levels = l;
-      return layers;
-    }
-    for (int i = 0; i < n0; ++i) layers.push_back({l, depth + i * hl, depth + (i + 1) * hl, false});
-    depth += band;
-    layers.push_back({l, depth, depth + transition * hl, true});
-    depth += transition * hl;
+// The section's quads into a plan, corners shared by position as in FilmBuilder.
+class SectionBuilder {
+public:
+  SectionBuilder(RefinedFilmPlan& plan, double tol) : plan_(plan), tol_(tol) {}
+  void add(const SectionQuad& q, int level) { add_cell(counterclockwise(q), level, false); }
+  void add_chord(const SectionQuad& q, int level) { add_cell(q, level, true); }
+
+private:
+  void add_cell(const SectionQuad& q, int level, bool chord) {
+    SectionCell c{{0, 0, 0, 0}, level, chord};
+    for (int k = 0; k < 4; ++k) c.corners[k] = node(q[k]);
+    plan_.cells.push_back(c);
   }
+  int node(const SectionPoint& p) {
+    const auto key = std::make_pair(std::llround(p.s / tol_), std::llround(p.z / tol_));
+    const auto it = index_.find(key);
+    if (it != index_.end()) return it->second;
+    const int id = static_cast<int>(plan_.points.size());
+    plan_.points.push_back({p.s, p.z});
+    index_.emplace(key, id);
+    return id;
+  }
+
+  RefinedFilmPlan& plan_;
+  double tol_;
+  std::map<std::pair<long long, long long>, int> index_;
+};
+
+// The lines of the section built so far: the box [0, s.back()] x [0, d.back()] (d the depth).
+struct Frontier {
+  std::vector<double> s, d;
+};
+
+// The cells of the tensor grid s x d outside the box [0, s_in] x [0, d_in].
+void add_tensor(SectionBuilder& sb, const Frontier& f, double s_in, double d_in, int level, double tol) {
+  for (size_t j = 0; j + 1 < f.d.size(); ++j)
+    for (size_t i = 0; i + 1 < f.s.size(); ++i)
+      if (f.s[i] > s_in - tol || f.d[j] > d_in - tol)
+        sb.add({{{f.s[i], -f.d[j + 1]}, {f.s[i + 1], -f.d[j + 1]}, {f.s[i + 1], -f.d[j]}, {f.s[i], -f.d[j]}}}, level);
+}
+
+// Level l's 2D transition around the frontier box: the template under it (coarsening s), turned
+// on its side beside it (coarsening the depth), the corner square; then, in 3D, the chord that
+// coarsens y, a layer `chord` across wrapping all that, its corner turned by a diagonal rung.
+void add_transition(SectionBuilder& sb, Frontier& f, double t, double chord, int level) {
+  const double S = f.s.back(), D = f.d.back();
+  std::vector<SectionQuad> quads;
+  transition_quads(f.s, -D, -(D + t), quads);
+  for (const SectionQuad& q : quads) sb.add(q, level);
+  quads.clear();
+  transition_quads(f.d, 0, -1, quads);  // (depth, -across) mapped to (S + across t, -depth)
+  for (SectionQuad q : quads) {
+    for (SectionPoint& p : q) p = {S - p.z * t, -p.s};
+    sb.add(q, level);
+  }
+  sb.add({{{S, -(D + t)}, {S + t, -(D + t)}, {S + t, -D}, {S, -D}}}, level);
+  f.s = every(f.s, 3);
+  f.s.push_back(S + t);
+  f.d = every(f.d, 3);
+  f.d.push_back(D + t);
+  if (chord == 0) return;
+  const double Sc = S + t, Dc = D + t;
+  for (size_t j = 0; j + 1 < f.d.size(); ++j) {  // down the side s = Sc
+    const double out = j + 2 == f.d.size() ? Dc + chord : f.d[j + 1];
+    sb.add_chord({{{Sc, -f.d[j]}, {Sc, -f.d[j + 1]}, {Sc + chord, -out}, {Sc + chord, -f.d[j]}}}, level);
+  }
+  for (size_t i = 0; i + 1 < f.s.size(); ++i) {  // along the bottom, out from the axis
+    const double out = i + 2 == f.s.size() ? Sc + chord : f.s[i + 1];
+    sb.add_chord({{{f.s[i], -Dc}, {f.s[i + 1], -Dc}, {out, -(Dc + chord)}, {f.s[i], -(Dc + chord)}}}, level);
+  }
+  // Its outer side has the inner side's lines, the corner's moved out along the diagonal.
+  f.s.back() = Sc + chord;
+  f.d.back() = Dc + chord;
+}
+
+// The count of cells of size h beyond `lines` that makes them a multiple of 3, at least n.
+int band_cells(const std::vector<double>& lines, int n) {
+  int m = n;
+  while ((static_cast<int>(lines.size()) - 1 + m) % 3 != 0) ++m;
+  return m;
+}
+
+void extend_by(std::vector<double>& lines, int cells, double h) {
+  const double base = lines.back();
+  for (int i = 1; i <= cells; ++i) lines.push_back(base + i * h);
+}
+
+// Lines of about size h from lines.back() to `end`, the last one `end`.
+void extend_to(std::vector<double>& lines, double end, double h) {
+  const double base = lines.back(), rest = end - base;
+  if (rest <= 1e-9 * end) return;
+  const int k = std::max(1, static_cast<int>(std::lround(rest / h)));
+  for (int i = 1; i <= k; ++i) lines.push_back(i == k ? end : base + rest * i / k);
+}
+
+// k h, k the multiple of 3 nearest to length / h (at least 3, at most what fits in `room`).
+int cells_multiple_of_3(double length, double h, double room) {
+  const int most = std::max(3, 3 * static_cast<int>(std::floor(room / h / 3 + 1e-9)));
+  return std::min(most, std::max(3, 3 * static_cast<int>(std::lround(length / h / 3))));
+}
+
+std::vector<double> uniform_lines(double length, int n) {
+  std::vector<double> x(n + 1);
+  for (int i = 0; i <= n; ++i) x[i] = length * i / n;
+  return x;
+}
+
+// The section: the fine box, then per level its transition and a band of n0 cells of the next
+// size beyond, while the next size is no coarser than the -mesh size and a band, a transition and
+// a cell of the size after it still fit; the last level fills the film.
+void build_section(const IndentMeshOptions& o, RefinedFilmPlan& plan) {
+  const double h = o.refine_h, W = o.width * o.R0, H = o.R0, coarsest = o.R0 / o.elements_per_R0, tol = 1e-9 * o.R0;
+  const bool film3d = !o.axisymmetric;
+  const int n0 = cells_multiple_of_3(o.refine_depth * H, h, H - h);
+  const int nx = cells_multiple_of_3(o.refine_radius * o.R0, h, W);
+  SectionBuilder sb(plan, tol);
+  Frontier f{uniform_lines(nx * h, nx), uniform_lines(n0 * h, n0)};
+  plan.fine_width = f.s.back();
+  plan.fine_depth = f.d.back();
+  add_tensor(sb, f, 0, 0, 0, tol);
+  for (int l = 0;; ++l) {
+    const double hl = h * power_of_3(l), T = (film3d ? 4 : 2) * hl;
+    const int ms = l == 0 ? 0 : band_cells(f.s, n0), md = l == 0 ? 0 : band_cells(f.d, n0);
+    const bool coarsen = 3 * hl <= coarsest * (1 + 1e-9) && f.s.back() + ms * hl + T + 3 * hl <= W * (1 + 1e-9) &&
+                         f.d.back() + md * hl + T + 3 * hl <= H * (1 + 1e-9);
+    const double S = f.s.back(), D = f.d.back();
+    if (!coarsen) {
+      extend_to(f.s, W, hl);
+      extend_to(f.d, H, hl);
+      add_tensor(sb, f, S, D, l, tol);
+      plan.levels = l;
+      return;
+    }
+    extend_by(f.s, ms, hl);
+    extend_by(f.d, md, hl);
+    add_tensor(sb, f, S, D, l, tol);
+    add_transition(sb, f, 2 * hl, film3d ? 2 * hl : 0, l);
+  }
+}
+
+// The 3D film's y lines per level (see the header).
+std::vector<std::vector<double>> film_y_lines(const IndentMeshOptions& o, const RefinedFilmPlan& plan) {
+  const double W = o.width * o.R0, h = o.refine_h;
+  if (plan.levels == 0) return {uniform_lines(W, std::max(1, static_cast<int>(std::lround(W / h))))};
+  const std::vector<double> y1 = lateral_lines(W, 3 * h, plan.fine_width, o.growth, power_of_3(plan.levels - 1));
+  std::vector<double> y0{0.0};
+  for (size_t i = 0; i + 1 < y1.size(); ++i) {
+    if (y1[i + 1] <= plan.fine_width * (1 + 1e-9))
+      for (int k = 1; k < 3; ++k) y0.push_back(y1[i] + (y1[i + 1] - y1[i]) * k / 3);
+    y0.push_back(y1[i + 1]);
+  }
+  std::vector<std::vector<double>> y{y0, y1};
+  for (int l = 2; l <= plan.levels; ++l) y.push_back(every(y1, power_of_3(l - 1)));
+  return y;
+}
+
+// The (y, -across) quads of a y-coarsening chord: per coarse edge the four-quad template where it
+// holds three fine edges, a single quad where it holds one.
+std::vector<SectionQuad> chord_template(const std::vector<double>& fine, const std::vector<double>& coarse) {
+  std::vector<SectionQuad> out;
+  size_t i = 0;
+  for (size_t j = 0; j + 1 < coarse.size(); ++j) {
+    size_t k = i;
+    while (k + 1 < fine.size() && fine[k] < coarse[j + 1] - 1e-9 * coarse.back()) ++k;
+    const std::vector<double> edge(fine.begin() + i, fine.begin() + k + 1);
+    if (k - i == 3) transition_quads(edge, 0, -1, out);
+    else if (k - i == 1) uniform_quads(edge, 0, -1, out);
+    else throw std::logic_error("refined film: y lines of consecutive levels do not nest by 3");
+    i = k;
+  }
+  return out;
 }
 
 // The side conditions of indent_scene_mesh, by position: symmetry planes (the axis), far sides,
@@ -176,27 +347,27 @@ std::vector<double> lateral_lines(double length, double h, double uniform_length
 RefinedFilmPlan refined_film_plan(const IndentMeshOptions& o) {
   if (!(o.refine_h > 0)) throw std::invalid_argument("refined_film_plan: needs -refine_h > 0");
   RefinedFilmPlan plan;
-  plan.layers = film_layers(o, &plan.levels);
-  plan.lateral = lateral_lines(o.width * o.R0, o.refine_h, o.refine_radius * o.R0, o.growth, power_of_3(plan.levels));
+  build_section(o, plan);
+  if (!o.axisymmetric) plan.y_lines = film_y_lines(o, plan);
   return plan;
 }
 
 long long refined_film_nodes(const RefinedFilmPlan& plan, bool axisymmetric) {
-  const long long N0 = static_cast<long long>(plan.lateral.size()) - 1;
-  auto cells = [&](int l) { return N0 / power_of_3(l); };
-  auto plane = [&](int l) { return axisymmetric ? cells(l) + 1 : (cells(l) + 1) * (cells(l) + 1); };
-  long long nodes = plane(0);
-  for (const FilmLayer& layer : plan.layers) {
-    const int l = layer.level;
-    if (!layer.transition) {
-      nodes += plane(l);
-    } else if (axisymmetric) {
-      nodes += 2 * cells(l + 1) + plane(l + 1);  // the mid-height nodes and the bottom line
-    } else {  // sheet one's mid-height nodes and bottom plane, then sheet two's
-      const long long fine = cells(l) + 1, coarse = cells(l + 1) + 1;
-      nodes += 2 * cells(l + 1) * fine + coarse * fine + 2 * cells(l + 1) * coarse + plane(l + 1);
-    }
+  if (axisymmetric) return static_cast<long long>(plan.points.size());
+  // A section point carries the y lines of the finest level among its cells (they nest); a chord
+  // adds, on each of its rungs, two mid-height nodes per coarsened y edge (three fine lines less
+  // one coarse line, each coarse edge removing two).
+  std::vector<int> level(plan.points.size(), plan.levels);
+  std::vector<std::set<std::pair<int, int>>> rungs(plan.levels + 1);
+  for (const SectionCell& c : plan.cells) {
+    for (int k = 0; k < 4; ++k) level[c.corners[k]] = std::min(level[c.corners[k]], c.level + (c.chord && k >= 2 ? 1 : 0));
+    if (!c.chord) continue;
+    for (int k = 0; k < 2; ++k) rungs[c.level].insert({c.corners[k], c.corners[3 - k]});
   }
+  long long nodes = 0;
+  for (int l : level) nodes += static_cast<long long>(plan.y_lines[l].size());
+  for (int l = 0; l < plan.levels; ++l)
+    nodes += static_cast<long long>(rungs[l].size()) * static_cast<long long>(plan.y_lines[l].size() - plan.y_lines[l + 1].size());
   return nodes;
 }
 
@@ -204,32 +375,25 @@ mesh::CellMesh refined_film_mesh(const IndentMeshOptions& o) {
   o.validate();
   const RefinedFilmPlan plan = refined_film_plan(o);
   FilmBuilder fb(o.axisymmetric ? 2 : 3, 1e-9 * o.R0);
-  std::vector<int> top_cells;
-  for (const FilmLayer& layer : plan.layers) {
-    const std::vector<double> fine = every(plan.lateral, power_of_3(layer.level));
-    const double zt = -layer.top, zb = -layer.bottom, zm = 0.5 * (zt + zb);
-    const int first = fb.num_cells();
-    std::vector<SectionQuad> quads;
-    if (!layer.transition) {
-      uniform_quads(fine, zt, zb, quads);
-      if (o.axisymmetric) for (const SectionQuad& q : quads) fb.add_quad(q);
-      else fb.add_swept(quads, fine, true);
-    } else if (o.axisymmetric) {
-      transition_quads(fine, zt, zb, quads);
-      for (const SectionQuad& q : quads) fb.add_quad(q);
-    } else {  // coarsen x over the fine y lines, then y over the coarse x lines
-      transition_quads(fine, zt, zm, quads);
-      fb.add_swept(quads, fine, true);
-      quads.clear();
-      transition_quads(fine, zm, zb, quads);
-      fb.add_swept(quads, every(plan.lateral, power_of_3(layer.level + 1)), false);
-    }
-    if (layer.top == 0)
-      for (int c = first; c < fb.num_cells(); ++c) top_cells.push_back(c);
+  std::vector<std::vector<SectionQuad>> chords;  // per level, the chord's y template
+  for (int l = 0; l < plan.levels && !o.axisymmetric; ++l) chords.push_back(chord_template(plan.y_lines[l], plan.y_lines[l + 1]));
+  for (const SectionCell& c : plan.cells) {
+    SectionQuad q;
+    for (int k = 0; k < 4; ++k) q[k] = {plan.points[c.corners[k]][0], plan.points[c.corners[k]][1]};
+    if (o.axisymmetric) fb.add_quad(q);
+    else if (c.chord) fb.add_chord(q, chords[c.level]);
+    else fb.add_swept(q, plan.y_lines[c.level]);
   }
   mesh::CellMesh& m = fb.mesh();
-  // The surface: the top edges (2D, edge 2) or faces (3D, face 1) of the first layer, outward +z.
-  for (int c : top_cells) mesh::add_contact_face(m, c, o.axisymmetric ? 2 : 1, film_body);
+  // The surface: every cell face (2D edge) whose nodes all lie at z = 0, outward +z.
+  const int npf = mesh::nodes_per_face(m.dim), npc = m.nodes_per_cell();
+  for (int c = 0; c < m.num_cells(); ++c)
+    for (int f = 0; f < mesh::faces_per_cell(m.dim); ++f) {
+      const std::array<int, 4> face = mesh::outward_face(m.dim, &m.cells[c * npc], f);
+      bool top = true;
+      for (int k = 0; k < npf; ++k) top = top && std::abs(m.coords[face[k] * m.dim + m.dim - 1]) < 1e-9 * o.R0;
+      if (top) mesh::add_contact_face(m, c, f, film_body);
+    }
   set_film_conditions(m, o);
   return std::move(m);
 }

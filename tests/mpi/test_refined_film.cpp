@@ -10,8 +10,9 @@
 
 namespace {
 
-// A small refined film: segment R0 wide, h = 1 r0 on the surface within 0.3 R0 of the axis, one
-// element layer deep, then one transition to 3 r0 (the -mesh size 12.5 r0 stops a second).
+// A small refined film: segment R0 wide, a fine box of h = 1 r0 9 r0 wide and 3 layers deep
+// (0.3 R0 and 0.04 R0 rounded to multiples of 3 cells), then one transition to 3 r0, laterally,
+// in depth and in 3D in y (a second would not fit in the segment).
 cgc::scene::IndentSceneOptions small_refined(bool cone) {
   cgc::scene::IndentSceneOptions o;
   o.indenter = cone ? cgc::scene::IndentSceneOptions::Indenter::cone : cgc::scene::IndentSceneOptions::Indenter::pyramid;

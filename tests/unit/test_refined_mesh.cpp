@@ -28,13 +28,13 @@ mesh::CellMesh one_cell(int dim, const std::vector<double>& coords) {
   return m;
 }
 
-// A small film with two transitions (levels 0, 1, 2) and a graded far region: R0 = 20 r0, the
-// -mesh size 10 r0, refine_h 0.5 to 1 r0 deep within 4 r0 of the axis.
+// A small film with two transitions (levels 0, 1, 2): R0 = 20 r0, 30 r0 wide, the -mesh size
+// 10 r0, refine_h 0.5 to 1 r0 deep (rounded to 3 layers) within 4 r0 of the axis (9 cells).
 scene::IndentMeshOptions small_film(bool axisymmetric) {
   scene::IndentMeshOptions o;
   o.R0 = 20;
   o.elements_per_R0 = 2;
-  o.width = 1;
+  o.width = 1.5;
   o.refine_h = 0.5;
   o.refine_radius = 0.2;
   o.refine_depth = 0.05;
@@ -92,7 +92,7 @@ TEST_CASE("refined film: lateral lines are graded and divisible", "[mesh][refine
   }
 }
 
-TEST_CASE("refined film: conforming, positively oriented, the template's quality", "[mesh][refine]") {
+TEST_CASE("refined film: conforming, its node count as planned", "[mesh][refine]") {
   const bool axisymmetric = GENERATE(true, false);
   const scene::IndentMeshOptions o = small_film(axisymmetric);
   const mesh::CellMesh m = scene::refined_film_mesh(o);
@@ -127,36 +127,83 @@ TEST_CASE("refined film: conforming, positively oriented, the template's quality
   std::vector<bool> used(m.num_nodes(), false);  // no node outside the cells
   for (int n : m.cells) used[n] = true;
   CHECK(std::count(used.begin(), used.end(), false) == 0);
+}
 
-  // The contact surface: the whole top, once, at the finest level.
-  const long long n0 = static_cast<long long>(plan.lateral.size()) - 1;
-  CHECK(m.num_faces() == (axisymmetric ? n0 : n0 * n0));
-  for (int n : m.contact_faces) CHECK(std::abs(m.coords[n * m.dim + m.dim - 1]) < 1e-12);
+TEST_CASE("refined film: the surface, fine in the fine box only, coarser beyond", "[mesh][refine]") {
+  const bool axisymmetric = GENERATE(true, false);
+  const scene::IndentMeshOptions o = small_film(axisymmetric);
+  const mesh::CellMesh m = scene::refined_film_mesh(o);
+  const scene::RefinedFilmPlan plan = scene::refined_film_plan(o);
+  CAPTURE(axisymmetric);
+  // The contact surface: the whole top, once (the faces' areas, 2D lengths, add to W^2, W).
+  const double W = o.width * o.R0, h = o.refine_h;
+  const int npf = m.nodes_per_face();
+  double area = 0;
+  int fine_faces = 0;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const int* n = &m.contact_faces[f * npf];
+    std::array<double, 2> hi{0, 0};  // the face's largest x, y (2D: r)
+    double face_area = 0;
+    for (int k = 0; k < npf; ++k) {
+      CHECK(std::abs(m.coords[n[k] * m.dim + m.dim - 1]) < 1e-12);
+      const double* a = &m.coords[n[k] * m.dim];
+      const double* b = &m.coords[n[(k + 1) % npf] * m.dim];
+      face_area += m.dim == 2 ? 0.5 * std::abs(b[0] - a[0]) : 0.5 * (a[0] * b[1] - b[0] * a[1]);
+      for (int d = 0; d + 1 < m.dim; ++d) hi[d] = std::max(hi[d], a[d]);
+    }
+    area += std::abs(face_area);
+    // Lateral coarsening: faces of the finest size (h, h^2) only in the fine box and, in 3D, on
+    // the first y-coarsening chord beside it (x within its 2D transition and chord, 4 h, and y
+    // within the fine width, where the chord's template meets the surface); any other face is at
+    // least 2 h wide in one direction (the transitions' 2 h_0 layers, the y tail's 3 h).
+    const double fw = plan.fine_width * (1 + 1e-12);
+    if (hi[0] <= fw && hi[1] <= fw) ++fine_faces;
+    else if (!(m.dim == 3 && hi[0] <= fw + 4 * h && hi[1] <= fw))
+      CHECK(std::abs(face_area) >= (m.dim == 2 ? 2 * h : 2 * h * h) * (1 - 1e-12));
+  }
+  CHECK(area == Approx(m.dim == 2 ? W : W * W).epsilon(1e-12));
+  const long long nx = std::llround(plan.fine_width / h);
+  CHECK(fine_faces == (axisymmetric ? nx : nx * nx));
+  // The fine box is what the options ask for, to the rounding of its cell counts to multiples of
+  // 3 (1.5 h either way).
+  CHECK(std::abs(plan.fine_width - o.refine_radius * o.R0) <= 1.5 * h + 1e-12);
+  CHECK(std::abs(plan.fine_depth - o.refine_depth * o.R0) <= 1.5 * h + 1e-12);
+}
 
-  // Every corner Jacobian positive; within the zone of uniform lines (every node within
-  // refine_radius of the axis) the template's bound: min scaled Jacobian 1/sqrt(2) (the side
-  // and bottom quads' 45-degree corners), aspect ratio 3 (the bottom quad, 3 h_l by h_l).
+TEST_CASE("refined film: the templates' quality, cubes in the fine box", "[mesh][refine]") {
+  const bool axisymmetric = GENERATE(true, false);
+  const scene::IndentMeshOptions o = small_film(axisymmetric);
+  const mesh::CellMesh m = scene::refined_film_mesh(o);
+  const scene::RefinedFilmPlan plan = scene::refined_film_plan(o);
+  const long long nx = std::llround(plan.fine_width / o.refine_h), nz = std::llround(plan.fine_depth / o.refine_h);
+  CAPTURE(axisymmetric);
+  // Every corner Jacobian positive; the template's bound (header: fine edges s in [2/3 h_l,
+  // 2 h_l] over layers 2 h_l high, corners >= min(s, h_l) / sqrt(s^2 + h_l^2) >= 1/sqrt(5)) on
+  // the section, and in 3D 1/sqrt(6) where the y template's side quads (their 45-degree corner)
+  // lie on the chord's turned rung (45 degrees); aspect ratios <= 6 (the fine box's section swept
+  // over y edges up to 2 x 3 h beyond it).
   const mesh::MeshQuality q = mesh::mesh_quality(m);
   CAPTURE(q.max_aspect_ratio, q.min_scaled_jacobian);
   CHECK(q.min_scaled_jacobian > 0);
-  // Everywhere, under lateral sizes s <= 2 h_l (lateral_size_cap): the bottom quad's corners
-  // h_l / sqrt(s^2 + h_l^2) >= 1/sqrt(5); its bottom edge 3 s <= 6 h_l over edges >= h_l.
   REQUIRE(scene::lateral_size_cap == 2);
-  CHECK(q.min_scaled_jacobian >= 1 / std::sqrt(5.0) - 1e-12);
+  CHECK(q.min_scaled_jacobian >= 1 / std::sqrt(axisymmetric ? 5.0 : 6.0) - 1e-12);
   CHECK(q.max_aspect_ratio <= 6 + 1e-12);
-  const double radius = o.refine_radius * o.R0;
-  int zone = 0;
+  // The fine box: cubes (squares) of size h, nx^2 nz (nx nz) of them.
+  int box = 0;
   for (int c = 0; c < m.num_cells(); ++c) {
     bool inside = true;
-    for (int k = 0; k < m.nodes_per_cell(); ++k)
-      for (int d = 0; d + 1 < m.dim; ++d) inside = inside && m.coords[m.cells[c * m.nodes_per_cell() + k] * m.dim + d] <= radius + 1e-9;
+    for (int k = 0; k < m.nodes_per_cell(); ++k) {
+      const double* x = &m.coords[m.cells[c * m.nodes_per_cell() + k] * m.dim];
+      for (int d = 0; d + 1 < m.dim; ++d) inside = inside && x[d] <= plan.fine_width * (1 + 1e-12);
+      inside = inside && -x[m.dim - 1] <= plan.fine_depth * (1 + 1e-12);
+    }
     if (!inside) continue;
-    ++zone;
+    ++box;
     const mesh::CellQuality cq = mesh::cell_quality(m, c);
-    CHECK(cq.min_scaled_jacobian >= std::sqrt(0.5) - 1e-12);  // roundoff of the corner frames
-    CHECK(cq.aspect_ratio <= 3 + 1e-12);
+    CHECK(cq.min_scaled_jacobian == Approx(1).epsilon(1e-9));  // roundoff of the lines' positions
+    CHECK(cq.aspect_ratio == Approx(1).epsilon(1e-9));
   }
-  CHECK(zone > 0);
+  CHECK(box == (axisymmetric ? nx * nz : nx * nx * nz));
 }
 
 namespace {
@@ -231,7 +278,8 @@ TEST_CASE("refined film: patch test across the transitions", "[mesh][refine]") {
   // The interior nodes are in equilibrium (the boundary ones carry the homogeneous stress's
   // tractions): their force cancels to roundoff of the element forces, ~1e-16 of the largest
   // times the few cells that meet there.
-  const double tol = 1e-12 * scale, W = 20.0, R0 = 20.0, eps = 1e-9;
+  const scene::IndentMeshOptions o = small_film(axisymmetric);
+  const double tol = 1e-12 * scale, W = o.width * o.R0, R0 = o.R0, eps = 1e-9;
   double worst = 0;
   int interior = 0;
   for (int n = 0; n < m.num_nodes(); ++n) {
