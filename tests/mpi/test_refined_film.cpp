@@ -1,12 +1,14 @@
 // The locally refined film (scene/refined_mesh.hpp) downstream of the mesh generator: the dof
 // map, kernels, contact faces, DMPlex and METIS partition take it as they take the uniform film,
-// so 2 ranks trace the same path as 1 rank, for the 3D quarter film and the cone's section.
+// so 2 ranks trace the same path as 1 rank, for the 3D quarter film and the cone's section; and
+// the assembled Jacobian is the residual's derivative across the transitions, contact active.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <vector>
 
 #include "cgc/scene/indent_scene.hpp"
+#include "jacobian_fd.hpp"
 
 namespace {
 
@@ -79,4 +81,35 @@ TEST_CASE("refined film: 2 ranks trace the same path as 1 rank in 3D and on the 
   // node missed by the partition or the ghosts would show at 1e-3 and more.
   CHECK(du < 1e-8);
   CHECK(dP < 1e-8 * Pmax);
+}
+
+TEST_CASE("refined film: the Jacobian is the residual's derivative across the transitions, contact active") {
+  const bool cone = GENERATE(false, true);
+  cgc::scene::IndentSceneOptions o;
+  o.indenter = cone ? cgc::scene::IndentSceneOptions::Indenter::cone : cgc::scene::IndentSceneOptions::Indenter::pyramid;
+  o.numbers.gamma_W = 10;
+  o.mesh.elements_per_R0 = 2;
+  o.mesh.width = 1;
+  // A fine box 3 r0 wide and deep (h = 1 r0), its transitions (and in 3D the y chord) at 3 to
+  // 7 r0 from the axis: under the tip 1 r0 above the film (u = gap - 1 r0) the law acts on them
+  // at gaps of 2 to 4 r0 (traction ~ 1/gap^3 of its range: 1 to 10 % of the tip's).
+  o.mesh.refine_h = 1;
+  o.mesh.refine_radius = 0.12;
+  o.mesh.refine_depth = 0.04;
+  o.quadrature = 4;
+  o.mesh.R0 = o.R0();
+  o.validate();
+  const double u = o.gap * o.R0() - 1;
+  std::unique_ptr<cgc::assembly::Problem> p;
+  REQUIRE(cgc::scene::make_indent_problem(PETSC_COMM_WORLD, o, &p) == 0);
+  // The field moves the surface by up to 0.2 r0 (gaps 0.8 to 1.2 r0 at the tip) and strains the
+  // film by ~2 %, varying in x, y and z.
+  const cgc_test::SmoothField field{0.2, {0.11, 0.08, 0.06}, {0.13, -0.09, 0.07}};
+  const auto [ex, eu] = cgc_test::jacobian_error(PETSC_COMM_WORLD, p.get(), u, field);
+  CAPTURE(cone, ex, eu);
+  // The FD step's error (jacobian_fd.hpp: h = 1e-5, truncation and roundoff ~1e-10 relative),
+  // as in the sphere scene's test; a template's node or face wired to the wrong cell, or a
+  // contact face's Jacobian missing a transition cell's dofs, shows at 1e-3 and more.
+  CHECK(ex < 1e-6);
+  CHECK(eu < 1e-6);
 }
