@@ -5,6 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <memory>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "cgc/scene/indent_scene.hpp"
@@ -112,4 +115,66 @@ TEST_CASE("refined film: the Jacobian is the residual's derivative across the tr
   // contact face's Jacobian missing a transition cell's dofs, shows at 1e-3 and more.
   CHECK(ex < 1e-6);
   CHECK(eu < 1e-6);
+}
+
+namespace {
+
+// The cone at gamma_W = 1000 loaded to u = 0.2 R0 (and unloaded to 0.05 R0, where the path
+// ends): P at the turn (a recorded state, exactly at u_max) and the problem's dofs.
+std::pair<double, double> cone_load_at_turn(int elements_per_R0, double refine_h, double radius = 1.5, double depth = 0.1) {
+  cgc::scene::IndentSceneOptions o;
+  o.indenter = cgc::scene::IndentSceneOptions::Indenter::cone;
+  o.mesh.elements_per_R0 = elements_per_R0;
+  o.mesh.refine_h = refine_h;
+  o.mesh.refine_radius = radius;
+  o.mesh.refine_depth = depth;
+  o.u_max = 0.2;
+  o.u_end = 0.05;
+  o.path.progress = false;
+  o.mesh.R0 = o.R0();
+  o.validate();
+  std::unique_ptr<cgc::assembly::Problem> problem;
+  REQUIRE(cgc::scene::make_indent_problem(PETSC_COMM_SELF, o, &problem) == 0);
+  const double dofs = static_cast<double>(problem->global_dofs());
+  cgc::path::PathFollower path(*problem, cgc::scene::indent_path_options(o));
+  REQUIRE(path.setup() == 0);
+  REQUIRE(path.run(no_point, no_state) == 0);
+  for (const auto& p : path.path())
+    if (std::abs(p.u - o.u_max * o.R0()) < 1e-9 * o.R0()) return {p.P, dofs};
+  FAIL("no state at the turn");
+  return {0, 0};
+}
+
+}  // namespace
+
+TEST_CASE("refined film: the cone's P(0.2 R0) at gamma_W = 1000 is the uniform fine film's, at 40 % of its dofs") {
+  // Uniform films of h = 1 and 0.5 r0 (-mesh 25, 50) and a refined film with 0.5 r0 at the
+  // surface in a box 1 R0 wide (the contact's radius at the turn is ~0.5 R0) and 0.3 R0 deep,
+  // one level of 1.5 r0 beside and below it (under the -mesh 10 size 2.5 r0).
+  // Each film on one rank (PETSC_COMM_SELF): what is compared is meshes, not partitions (the
+  // first test case here), and 2D problems of ~10^4 dofs split over 2 ranks run slower; on 2
+  // ranks the largest (0.5 r0) runs beside the other two.
+  PetscMPIInt rank, size;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  const bool mine[3] = {rank == size - 1, rank == 0, rank == size - 1};
+  double result[6] = {0, 0, 0, 0, 0, 0}, all[6];  // P and dofs of each film
+  if (mine[0]) std::tie(result[0], result[1]) = cone_load_at_turn(25, 0);
+  if (mine[1]) std::tie(result[2], result[3]) = cone_load_at_turn(50, 0);
+  if (mine[2]) std::tie(result[4], result[5]) = cone_load_at_turn(10, 0.5, 1.0, 0.3);
+  MPI_Allreduce(result, all, 6, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  const double P1 = all[0], P05 = all[2], Pr = all[4];
+  const long dofs1 = std::lround(all[1]), dofs05 = std::lround(all[3]), dofsr = std::lround(all[5]);
+  CAPTURE(P1, P05, Pr, dofs1, dofs05, dofsr);
+  // The uniform 0.5 r0 film's own discretisation error, from the uniform films: P converges
+  // slowly here (2.5, 1, 0.5 r0: differences 5.6e-5 and 3.4e-5 E R0^2 at the turn, an observed
+  // order ~0.3, the cone's tip), so its error |P05 - P_exact| ~ |P1 - P05| / (2^p - 1) is at
+  // least |P1 - P05| for any order p <= 1. The refined film's P lies within that lower bound
+  // (measured 2.3e-5 against 3.4e-5 E R0^2). P at the turn is decided in the depth: with the
+  // default box 0.1 R0 deep the refined film is 4.9e-5 off, with 0.3 R0 and a 0.6 R0 radius
+  // 3.5e-5 (bench/results/refinement.md).
+  CHECK(std::abs(P1 - P05) > 0);
+  CHECK(std::abs(Pr - P05) < std::abs(P1 - P05));
+  // At 40 % of the dofs (measured 3243 against 8950).
+  CHECK(5 * dofsr < 2 * dofs05);
 }
