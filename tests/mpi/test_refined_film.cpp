@@ -119,8 +119,8 @@ TEST_CASE("refined film: the Jacobian is the residual's derivative across the tr
 
 namespace {
 
-// The cone at gamma_W = 1000 loaded to u = 0.2 R0 (and unloaded to 0.05 R0, where the path
-// ends): P at the turn (a recorded state, exactly at u_max) and the problem's dofs.
+// The cone at gamma_W = 1000 loaded to u = 0.2 R0: P at the turn (a recorded state, exactly at
+// u_max; states 24 to 26 on these films, the run stopped at 32) and the problem's dofs.
 std::pair<double, double> cone_load_at_turn(int elements_per_R0, double refine_h, double radius = 1.5, double depth = 0.1) {
   cgc::scene::IndentSceneOptions o;
   o.indenter = cgc::scene::IndentSceneOptions::Indenter::cone;
@@ -131,6 +131,7 @@ std::pair<double, double> cone_load_at_turn(int elements_per_R0, double refine_h
   o.u_max = 0.2;
   o.u_end = 0.05;
   o.path.progress = false;
+  o.path.max_steps = 32;
   o.mesh.R0 = o.R0();
   o.validate();
   std::unique_ptr<cgc::assembly::Problem> problem;
