@@ -101,9 +101,9 @@ PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, MPI_Comm comm
   PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", o->mesh.growth, &o->mesh.growth, nullptr));
   PetscCall(PetscOptionsReal("-refine_h", "local refinement: the finest element size at the surface, r0, [0.05, 1] (0: off, the -mesh film)",
                              "", o->mesh.refine_h, &o->mesh.refine_h, nullptr));
-  PetscCall(PetscOptionsReal("-refine_radius", "local refinement: radius of the zone of size -refine_h about the axis, R0", "",
+  PetscCall(PetscOptionsReal("-refine_radius", "local refinement: width of the box of size -refine_h about the axis, R0", "",
                              o->mesh.refine_radius, &o->mesh.refine_radius, nullptr));
-  PetscCall(PetscOptionsReal("-refine_depth", "local refinement: depth of the finest layer, R0; coarser by 3 per level below, to the -mesh size",
+  PetscCall(PetscOptionsReal("-refine_depth", "local refinement: depth of that box, R0; coarser by 3 per level beyond and below, to the -mesh size",
                              "", o->mesh.refine_depth, &o->mesh.refine_depth, nullptr));
   PetscCall(PetscOptionsReal("-memory_limit", "refuse a mesh estimated to need more memory, GB (0: the machine's)", "",
                              o->memory_limit, &o->memory_limit, nullptr));

@@ -61,12 +61,12 @@ struct IndentMeshOptions {
   bool grade_depth = false;     // uniform through the thickness unless set
   bool axisymmetric = false;
   FarSide far_side = FarSide::free;
-  // Local refinement (refined_mesh.hpp), off when refine_h = 0: size refine_h (r0) at the surface
-  // within refine_radius (R0) of the axis, to refine_depth (R0), coarsening by 3 per level into
-  // the depth down to the -mesh size R0/elements_per_R0. fine_extent and grade_depth are then
-  // not used. The radius covers the contact edge at the turn (the cone's contact radius at
-  // u = 0.5 R0 is 1.33 R0; at the pull-off it is smaller); 0.4 r0 there gives the cone's
-  // gamma_W = 2.17 pull-off to 0.1 % (bench/results/refinement.md).
+  // Local refinement (refined_mesh.hpp), off when refine_h = 0: size refine_h (r0) in a box at
+  // the surface refine_radius (R0) wide and refine_depth (R0) deep, coarsening by 3 per level
+  // beyond it and below it down to the -mesh size R0/elements_per_R0. fine_extent and
+  // grade_depth are then not used. The radius covers the contact edge at the turn (the cone's
+  // contact radius at u = 0.5 R0 is 1.33 R0; at the pull-off it is smaller); 0.4 r0 there gives
+  // the cone's gamma_W = 2.17 pull-off to 0.1 % (bench/results/refinement.md).
   double refine_h = 0;
   double refine_radius = 1.5;
   double refine_depth = 0.1;
