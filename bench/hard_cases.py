@@ -69,6 +69,8 @@ def matrix_set():
                 for kinematics in ["finite", "small"]:
                     for h in ["1", "0.5"]:
                         cases.append(sphere_case(body, kinematics, gamma_w, nu, h, "trace", 2000))
+                        if gamma_w in ("2.17", "1"):  # where the trace stops in node-by-node snapping
+                            cases.append(sphere_case(body, kinematics, gamma_w, nu, h, "jump", 2000))
             for mesh in ["10", "25"]:
                 for path in ["trace", "jump"]:
                     cases.append(indent_case("cone", gamma_w, nu, mesh, path, 2000))
