@@ -135,6 +135,22 @@ PetscErrorCode Strategy::land_on(const RecordTarget& target, double s1, const St
     else if (f * f1 > 0) s1 = s, f1 = f;
     else s0 = s, f0 = f;
   }
+  if (*ok && target.quantity == RecordTarget::Quantity::u && c->u != target.value)
+    PetscCall(land_exactly_at_u(target.value, c, ok));
+  PetscFunctionReturn(0);
+}
+
+// A target in u is met exactly, as the reports that read the state at u_max assume: the secant
+// above lands within record_tol, exactly only where u is linear in the step (along the tangent
+// predictor, whose held entry is u); one solve at that u from where it landed puts the state on it.
+PetscErrorCode Strategy::land_exactly_at_u(double u, Candidate* c, bool* ok) {
+  int its;
+  PetscFunctionBeginUser;
+  PetscCall(VecCopy(b_.state(), Xpred_));
+  PetscCall(b_.solve_at_u(u, Xpred_, &its, ok));
+  if (!*ok) PetscFunctionReturn(0);
+  c->its += its;
+  PetscCall(b_.observe(b_.state(), &c->u, &c->obs));
   PetscFunctionReturn(0);
 }
 

@@ -80,6 +80,7 @@ protected:
   // A step of length s from the last accepted state, to the candidate c.
   using Step = std::function<PetscErrorCode(double s, Candidate* c, bool* ok)>;
   PetscErrorCode land_on(const RecordTarget& target, double s1, const Step& step, Candidate* c, bool* ok);
+  PetscErrorCode land_exactly_at_u(double u, Candidate* c, bool* ok);
   PetscErrorCode locate_minimum();
   double next_step(double step, int its, double shortest) const;
   bool turn_reached(const PathPoint& p) const;

@@ -44,17 +44,17 @@ struct IndentSceneOptions {
   // while GMRES needs at most 10 iterations more than right after it. The least forces (before
   // contact, on unloading) are located to 1e-3 r0 in u: on the coarse gamma_W = 1000 film that
   // gives P to 2e-6 of its value located to 1e-5 r0, in the same 9 solves per minimum.
-  // Newton converged at the residual's roundoff floor (issue 19, docs/performance.md: on the cone
-  // at 60 el/R0, gamma_W = 2.17, -path jump, 3310 Newton iterations against 5544, the same
-  // pull-off to 2e-7, and no spurious jump where a Newton stalled at roundoff was taken for a
-  // limit point). The quadratic predictor stays off here: with it the states landed on the record
-  // targets sit within record_tol of them instead of on them, which the reports and tests that
-  // read P at u_max assume.
+  // The path control of issue 19 (docs/performance.md): Newton converged at the residual's
+  // roundoff floor (on the cone at 60 el/R0, gamma_W = 2.17, -path jump, 3310 Newton iterations
+  // against 5544, the same pull-off to 2e-7, and no spurious jump where a Newton stalled at
+  // roundoff was taken for a limit point) and the quadratic predictor (the coarse cone at
+  // gamma_W = 1000: 399 Newton iterations against 451, the same states).
   path::PathOptions path = [] {
     path::PathOptions p;
     p.reuse_its = 10;
     p.minimum_du = 1e-3;
     p.residual_floor = true;
+    p.prediction = path::PathOptions::Prediction::quadratic;
     return p;
   }();
 
