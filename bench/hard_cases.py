@@ -11,13 +11,15 @@ Usage: bench/hard_cases.py [--build build] [--set tiny|matrix] [--only SUBSTRING
   --set matrix  the whole matrix (hours on 2 cores); writes bench/results/hard_cases.{md,json}
 The matrix takes longer than a session: each judged case is added to bench/results/hard_cases.json
 (and the table hard_cases.md rewritten) as soon as it ends, and a case already there is not run
-again (--rerun runs it anyway), so the matrix is run in parts (e.g. --only sphere, --only cone).
+again (--rerun runs it anyway), so the matrix is run in parts (e.g. --only sphere, --only cone),
+one after the other or side by side (each merges its results into the file under a lock).
 A case still running at --timeout is stopped by SIGTERM, saves what it has, and is marked stopped
 at the matrix's time limit: a cost, not a diagnosis, which the table shows as such.
 Exit status 1 if any case FAILs.
 """
 import argparse
 import csv
+import fcntl
 import json
 import math
 import os
@@ -156,11 +158,31 @@ def table(results):
     return "\n".join(lines)
 
 
-def save_matrix(order, judged):
-    """The judged cases in the matrix's order, the json and the table, rewritten whole each time."""
-    results = [judged[c["name"]] for c in order if c["name"] in judged]
-    with open(os.path.join(HERE, "results", "hard_cases.json"), "w") as f:
-        json.dump(results, f, indent=1)
+def read_judged():
+    path = os.path.join(HERE, "results", "hard_cases.json")
+    if not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        return {r["name"]: r for r in json.load(f)}
+
+
+def save_matrix(order, fresh):
+    """The judged cases in the matrix's order, the json and the table, rewritten whole each time.
+    Parts may run side by side (e.g. --only film beside --only cone): under a lock, the file is
+    read again and this run's fresh results merged into it, so neither loses the other's."""
+    with open(os.path.join(HERE, "results", ".hard_cases.lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        judged = read_judged()
+        judged.update(fresh)
+        results = [judged[c["name"]] for c in order if c["name"] in judged]
+        tmp = os.path.join(HERE, "results", "hard_cases.json.tmp")
+        with open(tmp, "w") as f:
+            json.dump(results, f, indent=1)
+        os.replace(tmp, os.path.join(HERE, "results", "hard_cases.json"))
+        write_table(order, results)
+
+
+def write_table(order, results):
     counts = {}
     for r in results:
         counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
@@ -186,10 +208,8 @@ def main():
     timeout = a.timeout or (120 if tiny else 1800)
     work = a.work or (os.path.join("/tmp", "cgc_hard") if not tiny else os.path.join(os.getcwd(), "hard_cases"))
     cases = tiny_set() if tiny else matrix_set()
-    judged = {}
-    if not tiny and os.path.exists(os.path.join(HERE, "results", "hard_cases.json")):
-        with open(os.path.join(HERE, "results", "hard_cases.json")) as f:
-            judged = {r["name"]: r for r in json.load(f)}
+    judged = {} if tiny else read_judged()
+    fresh = {}
     results = []
     for case in cases:
         if a.only not in case["name"]:
@@ -203,8 +223,8 @@ def main():
         results.append(r)
         print(f"{r['verdict']:9s} {r['name']}: {r['why'] or 'ok'} ({r.get('states')} states, {wall:.1f} s)", flush=True)
         if not tiny:
-            judged[r["name"]] = r
-            save_matrix(cases, judged)
+            fresh[r["name"]] = r
+            save_matrix(cases, fresh)
     sys.exit(1 if any(r["verdict"] == "FAIL" for r in results) else 0)
 
 
