@@ -119,6 +119,10 @@ template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, co
 template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const FaceCellDilatation<AxisymEdge>&,
                                                           const model::InteractionLaw&, const model::RigidObstacle&,
                                                           int, Linearise, PointSink*);
+template FaceContact<AxisymEdge3> face_contact<AxisymEdge3>(const AxisymEdge3::Nodes&,
+                                                            const FaceCellDilatation<AxisymEdge3>&,
+                                                            const model::InteractionLaw&, const model::RigidObstacle&,
+                                                            int, Linearise, PointSink*);
 template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const FaceCellDilatation<QuadFace>&,
                                                       const model::InteractionLaw&, const NeighbourSurface&, int,
                                                       Linearise, FaceCouplingSink<QuadFace>*, PointSink*);

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "cgc/element/shape.hpp"
+#include "cgc/element/shape_q2.hpp"
 
 namespace cgc::element {
 
@@ -19,6 +20,30 @@ CellVolume<Dim*(1 << Dim)> integrate(const Coords& x) {
     out.v += d.dv;
     out.gradient += Eigen::Map<const Eigen::Matrix<double, Dim * nodes, 1>>(d.gradient.data());
   }
+  return out;
+}
+
+// The 3x3 Gauss rule of the 9-node ring (q2p1.hpp): point q at sqrt(3/5) times node q's natural
+// coordinates, weights 5/9 (ends) and 8/9 (middle) per direction.
+constexpr double q2_gauss_abscissa = 0.77459666924148337704;  // sqrt(3/5)
+constexpr double q2_gauss_weight(int s) { return s == 0 ? 8.0 / 9.0 : 5.0 / 9.0; }
+
+// Ring of any order (Shape: its 2D shape functions): det F = det(j) / det(J0) * r / R and
+// dV = 2 pi R det(J0) dxi give dv = 2 pi r det(j) dxi, j = d(r, z)/dxi; the derivative has the
+// hoop part via r = N . r_e.
+template <class Shape, class Coords>
+VolumeDensity<2, Shape::nodes> ring_volume_density(const Coords& x, const Eigen::Vector2d& xi, bool gradient) {
+  const typename Shape::Values N = Shape::values(xi);
+  const typename Shape::Gradients dN = Shape::gradients(xi);
+  const Eigen::Matrix2d j = x * dN.transpose();
+  const double det = j.determinant(), r = x.row(0).dot(N);
+  VolumeDensity<2, Shape::nodes> out;
+  out.dv = 2 * pi * r * det;
+  if (!gradient) return out;
+  Eigen::Matrix2d cof;
+  cof << j(1, 1), -j(1, 0), -j(0, 1), j(0, 0);
+  out.gradient = 2 * pi * r * cof * dN;
+  out.gradient.row(0) += 2 * pi * det * N.transpose();
   return out;
 }
 
@@ -45,30 +70,37 @@ VolumeDensity<3> volume_density(const HexCoords& x, const Eigen::Vector3d& xi, b
   return out;
 }
 
-// Ring: det F = det(j) / det(J0) * r / R and dV = 2 pi R det(J0) dxi give dv = 2 pi r det(j) dxi,
-// j = d(r, z)/dxi; the derivative has the hoop part via r = N . r_e.
 VolumeDensity<2> volume_density(const AxisymCoords& x, const Eigen::Vector2d& xi, bool gradient) {
-  const BilinearQuad::Values N = BilinearQuad::values(xi);
-  const BilinearQuad::Gradients dN = BilinearQuad::gradients(xi);
-  const Eigen::Matrix2d j = x * dN.transpose();
-  const double det = j.determinant(), r = x.row(0).dot(N);
-  VolumeDensity<2> out;
-  out.dv = 2 * pi * r * det;
-  if (!gradient) return out;
-  Eigen::Matrix2d cof;
-  cof << j(1, 1), -j(1, 0), -j(0, 1), j(0, 0);
-  out.gradient = 2 * pi * r * cof * dN;
-  out.gradient.row(0) += 2 * pi * det * N.transpose();
-  return out;
+  return ring_volume_density<BilinearQuad>(x, xi, gradient);
+}
+VolumeDensity<2, 9> volume_density(const AxisymQ2Coords& x, const Eigen::Vector2d& xi, bool gradient) {
+  return ring_volume_density<BiquadraticQuad>(x, xi, gradient);
 }
 
 CellVolume<24> cell_volume(const HexCoords& x) { return integrate<3>(x); }
 CellVolume<8> cell_volume(const AxisymCoords& x) { return integrate<2>(x); }
 
+// The 3x3 rule is exact for the 9-node ring's dv/dxi (dilatation.hpp says why).
+CellVolume<18> cell_volume(const AxisymQ2Coords& x) {
+  CellVolume<18> out;
+  for (int q = 0; q < BiquadraticQuad::nodes; ++q) {
+    const double w = q2_gauss_weight(BiquadraticQuad::coordinate(q, 0)) *
+                     q2_gauss_weight(BiquadraticQuad::coordinate(q, 1));
+    const VolumeDensity<2, 9> d = volume_density(x, (q2_gauss_abscissa * BiquadraticQuad::node(q)).eval(), true);
+    out.v += w * d.dv;
+    out.gradient += w * Eigen::Map<const Eigen::Matrix<double, 18, 1>>(d.gradient.data());
+  }
+  return out;
+}
+
 Dilatation<24> mean_dilatation(double V, const HexCoords& x) { return dilatation(V, cell_volume(x)); }
 Dilatation<8> mean_dilatation(double V, const AxisymCoords& x) { return dilatation(V, cell_volume(x)); }
+Dilatation<18> mean_dilatation(double V, const AxisymQ2Coords& x) { return dilatation(V, cell_volume(x)); }
 Dilatation<24> mean_dilatation(const HexCoords& X, const HexCoords& x) { return mean_dilatation(cell_volume(X).v, x); }
 Dilatation<8> mean_dilatation(const AxisymCoords& X, const AxisymCoords& x) {
+  return mean_dilatation(cell_volume(X).v, x);
+}
+Dilatation<18> mean_dilatation(const AxisymQ2Coords& X, const AxisymQ2Coords& x) {
   return mean_dilatation(cell_volume(X).v, x);
 }
 

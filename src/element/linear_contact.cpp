@@ -168,6 +168,10 @@ template FaceContact<AxisymEdge> linear_face_contact<AxisymEdge>(const AxisymEdg
                                                                  const model::InteractionLaw&,
                                                                  const model::RigidObstacle&, const Vec3&, int,
                                                                  Linearise, PointSink*);
+template FaceContact<AxisymEdge3> linear_face_contact<AxisymEdge3>(const AxisymEdge3::Nodes&, const AxisymEdge3::Nodes&,
+                                                                   const model::InteractionLaw&,
+                                                                   const model::RigidObstacle&, const Vec3&, int,
+                                                                   Linearise, PointSink*);
 template FaceContact<QuadFace> linear_face_contact<QuadFace>(const QuadFace::Nodes&, const QuadFace::Nodes&,
                                                              const model::InteractionLaw&,
                                                              const std::vector<AxialPair>&, const NeighbourSurface&,

@@ -43,6 +43,21 @@ struct AxisymEdge {
   using Nodes = Eigen::Matrix<double, 2, 2>;  // column a: (r, z) of node a
 };
 
+// Axisymmetric 3-node quadratic edge, the contact face of the second-order ring (Q2P1, q2p1.hpp):
+// nodes (end 0, end 1, middle), body on the left walking from end 0 to end 1 as AxisymEdge's;
+// xi in [-1, 1] with end 0 at -1, end 1 at +1 and the middle at 0 (shape_q2.hpp's QuadraticEdge).
+// Position, tangent t = dx/dxi and area vector A = 2 pi r(xi) (t_z, -t_r) vary along the curved
+// edge; 2 dofs (r, z) per node. Its cell is the 9-node ring (18 dofs). Only the rigid-obstacle
+// kernels are instantiated for it (face_contact, linear_face_contact): contact with a deformable
+// neighbour is not supported yet (NeighbourSurface holds 2-node segments), so the neighbour
+// overloads must not be called with it (they would not link).
+struct AxisymEdge3 {
+  static constexpr int nodes = 3, dim = 2, ndof = 6;
+  static constexpr int cell_nodes = 9, cell_ndof = 18;
+  static constexpr SurfaceKind neighbour_kind = SurfaceKind::axisymmetric;
+  using Nodes = Eigen::Matrix<double, 2, 3>;  // column a: (r, z) of node a
+};
+
 // Gauss-Legendre points per direction: accepted range and default (see bench/contact.cpp).
 constexpr int max_contact_gauss = 32;
 constexpr int default_contact_gauss = 6;
@@ -126,6 +141,11 @@ extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdg
                                                                  const FaceCellDilatation<AxisymEdge>&,
                                                                  const model::InteractionLaw&,
                                                                  const model::RigidObstacle&, int, Linearise, PointSink*);
+extern template FaceContact<AxisymEdge3> face_contact<AxisymEdge3>(const AxisymEdge3::Nodes&,
+                                                                   const FaceCellDilatation<AxisymEdge3>&,
+                                                                   const model::InteractionLaw&,
+                                                                   const model::RigidObstacle&, int, Linearise,
+                                                                   PointSink*);
 extern template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, const FaceCellDilatation<QuadFace>&,
                                                              const model::InteractionLaw&, const NeighbourSurface&, int,
                                                              Linearise, FaceCouplingSink<QuadFace>*, PointSink*);

@@ -6,10 +6,13 @@
 // says why this measure and not det F at a point).
 //
 // Cells as in q1p0.hpp: the hexahedron with 3 dofs per node, the axisymmetric ring (r, z) with
-// 2 (its volume is that of the full 360-degree ring); gradients node-major, [x0, y0, z0, x1, ...].
+// 2 (its volume is that of the full 360-degree ring); and the 9-node ring of Q2P1 (q2p1.hpp),
+// whose mean dilatation J_k the second-order contact face (AxisymEdge3) carries. Gradients
+// node-major, [x0, y0, z0, x1, ...].
 #include <Eigen/Core>
 
 #include "cgc/element/q1p0.hpp"
+#include "cgc/element/q2p1.hpp"
 
 namespace cgc::element {
 
@@ -24,16 +27,20 @@ struct Dilatation {
 // The current volume per unit volume of the cell's parameter domain at the point xi,
 // dv/dxi = det(dx/dxi) (ring: 2 pi r det(d(r, z)/dxi)), with its derivative in the node
 // coordinates (column a: node a) if `gradient`.
-template <int Dim>
+template <int Dim, int Nodes = (1 << Dim)>
 struct VolumeDensity {
   double dv = 0;
-  Eigen::Matrix<double, Dim, (1 << Dim)> gradient;
+  Eigen::Matrix<double, Dim, Nodes> gradient;
 };
 VolumeDensity<3> volume_density(const HexCoords& x, const Eigen::Vector3d& xi, bool gradient);
 VolumeDensity<2> volume_density(const AxisymCoords& x, const Eigen::Vector2d& xi, bool gradient);
+VolumeDensity<2, 9> volume_density(const AxisymQ2Coords& x, const Eigen::Vector2d& xi, bool gradient);
 
 // The cell's volume and its gradient: 2 Gauss points per direction integrate dv/dxi of a Q1
-// cell exactly (degree 2 per direction), the rule q1p0.hpp integrates theta with.
+// cell exactly (degree 2 per direction), the rule q1p0.hpp integrates theta with. The 9-node
+// ring's dv/dxi = 2 pi r det(j) has degree 5 per direction (r biquadratic: 2; det j =
+// r_xi z_eta - r_eta z_xi: 1 + 2 = 3), which 3 Gauss points per direction (exact to degree 5)
+// integrate exactly: the 3x3 rule of q2p1.hpp.
 template <int N>
 struct CellVolume {
   double v = 0;
@@ -41,12 +48,15 @@ struct CellVolume {
 };
 CellVolume<24> cell_volume(const HexCoords& x);
 CellVolume<8> cell_volume(const AxisymCoords& x);
+CellVolume<18> cell_volume(const AxisymQ2Coords& x);
 
 // theta_e = v(x) / V with its gradient, V the reference volume (that of X, or given).
 Dilatation<24> mean_dilatation(const HexCoords& X, const HexCoords& x);
 Dilatation<8> mean_dilatation(const AxisymCoords& X, const AxisymCoords& x);
+Dilatation<18> mean_dilatation(const AxisymQ2Coords& X, const AxisymQ2Coords& x);
 Dilatation<24> mean_dilatation(double V, const HexCoords& x);
 Dilatation<8> mean_dilatation(double V, const AxisymCoords& x);
+Dilatation<18> mean_dilatation(double V, const AxisymQ2Coords& x);
 
 // The density factor beta / beta_0 = 1/J; NaN where J <= 0 (an inverted cell), so that the
 // interaction terms that carry it report a domain error instead of a force.

@@ -1,7 +1,7 @@
 #pragma once
 // A contact face's quadrature point (E6): its position x, its area vector A (outward,
-// cos(alpha) da = -n_p . A dxi) and their derivatives in the face's node dofs, for the two face
-// kinds of contact.hpp. Shared by the finite-strain kernel (contact.cpp, on the current face)
+// cos(alpha) da = -n_p . A dxi) and their derivatives in the face's node dofs, for the face kinds
+// of contact.hpp. Shared by the finite-strain kernel (contact.cpp, on the current face)
 // and the linear one (linear_contact.cpp, on the reference face).
 #include <Eigen/Dense>
 
@@ -9,6 +9,7 @@
 #include "cgc/element/contact.hpp"
 #include "cgc/element/quadrature.hpp"
 #include "cgc/element/shape.hpp"
+#include "cgc/element/shape_q2.hpp"
 
 namespace cgc::element {
 
@@ -49,24 +50,38 @@ inline FacePoint<QuadFace> face_point(const QuadFace::Nodes& xe, double xi, doub
   return p;
 }
 
-inline FacePoint<AxisymEdge> face_point(const AxisymEdge::Nodes& xe, double xi) {
-  const LinearEdge::Point at(xi);
-  const LinearEdge::Values N = LinearEdge::values(at);
-  const LinearEdge::Gradients dN = LinearEdge::gradients(at);
-  const Eigen::Vector2d X = N(0) * xe.col(0) + N(1) * xe.col(1);
-  const Eigen::Vector2d t = dN(0) * xe.col(0) + dN(1) * xe.col(1);
+// An axisymmetric edge of any order with the 1D shape functions Shape (nodes in the edge's order):
+// x = sum N_a x_a, t = sum dN_a x_a, A = 2 pi r(xi) (t_z, 0, -t_r).
+template <class Face, class Shape>
+FacePoint<Face> axisym_face_point(const typename Face::Nodes& xe, double xi) {
+  const typename Shape::Point at(xi);
+  const typename Shape::Values N = Shape::values(at);
+  const typename Shape::Gradients dN = Shape::gradients(at);
+  Eigen::Vector2d X = Eigen::Vector2d::Zero(), t = Eigen::Vector2d::Zero();
+  for (int a = 0; a < Face::nodes; ++a) {
+    X += N(a) * xe.col(a);
+    t += dN(a) * xe.col(a);
+  }
   const Vec3 m(t(1), 0, -t(0));  // outward (t_z, -t_r), embedded
-  FacePoint<AxisymEdge> p;
+  FacePoint<Face> p;
   p.x = Vec3(X(0), 0, X(1));
   p.A = 2 * pi * X(0) * m;
   p.dx.setZero();
-  for (int a = 0; a < 2; ++a) {
+  for (int a = 0; a < Face::nodes; ++a) {
     p.dx(0, 2 * a) = N(a);
     p.dx(2, 2 * a + 1) = N(a);
     p.dA.col(2 * a) = 2 * pi * (N(a) * m + X(0) * dN(a) * Vec3(0, 0, -1));  // via r_x and t_r
     p.dA.col(2 * a + 1) = 2 * pi * X(0) * dN(a) * Vec3(1, 0, 0);          // via t_z
   }
   return p;
+}
+
+inline FacePoint<AxisymEdge> face_point(const AxisymEdge::Nodes& xe, double xi) {
+  return axisym_face_point<AxisymEdge, LinearEdge>(xe, xi);
+}
+
+inline FacePoint<AxisymEdge3> face_point(const AxisymEdge3::Nodes& xe, double xi) {
+  return axisym_face_point<AxisymEdge3, QuadraticEdge>(xe, xi);
 }
 
 template <class Face, class Visit>

@@ -41,6 +41,14 @@ FaceContact<Face> linear_face_contact(const typename Face::Nodes& X, const typen
                                       const model::InteractionLaw& law, const model::RigidObstacle& obstacle,
                                       const Vec3& axis, int n_gauss, Linearise linearise, PointSink* points = nullptr);
 
+// Instantiated for QuadFace and AxisymEdge; the second-order AxisymEdge3 has this rigid-obstacle
+// overload only (contact.hpp).
+extern template FaceContact<AxisymEdge3> linear_face_contact<AxisymEdge3>(const AxisymEdge3::Nodes&,
+                                                                          const AxisymEdge3::Nodes&,
+                                                                          const model::InteractionLaw&,
+                                                                          const model::RigidObstacle&, const Vec3&,
+                                                                          int, Linearise, PointSink*);
+
 // Linear contact of face (reference X, current x) against a deformable neighbour: `pairs` from
 // pair_face on `reference`, `current` the same surface at the current positions.
 template <class Face>

@@ -6,6 +6,9 @@
 // Node order: the corners counterclockwise as the bilinear quad of shape.hpp, (-1,-1), (1,-1),
 // (1,1), (-1,1); then the mid-sides of the edges 0-1, 1-2, 2-3, 3-0, i.e. (0,-1), (1,0), (0,1),
 // (-1,0); then the centre (0,0). So the first four nodes are the Q1 quad's.
+// QuadraticEdge: the same 1D Lagrange polynomials as the 3-node edge of such a cell (the
+// second-order axisymmetric contact face, contact.hpp's AxisymEdge3), nodes (end -1, end +1,
+// middle): so edge 0-1 of the quad, nodes {0, 1, 4}, is the edge's in its own order.
 // Fixed size, no heap allocation.
 #include <Eigen/Core>
 
@@ -43,6 +46,27 @@ struct BiquadraticQuad {
       dN(0, a) = lagrange_derivative(s, xi(0)) * lagrange(t, xi(1));
       dN(1, a) = lagrange(s, xi(0)) * lagrange_derivative(t, xi(1));
     }
+    return dN;
+  }
+};
+
+struct QuadraticEdge {
+  static constexpr int dim = 1;
+  static constexpr int nodes = 3;
+  using Point = Eigen::Matrix<double, 1, 1>;
+  using Values = Eigen::Matrix<double, nodes, 1>;
+  using Gradients = Eigen::Matrix<double, dim, nodes>;  // column a: dN_a / dxi
+
+  static constexpr int coordinates[nodes] = {-1, 1, 0};
+
+  static Values values(const Point& xi) {
+    Values N;
+    for (int a = 0; a < nodes; ++a) N(a) = BiquadraticQuad::lagrange(coordinates[a], xi(0));
+    return N;
+  }
+  static Gradients gradients(const Point& xi) {
+    Gradients dN;
+    for (int a = 0; a < nodes; ++a) dN(0, a) = BiquadraticQuad::lagrange_derivative(coordinates[a], xi(0));
     return dN;
   }
 };
