@@ -130,8 +130,8 @@ TEST_CASE("q2 contact: a straight 3-node edge carries the 2-node edge's force an
     REQUIRE(c2.active_points == n);
     CHECK(c3.active_points == n);
     // Both see the same points (position and area vector agree to a few ulps of |x| ~ 2); the
-    // law amplifies a relative change of r by |r T'/T| <= 3 on these gaps (0.78 to 1.7), over <= 11 terms of
-    // one sign: 1e-12 of the force bounds the roundoff with margin.
+    // law amplifies a relative change of r by |r T'/T| <= 3 on these gaps (0.78 to 1.7), over
+    // <= 11 terms of one sign: 1e-12 of the force bounds the roundoff with margin.
     const double scale = std::abs(c2.normal_force);
     CHECK(std::abs(c3.normal_force - c2.normal_force) < 1e-12 * scale);
     CHECK((c3.total_force - c2.total_force).norm() < 1e-12 * scale);
