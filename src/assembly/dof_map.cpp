@@ -1,6 +1,7 @@
 #include "cgc/assembly/dof_map.hpp"
 
 #include "cgc/mesh/cell_mesh.hpp"
+#include "cgc/mesh/plex.hpp"
 
 namespace cgc::assembly {
 
@@ -9,6 +10,7 @@ PetscErrorCode DofMap::setup(DM dm) {
   PetscFunctionBeginUser;
   PetscCall(DMGetDimension(dm, &n));
   dim_ = static_cast<int>(n);
+  PetscCall(mesh::node_numbering(dm, &numbering_));
   PetscCall(read_constraints(dm));
   PetscCall(build_section(dm));
   PetscCall(DMCreateGlobalVector(dm, x_template_.address()));
@@ -18,42 +20,40 @@ PetscErrorCode DofMap::setup(DM dm) {
   PetscFunctionReturn(0);
 }
 
-// The values of the labels bc_0..bc_{dim-1} at every local vertex (-1 where unset).
+// The values of the labels bc_0..bc_{dim-1} at every local node (-1 where unset).
 PetscErrorCode DofMap::read_constraints(DM dm) {
-  PetscInt vStart, vEnd;
   DMLabel bc[3] = {nullptr, nullptr, nullptr};
   PetscFunctionBeginUser;
   const char* names[3] = {"bc_0", "bc_1", "bc_2"};
   for (int c = 0; c < dim_; ++c) PetscCall(DMGetLabel(dm, names[c], &bc[c]));
-  PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
-  constraint_.assign(vEnd - vStart, {-1, -1, -1});
-  for (PetscInt v = vStart; v < vEnd; ++v)
+  constraint_.assign(numbering_.count(), {-1, -1, -1});
+  for (PetscInt n = 0; n < numbering_.count(); ++n)
     for (int c = 0; c < dim_; ++c)
-      if (bc[c]) PetscCall(DMLabelGetValue(bc[c], v, &constraint_[v - vStart][c]));
+      if (bc[c]) PetscCall(DMLabelGetValue(bc[c], numbering_.point(n), &constraint_[n][c]));
   PetscFunctionReturn(0);
 }
 
-// dim displacement dofs per vertex; the constrained components become section constraints.
+// dim displacement dofs per node (on its vertex, edge or cell); the constrained components
+// become section constraints.
 PetscErrorCode DofMap::build_section(DM dm) {
   OwnedSection s;
-  PetscInt pStart, pEnd, vStart, vEnd;
+  PetscInt pStart, pEnd;
   PetscFunctionBeginUser;
   PetscCall(DMPlexGetChart(dm, &pStart, &pEnd));
-  PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
   PetscCall(PetscSectionCreate(PetscObjectComm((PetscObject)dm), s.address()));
   PetscCall(PetscSectionSetChart(s, pStart, pEnd));
-  for (PetscInt v = vStart; v < vEnd; ++v) {
+  for (PetscInt n = 0; n < numbering_.count(); ++n) {
     PetscInt ncons = 0;
-    for (int c = 0; c < dim_; ++c) ncons += constraint_[v - vStart][c] > 0;
-    PetscCall(PetscSectionSetDof(s, v, dim_));
-    PetscCall(PetscSectionSetConstraintDof(s, v, ncons));
+    for (int c = 0; c < dim_; ++c) ncons += constraint_[n][c] > 0;
+    PetscCall(PetscSectionSetDof(s, numbering_.point(n), dim_));
+    PetscCall(PetscSectionSetConstraintDof(s, numbering_.point(n), ncons));
   }
   PetscCall(PetscSectionSetUp(s));
-  for (PetscInt v = vStart; v < vEnd; ++v) {
-    PetscInt idx[3], n = 0;
+  for (PetscInt n = 0; n < numbering_.count(); ++n) {
+    PetscInt idx[3], k = 0;
     for (int c = 0; c < dim_; ++c)
-      if (constraint_[v - vStart][c] > 0) idx[n++] = c;
-    if (n) PetscCall(PetscSectionSetConstraintIndices(s, v, idx));
+      if (constraint_[n][c] > 0) idx[k++] = c;
+    if (k) PetscCall(PetscSectionSetConstraintIndices(s, numbering_.point(n), idx));
   }
   PetscCall(DMSetLocalSection(dm, s));
   PetscCall(s.destroy());
@@ -63,33 +63,28 @@ PetscErrorCode DofMap::build_section(DM dm) {
 // Per local dof: global index (or -1), the derivative of its prescribed value in u, and the
 // reference coordinate.
 PetscErrorCode DofMap::build_tables(DM dm) {
-  PetscSection ls, gs, cs;
-  PetscInt vStart, vEnd, nloc;
-  Vec coords;
-  const PetscScalar* X;
+  PetscSection ls, gs;
+  PetscInt nloc;
+  std::vector<double> X;
   PetscFunctionBeginUser;
   PetscCall(DMGetLocalSection(dm, &ls));
   PetscCall(DMGetGlobalSection(dm, &gs));
-  PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
   PetscCall(PetscSectionGetStorageSize(ls, &nloc));
-  node_offset_.assign(vEnd - vStart, -1);
+  node_offset_.assign(numbering_.count(), -1);
   dof_global_.assign(nloc, -1);
   dof_drive_.assign(nloc, 0.0);
   reference_.assign(nloc, 0.0);
-  PetscCall(DMGetCoordinatesLocal(dm, &coords));
-  PetscCall(DMGetCoordinateSection(dm, &cs));
-  PetscCall(VecGetArrayRead(coords, &X));
-  for (PetscInt v = vStart; v < vEnd; ++v) {
-    PetscInt off, goff, coff;
-    PetscCall(PetscSectionGetOffset(ls, v, &off));
-    PetscCall(PetscSectionGetOffset(gs, v, &goff));
-    PetscCall(PetscSectionGetOffset(cs, v, &coff));
+  PetscCall(mesh::node_positions(dm, &X));
+  for (PetscInt n = 0; n < numbering_.count(); ++n) {
+    PetscInt off, goff;
+    PetscCall(PetscSectionGetOffset(ls, numbering_.point(n), &off));
+    PetscCall(PetscSectionGetOffset(gs, numbering_.point(n), &goff));
     if (goff < 0) goff = -(goff + 1);
-    node_offset_[v - vStart] = off;
+    node_offset_[n] = off;
     PetscInt next = goff;
     for (int c = 0; c < dim_; ++c) {
-      const PetscInt value = constraint_[v - vStart][c];
-      reference_[off + c] = PetscRealPart(X[coff + c]);
+      const PetscInt value = constraint_[n][c];
+      reference_[off + c] = X[n * dim_ + c];
       if (value <= 0) {
         dof_global_[off + c] = next++;
         continue;
@@ -99,7 +94,6 @@ PetscErrorCode DofMap::build_tables(DM dm) {
       prescribed_.push_back(off + c);
     }
   }
-  PetscCall(VecRestoreArrayRead(coords, &X));
   PetscFunctionReturn(0);
 }
 

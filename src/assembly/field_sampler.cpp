@@ -77,26 +77,27 @@ PetscErrorCode contact_traction(MPI_Comm comm, const DofMap& dofs, const PetscIn
 }
 
 // The Cauchy stress at each local cell's centre (NaN where the element is inverted), and its
-// radial component from `radial_centre` at the cell's current centre; nodes by global id.
-template <int D>
+// radial component from `radial_centre` at the cell's current centre; nodes by global id. A Q2
+// cell is written as the quadrilateral of its corners (the output samples the vertices).
+template <class K>
 void local_cells(const Problem& p, const PetscInt* gnum, const PetscScalar* xl, const Vec3* radial_centre,
                  mesh::FieldMesh* out) {
-  constexpr int npc = D == 2 ? 4 : 8;
+  constexpr int D = K::dim, npc = K::cell_nodes, corners = D == 2 ? 4 : 8;
   mesh::Field stress{"cauchy_stress", 9, {}}, sz{"sigma_z", 1, {}}, body{"body", 1, {}}, sr{"sigma_r", 1, {}};
   for (const mesh::PlexCell& cell : p.cells()) {
     ElementDofs<D, npc> e;
     p.dofs().element<D, npc>(first<npc>(cell.nodes), xl, &e);
     Mat3 s;
-    if (q1p0_centre_stress(p.spec().materials[cell.body - 1], p.spec().kinematics, e.X, e.x, &s) != element::ElementStatus::ok)
+    if (centre_stress(p.spec().materials[cell.body - 1], p.spec().kinematics, e.X, e.x, &s) != element::ElementStatus::ok)
       s.setConstant(NAN);
-    for (int j = 0; j < npc; ++j) out->cells.push_back(static_cast<int>(global_id(gnum, cell.nodes[j])));
+    for (int j = 0; j < corners; ++j) out->cells.push_back(static_cast<int>(global_id(gnum, cell.nodes[j])));
     body.values.push_back(cell.body);
     for (int i = 0; i < 9; ++i) stress.values.push_back(s(i / 3, i % 3));
     sz.values.push_back(D == 2 ? s(1, 1) : s(2, 2));  // (z, z): axisymmetric order (r, z, theta)
     if (radial_centre) {
       Vec3 centre = Vec3::Zero();
-      for (int j = 0; j < npc; ++j)
-        for (int c = 0; c < D; ++c) centre(c) += e.x(c, j) / npc;
+      for (int j = 0; j < corners; ++j)
+        for (int c = 0; c < D; ++c) centre(c) += e.x(c, j) / corners;
       const Vec3 n = (centre - *radial_centre).normalized();
       sr.values.push_back(n.dot(s * n));
     }
@@ -126,8 +127,9 @@ PetscErrorCode piece(Problem& p, Vec x, double u, const Vec3* radial_centre, mes
   PetscCall(check_numbering(p.comm(), gnum, p.dofs().num_vertices(), owned));
   PetscCall(contact_traction(p.comm(), p.dofs(), gnum, owned, force, area, &traction));
   out->point_fields = {disp, traction};
-  if (D == 2) local_cells<2>(p, gnum, xl, radial_centre, out);
-  else local_cells<3>(p, gnum, xl, radial_centre, out);
+  if (p.dofs().order() == 2) local_cells<Q2Kernels>(p, gnum, xl, radial_centre, out);
+  else if (D == 2) local_cells<KernelsOf<2>>(p, gnum, xl, radial_centre, out);
+  else local_cells<KernelsOf<3>>(p, gnum, xl, radial_centre, out);
   PetscCall(VecRestoreArrayRead(local, &xl));
   PetscCall(ISRestoreIndices(numbering, &gnum));
   PetscFunctionReturn(0);

@@ -13,6 +13,7 @@ namespace cgc::assembly {
 namespace {
 
 // A face's current area (axisymmetric: of the ring it sweeps).
+// (A 3-node edge: of the ring its chord sweeps, ends 0 and 1; the output only shares it out.)
 template <class FaceT>
 double face_area(const typename FaceT::Nodes& x) {
   if constexpr (FaceT::dim == 2) return 2 * pi * 0.5 * (x(0, 0) + x(0, 1)) * (x.col(1) - x.col(0)).norm();
@@ -42,6 +43,8 @@ PetscErrorCode Problem::setup() {
   std::vector<int> neighbours;
   for (const ContactSpec& cs : spec_.contacts)
     if (cs.neighbour > 0) neighbours.push_back(cs.neighbour);
+  PetscCheck(dofs_.order() == 1 || (neighbours.empty() && spec_.formulation == Formulation::SF), comm(), PETSC_ERR_SUP,
+             "meshes of order 2 carry the surface force (-formulation SF) against a rigid obstacle only");
   PetscCall(neighbours_.setup(dm_, dofs_, cells_, neighbours, current_densities()));
   if (spec_.kinematics == element::Kinematics::small) {
     PetscCheck(spec_.formulation == Formulation::SF, comm(), PETSC_ERR_SUP,
@@ -127,25 +130,27 @@ PetscErrorCode Problem::prepare(Vec x, double u) {
   PetscFunctionReturn(0);
 }
 
-template <int D>
+int Problem::face_nodes() const { return mesh::nodes_per_face(dim_) + (dofs_.order() == 2 ? 1 : 0); }
+
+template <class K>
 PetscErrorCode Problem::assemble_bulk(const Request& q, const PetscScalar* xl, PetscScalar* rl) {
-  constexpr int npc = D == 2 ? 4 : 8, nd = D * npc;
+  constexpr int D = K::dim, npc = K::cell_nodes, nd = D * npc;
   PetscFunctionBeginUser;
   for (const mesh::PlexCell& cell : cells_) {
     ElementDofs<D, npc> e;
     dofs_.element<D, npc>(first<npc>(cell.nodes), xl, &e);
     Eigen::Matrix<double, nd, 1> force;
-    Eigen::Matrix<double, nd, nd> K;
+    Eigen::Matrix<double, nd, nd> Ke;
     double energy;
     const element::ElementStatus status =
-        q1p0(spec_.materials[cell.body - 1], spec_.kinematics, e.X, e.x, energy, force, q.J ? &K : nullptr);
+        bulk_element(spec_.materials[cell.body - 1], spec_.kinematics, e.X, e.x, energy, force, q.J ? &Ke : nullptr);
     if (status != element::ElementStatus::ok) {
       *q.domain_error = true;
       continue;
     }
     if (rl)
       for (int i = 0; i < nd; ++i) rl[e.dof[i]] += force(i);
-    if (q.J) PetscCall((add_block<nd, nd>(q.J, e.gidx, e.gidx, K, e.drive, q.col_u)));
+    if (q.J) PetscCall((add_block<nd, nd>(q.J, e.gidx, e.gidx, Ke, e.drive, q.col_u)));
   }
   PetscFunctionReturn(0);
 }
@@ -166,10 +171,10 @@ PetscErrorCode Problem::add_interaction(const Request& q, const Dofs& e, const R
   PetscFunctionReturn(0);
 }
 
-template <int D>
+template <class K>
 PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl, PetscScalar* rl) {
-  using FaceT = typename KernelsOf<D>::Face;
-  constexpr int nf = FaceT::ndof, npc = FaceT::cell_nodes;
+  using FaceT = typename K::Face;
+  constexpr int D = K::dim, nf = FaceT::ndof, npc = FaceT::cell_nodes;
   PetscFunctionBeginUser;
   // With BF the faces only sample the traction for output (contact radius, pressure).
   const bool bf = spec_.formulation == Formulation::BF, current = current_densities();
@@ -188,7 +193,7 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
     SampleSink sink(D, q.samples);
     element::PointSink* points = q.samples && face.body == q.sample_body ? &sink : nullptr;
     element::FaceContact<FaceT> res;
-    PetscCall(face_force<D>(i, e, own, q, lin, points, &res));
+    PetscCall(face_force(i, e, own, q, lin, points, &res));
     if (bf) continue;
     bool added;
     PetscCall(add_interaction<nf>(q, e, res, face.body, rl, &added));
@@ -199,14 +204,12 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
   PetscFunctionReturn(0);
 }
 
-template <int D, class FaceT, class Dofs>
+template <class FaceT, class Dofs>
 PetscErrorCode Problem::face_force(std::size_t i, const Dofs& e, const element::FaceCellDilatation<FaceT>& own,
                                    const Request& q, element::Linearise lin,
                                    element::PointSink* points, element::FaceContact<FaceT>* res) {
-  constexpr int nf = FaceT::ndof;
   const Face& face = faces_[i];
   const bool small = spec_.kinematics == element::Kinematics::small;
-  const bool linearise = lin == element::Linearise::yes;
   PetscFunctionBeginUser;
   if (face.contact->obstacle) {
     const model::RigidObstacle& obstacle = *face.contact->obstacle;
@@ -215,6 +218,23 @@ PetscErrorCode Problem::face_force(std::size_t i, const Dofs& e, const element::
                  : element::face_contact<FaceT>(e.x, own, spec_.law, obstacle, spec_.contact_gauss, lin, points);
     PetscFunctionReturn(0);
   }
+  if constexpr (FaceT::nodes == 3) {  // refused in setup(): order 2 meets rigid obstacles only
+    SETERRQ(comm(), PETSC_ERR_SUP, "3-node contact faces against a deformable neighbour");
+  } else {
+    PetscCall(neighbour_face_force(i, e, own, q, lin, points, res));
+  }
+  PetscFunctionReturn(0);
+}
+
+template <class FaceT, class Dofs>
+PetscErrorCode Problem::neighbour_face_force(std::size_t i, const Dofs& e, const element::FaceCellDilatation<FaceT>& own,
+                                             const Request& q, element::Linearise lin, element::PointSink* points,
+                                             element::FaceContact<FaceT>* res) {
+  constexpr int nf = FaceT::ndof;
+  const Face& face = faces_[i];
+  const bool small = spec_.kinematics == element::Kinematics::small;
+  const bool linearise = lin == element::Linearise::yes;
+  PetscFunctionBeginUser;
   const GatheredSurface& s = neighbours_.surface(face.contact->neighbour);
   CouplingToMatrix<nf, FaceT> coupling(q.J, e.gidx, s, q.col_u);
   element::FaceCouplingSink<FaceT>* sink = linearise ? &coupling : nullptr;
@@ -228,13 +248,21 @@ PetscErrorCode Problem::face_force(std::size_t i, const Dofs& e, const element::
   PetscFunctionReturn(0);
 }
 
+// A 3-node edge's loads go to its ends (the output samples the vertices): each end its own force,
+// half the middle's and half the area, so the sampled traction keeps the face's total.
 template <class FaceT, class Dofs>
 void Problem::add_face_output(const Request& q, const Face& face, const Dofs& e, const element::FaceContact<FaceT>& res) const {
+  constexpr int ends = FaceT::nodes == 3 ? 2 : FaceT::nodes, D = FaceT::dim;
   if (q.contact_force)
-    for (int i = 0; i < FaceT::ndof; ++i) (*q.contact_force)[e.dof[i]] += res.force(i);
+    for (int a = 0; a < ends; ++a)
+      for (int c = 0; c < D; ++c) {
+        double f = res.force(a * D + c);
+        if constexpr (FaceT::nodes == 3) f += 0.5 * res.force(2 * D + c);
+        (*q.contact_force)[e.dof[a * D + c]] += f;
+      }
   if (q.contact_area) {
     const double area = face_area<FaceT>(e.x);
-    for (int a = 0; a < FaceT::nodes; ++a) (*q.contact_area)[face.nodes[a]] += area / FaceT::nodes;
+    for (int a = 0; a < ends; ++a) (*q.contact_area)[face.nodes[a]] += area / ends;
   }
 }
 
@@ -285,13 +313,16 @@ PetscErrorCode Problem::assemble(const Request& q) {
     PetscCall(VecGetArray(r_local_, &rl));
   }
   const bool bf = spec_.formulation == Formulation::BF;
-  if (dim_ == 2) {
-    PetscCall(assemble_bulk<2>(q, xl, rl));
-    PetscCall(assemble_contact<2>(q, xl, rl));
+  if (dofs_.order() == 2) {  // SF only (setup)
+    PetscCall(assemble_bulk<Q2Kernels>(q, xl, rl));
+    PetscCall(assemble_contact<Q2Kernels>(q, xl, rl));
+  } else if (dim_ == 2) {
+    PetscCall(assemble_bulk<KernelsOf<2>>(q, xl, rl));
+    PetscCall(assemble_contact<KernelsOf<2>>(q, xl, rl));
     if (bf) PetscCall(assemble_body_force<2>(q, xl, rl));
   } else {
-    PetscCall(assemble_bulk<3>(q, xl, rl));
-    PetscCall(assemble_contact<3>(q, xl, rl));
+    PetscCall(assemble_bulk<KernelsOf<3>>(q, xl, rl));
+    PetscCall(assemble_contact<KernelsOf<3>>(q, xl, rl));
     if (bf) PetscCall(assemble_body_force<3>(q, xl, rl));
   }
   PetscCall(VecRestoreArrayRead(x_local_, &xl));
@@ -381,7 +412,7 @@ PetscErrorCode Problem::contact_loads(Vec x, double u, std::vector<double>* forc
   PetscFunctionBeginUser;
   PetscCall(prepare(x, u));
   force->assign(dofs_.local_size(), 0.0);
-  area->assign(dofs_.num_vertices(), 0.0);
+  area->assign(dofs_.num_nodes(), 0.0);
   Request q;
   q.domain_error = &ignored;
   q.contact_force = force;
@@ -414,12 +445,11 @@ PetscErrorCode Problem::initial_guess(double u, Vec x) {
   PetscCallMPI(MPI_Allreduce(lo.data(), glo.data(), 3 * nb, MPI_DOUBLE, MPI_MIN, comm()));
   PetscCall(VecZeroEntries(x_local_));
   PetscCall(VecGetArray(x_local_, &xl));
-  const int npc = dim_ == 2 ? 4 : 8;
   for (const mesh::PlexCell& cell : cells_)
-    for (int j = 0; j < npc; ++j)
-      for (int c = 0; c < dim_; ++c) {
+    for (PetscInt v : cell.nodes)
+      for (int c = 0; c < dim_ && v >= 0; ++c) {
         const int k = 3 * (cell.body - 1) + c;
-        xl[dofs_.offset(cell.nodes[j]) + c] = u * (ghi[k] > 0 ? ghi[k] : glo[k]);
+        xl[dofs_.offset(v) + c] = u * (ghi[k] > 0 ? ghi[k] : glo[k]);
       }
   PetscCall(VecRestoreArray(x_local_, &xl));
   PetscCall(DMLocalToGlobal(dm_, x_local_, INSERT_VALUES, x));
@@ -429,7 +459,7 @@ PetscErrorCode Problem::initial_guess(double u, Vec x) {
 PetscErrorCode Problem::metric_weights(Vec w) {
   std::vector<PetscInt> vertices;
   PetscFunctionBeginUser;
-  for (const Face& f : faces_) vertices.insert(vertices.end(), f.nodes.begin(), f.nodes.begin() + mesh::nodes_per_face(dim_));
+  for (const Face& f : faces_) vertices.insert(vertices.end(), f.nodes.begin(), f.nodes.begin() + face_nodes());
   PetscCall(contact_metric_weights(dm_, dofs_, vertices, w));
   PetscFunctionReturn(0);
 }

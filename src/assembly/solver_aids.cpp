@@ -8,7 +8,7 @@ namespace {
 // rotations: about z in 2D, about the axes in 3D).
 void rigid_mode(const DofMap& dofs, int m, PetscScalar* vl) {
   const int dim = dofs.dim();
-  for (PetscInt v = 0; v < dofs.num_vertices(); ++v) {
+  for (PetscInt v = 0; v < dofs.num_nodes(); ++v) {
     const PetscInt off = dofs.offset(v);
     if (off < 0) continue;
     if (m < dim) {

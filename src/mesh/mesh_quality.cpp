@@ -52,7 +52,7 @@ double corner_scaled_jacobian(const CellMesh& m, int cell, int c) {
 }  // namespace
 
 CellQuality cell_quality(const CellMesh& m, int cell) {
-  const int corners = m.nodes_per_cell();
+  const int corners = m.corners_per_cell();  // of the corners only (a Q2 cell: its Q1 frame)
   double longest = 0, shortest = std::numeric_limits<double>::infinity();
   double jacobian = std::numeric_limits<double>::infinity();
   for (int c = 0; c < corners; ++c) {

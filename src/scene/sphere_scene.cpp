@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cgc/mesh/elevate.hpp"
 #include "cgc/model/obstacle.hpp"
 #include "cgc/core/options.hpp"
 
@@ -21,6 +22,9 @@ void SphereSceneOptions::validate() const {
   need(mesh.h <= 2.0, "-h (element size at contact) must be <= 2 r0 to resolve the interaction law", mesh.h);
   need(mesh.h / quadrature <= 0.5, "-h / -quadrature (contact point spacing) must be <= 0.5 r0 to resolve the law",
        mesh.h / quadrature);
+  need(order == 1 || order == 2, "-order (of the elements) must be 1 (Q1P0) or 2 (Q2P1)", order);
+  need(order == 1 || (rigid_flat && formulation == assembly::Formulation::SF),
+       "-order 2 (Q2P1) is built for the rigid flat (-rigid_flat) with -formulation SF only");
   need(lambda > 0, "-lambda (Maugis parameter of the comparison) must be > 0", lambda);
   need(cutoff > 2.0, "-cutoff (law cut-off, in r0) must be > 2", cutoff);
   need(formulation == assembly::Formulation::SF || cutoff <= 100,
@@ -44,7 +48,7 @@ double SphereSceneOptions::sphere_modulus() const {
 }
 
 namespace {
-// The sphere's geometry and mesh: -gamma_l, -rigid_flat, -h, -fine_extent, -growth, -block_*.
+// The sphere's geometry and mesh: -gamma_l, -rigid_flat, -h, -order, -fine_extent, -growth, -block_*.
 PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, SphereSceneOptions* o) {
   SphereMeshOptions& m = o->mesh;
   PetscBool rigid = o->rigid_flat ? PETSC_TRUE : PETSC_FALSE;
@@ -52,6 +56,7 @@ PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, SphereSceneOp
   PetscCall(PetscOptionsBool("-rigid_flat", "rigid flat instead of the block (same E*)", "", rigid, &rigid, nullptr));
   o->rigid_flat = rigid;
   PetscCall(PetscOptionsReal("-h", "element size at the contact, r0, (0, 2]", "", m.h, &m.h, nullptr));
+  PetscCall(PetscOptionsInt("-order", "of the elements: 1 (Q1P0) or 2 (Q2P1, -rigid_flat only)", "", o->order, &o->order, nullptr));
   PetscCall(PetscOptionsReal("-fine_extent", "radius of the zone of size h, R0, (0, 0.75]", "", m.fine_extent, &m.fine_extent, nullptr));
   PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", m.growth, &m.growth, nullptr));
   PetscCall(PetscOptionsReal("-block_width", "half-space block width, R0, >= 1", "", m.block_width, &m.block_width, nullptr));
@@ -116,7 +121,13 @@ mesh::CellMesh sphere_mesh(const SphereSceneOptions& o) {
   SphereMeshOptions m = o.mesh;
   m.R = o.R();
   m.rigid_flat = o.rigid_flat;
-  return sphere_scene_mesh(m);
+  mesh::CellMesh q1 = sphere_scene_mesh(m);
+  if (o.order == 1) return q1;
+  const double R = m.R;  // the sphere's centre is (0, R): its contact faces' middles go onto it
+  return mesh::elevate_to_q2(q1, [R](const std::array<double, 2>& x) {
+    const double dr = x[0], dz = x[1] - R, d = std::hypot(dr, dz);
+    return std::array<double, 2>{R * dr / d, R + R * dz / d};
+  });
 }
 
 assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {

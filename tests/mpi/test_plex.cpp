@@ -52,7 +52,7 @@ std::vector<cgc::Vec3> vertex_positions(DM dm) {
 
 // A cell's measure in kernel order: the quad's area (shoelace), or for the box-shaped
 // hexahedra of the indent scene the triple product of its edges from node 0.
-double signed_measure(int dim, const std::vector<cgc::Vec3>& x, const std::array<PetscInt, 8>& n) {
+double signed_measure(int dim, const std::vector<cgc::Vec3>& x, const std::array<PetscInt, 9>& n) {
   if (dim == 3) return (x[n[1]] - x[n[0]]).dot((x[n[3]] - x[n[0]]).cross(x[n[4]] - x[n[0]]));
   double a = 0;
   for (int k = 0; k < 4; ++k) a += 0.5 * (x[n[k]](0) * x[n[(k + 1) % 4]](1) - x[n[(k + 1) % 4]](0) * x[n[k]](1));

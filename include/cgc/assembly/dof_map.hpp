@@ -1,9 +1,10 @@
 #pragma once
-// The displacement dofs of a distributed DMPlex (labels from plex.hpp): dim per vertex in the
-// DM's PetscSection, the Dirichlet components (labels bc_c) as its constraints. The global
+// The displacement dofs of a distributed DMPlex (labels from plex.hpp): dim per node (a vertex;
+// at order 2 also an edge's and a cell's, plex.hpp's NodeNumbering) in the DM's PetscSection, the Dirichlet components (labels bc_c) as its constraints. The global
 // vector holds the free dofs, x of the EquilibriumSystem; a local vector holds every dof of the
 // local vertices, constrained ones included, which the assembly fills with their prescribed
-// values u * d(value)/du. Per local dof the map keeps the free dof's global index (-1 where
+// values u * d(value)/du. Nodes are numbered locally as NodeNumbering does, the vertices first.
+// Per local dof the map keeps the free dof's global index (-1 where
 // constrained), that derivative, and the reference coordinate.
 #include <petscdmplex.h>
 
@@ -12,6 +13,7 @@
 
 #include "cgc/core/math.hpp"
 #include "cgc/core/owned.hpp"
+#include "cgc/mesh/plex.hpp"
 
 namespace cgc::assembly {
 
@@ -33,8 +35,10 @@ public:
   Vec template_vector() const { return x_template_; }  // the global (x) layout
   PetscInt global_dofs() const { return global_size_; }
   PetscInt local_size() const { return static_cast<PetscInt>(dof_global_.size()); }
-  PetscInt offset(PetscInt vertex) const { return node_offset_[vertex]; }  // its first local dof
-  PetscInt num_vertices() const { return static_cast<PetscInt>(node_offset_.size()); }
+  PetscInt offset(PetscInt node) const { return node_offset_[node]; }  // its first local dof
+  PetscInt num_nodes() const { return static_cast<PetscInt>(node_offset_.size()); }
+  PetscInt num_vertices() const { return numbering_.vertices(); }  // nodes 0 .. num_vertices() - 1
+  int order() const { return numbering_.order; }
   PetscInt global(PetscInt dof) const { return dof_global_[dof]; }
   double drive(PetscInt dof) const { return dof_drive_[dof]; }
   double reference(PetscInt dof) const { return reference_[dof]; }
@@ -64,10 +68,11 @@ private:
   PetscErrorCode build_tables(DM dm);
 
   int dim_ = 0;
+  mesh::NodeNumbering numbering_;
   PetscInt global_size_ = 0, owned_lo_ = 0, owned_hi_ = 0;
   OwnedVec x_template_;
-  std::vector<std::array<PetscInt, 3>> constraint_;  // local vertex -> bc_c value, <= 0 where free
-  std::vector<PetscInt> node_offset_;   // local vertex -> offset in the local vector
+  std::vector<std::array<PetscInt, 3>> constraint_;  // local node -> bc_c value, <= 0 where free
+  std::vector<PetscInt> node_offset_;   // local node -> offset in the local vector
   std::vector<PetscInt> dof_global_;    // local dof -> global index, -1 where constrained
   std::vector<double> dof_drive_;       // local dof -> d(value)/du for constrained dofs
   std::vector<double> reference_;       // local dof -> reference coordinate

@@ -12,49 +12,74 @@
 #include "cgc/element/contact.hpp"
 #include "cgc/element/coupling.hpp"
 #include "cgc/element/q1p0.hpp"
+#include "cgc/element/q2p1.hpp"
 
 namespace cgc::assembly {
 
-// The element kinds of a D-dimensional scene (2: axisymmetric).
+// The element kinds of a D-dimensional Q1 scene (2: axisymmetric): Q1P0 cells and their faces.
 template <int D>
 struct KernelsOf;
 template <>
 struct KernelsOf<2> {
   using Face = element::AxisymEdge;
   using Cell = element::AxisymCell;
+  static constexpr int dim = 2, cell_nodes = 4;
 };
 template <>
 struct KernelsOf<3> {
   using Face = element::QuadFace;
   using Cell = element::HexCell;
+  static constexpr int dim = 3, cell_nodes = 8;
+};
+// The second-order axisymmetric scene: Q2P1 rings and their 3-node edges (SF against rigid
+// obstacles only).
+struct Q2Kernels {
+  using Face = element::AxisymEdge3;
+  static constexpr int dim = 2, cell_nodes = 9;
 };
 
-// The Q1P0 kernels of both kinds under one name, for code written once over D.
-inline element::ElementStatus q1p0(const model::NeoHookean& m, element::Kinematics k, const element::AxisymCoords& X,
-                            const element::AxisymCoords& x, double& e, element::AxisymVector& f, element::AxisymMatrix* K) {
+// The bulk kernels of every kind under one name (Q1P0 by the coordinates' size, Q2P1 for 9
+// nodes), for code written once over the kind.
+inline element::ElementStatus bulk_element(const model::NeoHookean& m, element::Kinematics k,
+                                           const element::AxisymCoords& X, const element::AxisymCoords& x, double& e,
+                                           element::AxisymVector& f, element::AxisymMatrix* K) {
   return element::axisym_q1p0(m, k, X, x, e, f, K);
 }
-inline element::ElementStatus q1p0(const model::NeoHookean& m, element::Kinematics k, const element::HexCoords& X,
-                            const element::HexCoords& x, double& e, element::HexVector& f, element::HexMatrix* K) {
+inline element::ElementStatus bulk_element(const model::NeoHookean& m, element::Kinematics k,
+                                           const element::HexCoords& X, const element::HexCoords& x, double& e,
+                                           element::HexVector& f, element::HexMatrix* K) {
   return element::hex_q1p0(m, k, X, x, e, f, K);
 }
-inline element::ElementStatus q1p0_centre_stress(const model::NeoHookean& m, element::Kinematics k,
-                                                 const element::AxisymCoords& X, const element::AxisymCoords& x,
-                                                 Mat3* sigma) {
+inline element::ElementStatus bulk_element(const model::NeoHookean& m, element::Kinematics k,
+                                           const element::AxisymQ2Coords& X, const element::AxisymQ2Coords& x,
+                                           double& e, element::AxisymQ2Vector& f, element::AxisymQ2Matrix* K) {
+  return element::axisym_q2p1(m, k, X, x, e, f, K);
+}
+// The Cauchy stress at the cell's centre, for output.
+inline element::ElementStatus centre_stress(const model::NeoHookean& m, element::Kinematics k,
+                                            const element::AxisymCoords& X, const element::AxisymCoords& x, Mat3* sigma) {
   element::AxisymStress s;
   const element::ElementStatus st = element::axisym_q1p0_stress(m, k, X, x, s);
   *sigma = s.centre;
   return st;
 }
-inline element::ElementStatus q1p0_centre_stress(const model::NeoHookean& m, element::Kinematics k,
-                                                 const element::HexCoords& X, const element::HexCoords& x, Mat3* sigma) {
+inline element::ElementStatus centre_stress(const model::NeoHookean& m, element::Kinematics k,
+                                            const element::HexCoords& X, const element::HexCoords& x, Mat3* sigma) {
   element::HexStress s;
   const element::ElementStatus st = element::hex_q1p0_stress(m, k, X, x, s);
   *sigma = s.centre;
   return st;
 }
+inline element::ElementStatus centre_stress(const model::NeoHookean& m, element::Kinematics k,
+                                            const element::AxisymQ2Coords& X, const element::AxisymQ2Coords& x,
+                                            Mat3* sigma) {
+  element::AxisymQ2P1Stress s;
+  const element::ElementStatus st = element::axisym_q2p1_stress(m, k, X, x, s);
+  *sigma = s.gauss[8];  // the 3x3 rule's point 8 is the centre (q2p1.hpp)
+  return st;
+}
 
-// The first N entries of a node array (cells keep 8 slots, faces 4, whatever their kind).
+// The first N entries of a node array (cells keep 9 slots, faces 4, whatever their kind).
 template <int N, size_t M>
 std::array<PetscInt, N> first(const std::array<PetscInt, M>& a) {
   std::array<PetscInt, N> out;

@@ -1,6 +1,6 @@
 #pragma once
 // The assembler of a scene on a distributed DMPlex (labels from plex.hpp): Q1P0 bulk elements
-// over the cells of each body and the contact term (E5), SF over the contact faces (E4) or BF
+// (or, on an axisymmetric mesh of order 2, Q2P1 rings with 3-node contact edges) over the cells of each body and the contact term (E5), SF over the contact faces (E4) or BF
 // over the cells near the surface (E3), against a rigid obstacle or a deformable neighbour
 // body whose surface every rank sees (neighbour_exchange.hpp). Implements the
 // EquilibriumSystem the path controller drives, with x laid out by a DofMap. Output sampling
@@ -97,7 +97,7 @@ public:
 private:
   struct Face {
     int body;
-    std::array<PetscInt, 4> nodes;  // local vertex indices, outward-oriented
+    std::array<PetscInt, 4> nodes;  // local node numbers, outward-oriented (order 2: ends, middle)
     int cell;                       // the cell it bounds, index in cells_
     const ContactSpec* contact;
   };
@@ -118,21 +118,28 @@ private:
   bool current_densities() const;
   PetscErrorCode build_cells();
   PetscErrorCode build_faces();
+  int face_nodes() const;  // per contact face: 2 (segment), 3 (order 2), 4 (quadrilateral)
   PetscErrorCode fill_local(Vec x, double u);
   PetscErrorCode prepare(Vec x, double u);
   PetscErrorCode assemble(const Request& q);
   PetscErrorCode sample_profile(Vec x, double u, Request q, std::vector<PressureSample>* all);
-  template <int D>
+  // Over the kernels K of the mesh's kind (element_matrix.hpp: KernelsOf<D>, Q2Kernels).
+  template <class K>
   PetscErrorCode assemble_bulk(const Request& q, const PetscScalar* xl, PetscScalar* rl);
-  template <int D>
+  template <class K>
   PetscErrorCode assemble_contact(const Request& q, const PetscScalar* xl, PetscScalar* rl);
   // Face i's contact force by the kinematics' kernel (finite: E6 on the current surfaces;
   // small: the linear theory, linear_contact.hpp).
   // `own`: the dilatation of the face's cell (finite kinematics with the current densities).
-  template <int D, class FaceT, class Dofs>
+  template <class FaceT, class Dofs>
   PetscErrorCode face_force(std::size_t i, const Dofs& e, const element::FaceCellDilatation<FaceT>& own,
                             const Request& q, element::Linearise lin,
                             element::PointSink* points, element::FaceContact<FaceT>* res);
+  // The same against the face's deformable neighbour (Q1 faces).
+  template <class FaceT, class Dofs>
+  PetscErrorCode neighbour_face_force(std::size_t i, const Dofs& e, const element::FaceCellDilatation<FaceT>& own,
+                                      const Request& q, element::Linearise lin, element::PointSink* points,
+                                      element::FaceContact<FaceT>* res);
   // -kinematics small: each contact face's quadrature points paired along the load axis with
   // the neighbour's reference surface, once (the pairing of the linear theory never changes).
   template <int D>

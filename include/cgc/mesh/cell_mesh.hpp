@@ -18,6 +18,10 @@ enum class Constraint : int {
 
 struct CellMesh {
   int dim = 2;                       // 2: axisymmetric (r, z); 3: (x, y, z)
+  // 1: Q1 cells (quadrilaterals, hexahedra); 2: 9-node Q2 quadrilaterals (2D only), nodes in
+  // shape_q2.hpp's order (corners, mid-sides of edges 0-1, 1-2, 2-3, 3-0, centre) and 3-node
+  // contact faces (end, end, middle). elevate.hpp makes them from Q1 meshes.
+  int order = 1;
   std::vector<double> coords;        // dim values per node
   std::vector<int> cells;            // nodes_per_cell() node ids per cell, kernel order
   std::vector<int> cell_body;        // body id (1, 2, ...) per cell
@@ -25,8 +29,9 @@ struct CellMesh {
   std::vector<int> face_body;        // body id per contact face
   std::vector<std::array<mesh::Constraint, 3>> constraints;  // per node, per component
 
-  int nodes_per_cell() const { return dim == 2 ? 4 : 8; }
-  int nodes_per_face() const { return dim == 2 ? 2 : 4; }
+  int corners_per_cell() const { return dim == 2 ? 4 : 8; }
+  int nodes_per_cell() const { return dim == 2 ? (order == 2 ? 9 : 4) : 8; }
+  int nodes_per_face() const { return dim == 2 ? (order == 2 ? 3 : 2) : 4; }
   int num_nodes() const { return static_cast<int>(coords.size()) / dim; }
   int num_cells() const { return static_cast<int>(cell_body.size()); }
   int num_faces() const { return static_cast<int>(face_body.size()); }

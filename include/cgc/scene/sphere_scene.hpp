@@ -26,6 +26,9 @@ struct SphereSceneOptions {
   // E* (linear theory) is the same as the two deformable bodies'.
   bool rigid_flat = false;
   SphereMeshOptions mesh;    // R is set from gamma_L
+  // 1: Q1P0 quadrilaterals; 2: Q2P1 rings (the same mesh's cells, raised to 9 nodes with the
+  // sphere's surface curved: mesh/elevate.hpp), with the rigid flat only.
+  int order = 1;
   int quadrature = element::default_contact_gauss;
   element::Kinematics kinematics = element::Kinematics::finite;
   assembly::Formulation formulation = assembly::Formulation::SF;

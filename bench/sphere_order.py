@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""Element order against cost on the sphere at a rigid flat: Q1P0 and Q2P1 over mesh sizes.
+
+Runs apps/sphere (data/sphere.yaml with -rigid_flat) at order 1 and 2 on a sequence of mesh
+sizes h for each model, reads summary.json and writes bench/results/sphere_order.{csv,md} and
+the speed-versus-error plot bench/results/sphere_order.png. The error of each run is taken
+against the finest order-2 run of the same model (named in the table): discretisation only.
+Counts (dofs, states, Newton iterations) do not depend on the machine; walls do (run it alone).
+
+Models: "reduced" (-E2 1e12 -nu1 0: an E = 1, nu = 0 hemisphere on a rigid flat, the case of
+issue 19's table) and "rubber" (nu = 0.499 on the rigid flat of the same E*).
+Usage: bench/sphere_order.py [--build build] [--ranks 1] [--quick] [--from-csv]
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+MODELS = [("reduced", ["-rigid_flat", "-E2", "1e12", "-nu1", "0"]), ("rubber", ["-rigid_flat"])]
+SIZES = {1: [1.0, 0.5, 0.25], 2: [2.0, 1.0, 0.5, 0.25]}
+KEYS = ["model", "order", "h", "dofs", "steps", "newton", "wall", "P_lc", "P_dc", "err_lc", "err_dc", "reference"]
+
+
+def run(build, ranks, out, opts):
+    cmd = [os.path.join(build, "apps", "sphere"), "-options_file", os.path.join(ROOT, "data", "sphere.yaml"),
+           "-output_dir", out] + opts
+    if ranks > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + cmd
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def measure(build, ranks, quick):
+    rows = []
+    for model, opts in MODELS:
+        for order, hs in SIZES.items():
+            for h in (hs[:2] if quick else hs):
+                out = os.path.join("/tmp", "cgc_order", f"{model}_q{order}_h{h}")
+                s = run(build, ranks, out, opts + ["-order", str(order), "-h", str(h)])
+                p = s["pulloff_P_over_ER02"]
+                rows.append(dict(model=model, order=order, h=h, dofs=s["dofs"], steps=s["steps"],
+                                 newton=s["newton_iterations"], wall=s["wall_seconds"],
+                                 P_lc=p["load_control"], P_dc=p["displacement_control"]))
+                print(f"{model:8s} order {order} h={h:<5}: P_lc={p['load_control']:.6e} "
+                      f"P_dc={p['displacement_control']} {s['dofs']} dofs {s['newton_iterations']} its "
+                      f"{s['wall_seconds']:.1f} s", flush=True)
+    return rows
+
+
+def relative(x, ref):
+    return abs(x - ref) / abs(ref) if x is not None and ref is not None else None
+
+
+def add_errors(rows):
+    for model, _ in MODELS:
+        mine = [r for r in rows if r["model"] == model]
+        ref = min((r for r in mine if r["order"] == 2), key=lambda r: r["h"])
+        for r in mine:
+            r["reference"] = f"order 2 h={ref['h']}"
+            r["err_lc"] = relative(r["P_lc"], ref["P_lc"])
+            r["err_dc"] = relative(r["P_dc"], ref["P_dc"])
+
+
+def fmt(x, spec):
+    return "-" if x is None or x == "" else format(float(x), spec)
+
+
+def write_table(rows, ranks):
+    with open(os.path.join(HERE, "results", "sphere_order.md"), "w") as f:
+        f.write(f"`bench/sphere_order.py --ranks {ranks}`. Pull-off forces (load control, and displacement control "
+                "located between states) and their errors against the finest order-2 mesh of the same model; "
+                "walls on this machine, beside nothing else only if it was quiet.\n\n")
+        f.write("| model | order | h [r0] | dofs | states | Newton | wall [s] | P_c load ctrl [E R0^2] | err | "
+                "P_c displ. ctrl | err |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            f.write(f"| {r['model']} | {int(r['order'])} | {r['h']} | {int(r['dofs'])} | {int(r['steps'])} | "
+                    f"{int(r['newton'])} | {float(r['wall']):.1f} | {fmt(r['P_lc'], '.6e')} | {fmt(r['err_lc'], '.1e')} | "
+                    f"{fmt(r['P_dc'], '.6e')} | {fmt(r['err_dc'], '.1e')} |\n")
+
+
+def plot(rows, ranks):
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for model, _ in MODELS:
+        for order in SIZES:
+            pts = [r for r in rows if r["model"] == model and r["order"] == order and r["err_dc"]]
+            if pts:
+                ax.loglog([r["wall"] for r in pts], [r["err_dc"] for r in pts], "o-" if order == 1 else "s--",
+                          label=f"{model}, {'Q1P0' if order == 1 else 'Q2P1'}")
+                for r in pts:
+                    ax.annotate(f"h={r['h']}", (r["wall"], r["err_dc"]), fontsize=7)
+    ax.set_xlabel(f"wall time [s] ({ranks} rank{'s' if ranks > 1 else ''})")
+    ax.set_ylabel("pull-off (displacement control): error vs finest Q2P1")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(HERE, "results", "sphere_order.png"), dpi=120)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--ranks", type=int, default=1)
+    ap.add_argument("--quick", action="store_true", help="the two coarsest meshes of each order")
+    ap.add_argument("--from-csv", action="store_true", help="redo the table and plot from the last results")
+    a = ap.parse_args()
+    path = os.path.join(HERE, "results", "sphere_order.csv")
+    if a.from_csv:
+        with open(path) as f:
+            rows = [{k: (v if k in ("model", "reference") else float(v) if v else None) for k, v in r.items()}
+                    for r in csv.DictReader(f)]
+    else:
+        rows = measure(a.build, a.ranks, a.quick)
+        add_errors(rows)
+        with open(path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=KEYS, extrasaction="ignore")
+            w.writeheader()
+            w.writerows(rows)
+    write_table(rows, a.ranks)
+    plot(rows, a.ranks)
+    print("wrote bench/results/sphere_order.{csv,md,png}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
