@@ -9,7 +9,7 @@ Counts (dofs, states, Newton iterations) do not depend on the machine; walls do 
 
 Models: "reduced" (-E2 1e12 -nu1 0: an E = 1, nu = 0 hemisphere on a rigid flat, the case of
 issue 19's table) and "rubber" (nu = 0.499 on the rigid flat of the same E*).
-Usage: bench/sphere_order.py [--build build] [--ranks 1] [--quick] [--from-csv]
+Usage: bench/sphere_order.py [--build build] [--ranks 1] [--models reduced,rubber] [--quick] [--from-csv]
 """
 import argparse
 import csv
@@ -26,7 +26,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 MODELS = [("reduced", ["-rigid_flat", "-E2", "1e12", "-nu1", "0"]), ("rubber", ["-rigid_flat"])]
-SIZES = {1: [1.0, 0.5, 0.25], 2: [2.0, 1.0, 0.5, 0.25]}
+SIZES = {1: [1.0, 0.5, 0.25, 0.125], 2: [2.0, 1.0, 0.5, 0.25]}
+# The least load located between states (to 1e-3 r0 in u), not the least sampled state: the
+# states lie ~0.004 R0 apart at the pull-off, where the sampled least load scatters by ~1 %.
+LOCATE = ["-minimum_du", "1e-3"]
 KEYS = ["model", "order", "h", "dofs", "steps", "newton", "wall", "P_lc", "P_dc", "err_lc", "err_dc", "reference"]
 
 
@@ -40,13 +43,15 @@ def run(build, ranks, out, opts):
         return json.load(f)
 
 
-def measure(build, ranks, quick):
+def measure(build, ranks, quick, models):
     rows = []
     for model, opts in MODELS:
+        if model not in models:
+            continue
         for order, hs in SIZES.items():
             for h in (hs[:2] if quick else hs):
                 out = os.path.join("/tmp", "cgc_order", f"{model}_q{order}_h{h}")
-                s = run(build, ranks, out, opts + ["-order", str(order), "-h", str(h)])
+                s = run(build, ranks, out, opts + LOCATE + ["-order", str(order), "-h", str(h)])
                 p = s["pulloff_P_over_ER02"]
                 rows.append(dict(model=model, order=order, h=h, dofs=s["dofs"], steps=s["steps"],
                                  newton=s["newton_iterations"], wall=s["wall_seconds"],
@@ -64,6 +69,8 @@ def relative(x, ref):
 def add_errors(rows):
     for model, _ in MODELS:
         mine = [r for r in rows if r["model"] == model]
+        if not mine:
+            continue
         ref = min((r for r in mine if r["order"] == 2), key=lambda r: r["h"])
         for r in mine:
             r["reference"] = f"order 2 h={ref['h']}"
@@ -111,6 +118,7 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--quick", action="store_true", help="the two coarsest meshes of each order")
+    ap.add_argument("--models", default="reduced,rubber", help="comma-separated: reduced, rubber")
     ap.add_argument("--from-csv", action="store_true", help="redo the table and plot from the last results")
     a = ap.parse_args()
     path = os.path.join(HERE, "results", "sphere_order.csv")
@@ -119,7 +127,7 @@ def main():
             rows = [{k: (v if k in ("model", "reference") else float(v) if v else None) for k, v in r.items()}
                     for r in csv.DictReader(f)]
     else:
-        rows = measure(a.build, a.ranks, a.quick)
+        rows = measure(a.build, a.ranks, a.quick, a.models.split(","))
         add_errors(rows)
         with open(path, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=KEYS, extrasaction="ignore")

@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include "cgc/mesh/elevate.hpp"
 #include "cgc/model/obstacle.hpp"
 #include "cgc/core/options.hpp"
 
@@ -26,7 +27,8 @@ double estimated_memory_gb(const IndentSceneOptions& o) {
   m.R0 = o.R0();
   m.axisymmetric = o.indenter == IndentSceneOptions::Indenter::cone;
   m.validate();
-  const double dofs = static_cast<double>(indent_scene_nodes(m)) * (m.axisymmetric ? 2 : 3);
+  // (Order 2: a node per corner, edge and cell, some 4 per corner.)
+  const double dofs = static_cast<double>(indent_scene_nodes(m)) * (m.axisymmetric ? 2 : 3) * (o.order == 2 ? 4 : 1);
   const double bytes_per_dof = m.axisymmetric ? 4e3 : 36e3 * std::cbrt(dofs / 185000.0);
   return 0.2 + dofs * bytes_per_dof / 1e9;
 }
@@ -48,6 +50,8 @@ void IndentSceneOptions::validate() const {
   else
     need(mesh.refine_h / quadrature <= 0.5, "-refine_h / -quadrature: contact point spacing h/q must be <= 0.5 r0 to resolve the law",
          mesh.refine_h / quadrature);
+  need(order == 1 || order == 2, "-order (of the elements) must be 1 (Q1P0) or 2 (Q2P1)", order);
+  need(order == 1 || indenter == Indenter::cone, "-order 2 (Q2P1) is axisymmetric: it needs -indenter cone");
   need(memory_limit >= 0, "-memory_limit (GB) must be >= 0 (0: the machine's memory)", memory_limit);
   const double limit = memory_limit > 0 ? memory_limit : machine_memory_gb();
   const double estimate = estimated_memory_gb(*this);
@@ -91,6 +95,7 @@ PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, MPI_Comm comm
   PetscCall(read_model_numbers(PetscOptionsObject, "film thickness R0/r0, [5, 1e4]", &o->numbers));
   PetscCall(read_elastic_body(PetscOptionsObject, "", "film", &o->film));
   PetscCall(read_mesh_size(PetscOptionsObject, comm, &o->mesh.elements_per_R0));
+  PetscCall(PetscOptionsInt("-order", "of the elements: 1 (Q1P0) or 2 (Q2P1, -indenter cone only)", "", o->order, &o->order, nullptr));
   PetscCall(PetscOptionsReal("-segment", "the film segment's half-width (the quarter's side; the round film's radius), R0, [1, 20]",
                              "", o->mesh.width, &o->mesh.width, nullptr));
   PetscCall(read_choice<FarSide>(PetscOptionsObject, "-far_side",
@@ -149,7 +154,8 @@ mesh::CellMesh indent_mesh(const IndentSceneOptions& o) {
   IndentMeshOptions m = o.mesh;
   m.R0 = o.R0();
   m.axisymmetric = o.indenter == IndentSceneOptions::Indenter::cone;
-  return indent_scene_mesh(m);
+  mesh::CellMesh q1 = indent_scene_mesh(m);
+  return o.order == 2 ? mesh::elevate_to_q2(q1) : q1;  // (the film's surface is flat: its chords are)
 }
 
 assembly::ProblemSpec indent_problem_spec(const IndentSceneOptions& o) {
@@ -216,6 +222,7 @@ std::string indent_scene_name(const IndentSceneOptions& o) {
   if (o.indenter == IndentSceneOptions::Indenter::cone) name += " indenter cone";
   if (o.densities == assembly::Densities::current && o.kinematics == element::Kinematics::finite) name += " densities current";
   if (m.far_side != FarSide::free) name += std::string(" far_side ") + far_side_name(m.far_side);
+  if (o.order == 2) name += " order 2";
   if (m.refine_h > 0) {
     std::snprintf(line, sizeof line, " refine_h %.15g refine_radius %.15g refine_depth %.15g", m.refine_h, m.refine_radius, m.refine_depth);
     name += line;

@@ -375,3 +375,41 @@ TEST_CASE("coarse cone: the round film's section carries the load of the 3D quar
   CHECK(apart >= 3);  // (states on both stretches were compared)
   CHECK(in_contact >= 2);
 }
+
+namespace {
+// The cone at gamma_W = 1000 on the round film, `elements` along R0 at `order`, loaded for 30
+// states (quadrature 13: 0.48 r0 between contact points at 4 elements).
+std::vector<cgc::path::PathPoint> cone_at_order(MPI_Comm comm, int elements, int order) {
+  cgc::scene::IndentSceneOptions o = small_indent(30, elements);
+  o.indenter = cgc::scene::IndentSceneOptions::Indenter::cone;
+  o.order = order;
+  auto problem = indent_problem(comm, o);
+  cgc::path::PathFollower path(*problem, cgc::scene::indent_path_options(o));
+  REQUIRE(path.setup() == 0);
+  REQUIRE(path.run(no_point, no_state) == 0);
+  return path.path();
+}
+}  // namespace
+
+TEST_CASE("cone at order 2: Q2P1 on a coarse film is nearer the fine film's P(u) than Q1P0 on as many nodes") {
+  // Q2P1 at 4 elements along R0 has the nodes of Q1P0 at 8; the reference is Q1P0 at 16.
+  // Measured beyond 0.1 R0 of travel (the largest relative difference of P over the states):
+  // Q2P1 at 4 is 2.0 % off the reference, Q1P0 at 8 is 6.0 % off; the reference itself is 0.63 %
+  // off Q1P0 at 32 (and Q2P1 at 4 1.4 %, Q2P1 at 8 0.36 %), so the order of the two holds
+  // whatever the reference's own error.
+  const auto q2 = cone_at_order(PETSC_COMM_WORLD, 4, 2), q1 = cone_at_order(PETSC_COMM_WORLD, 8, 1),
+             fine = cone_at_order(PETSC_COMM_WORLD, 16, 1);
+  const double R0 = 25.0, deep = 0.1 * R0;
+  int compared = 0;
+  double worst_q2 = 0, worst_q1 = 0;
+  for (const auto& p : q2) {
+    const double Pf = load_at(fine, p.u), P1 = load_at(q1, p.u);
+    if (p.u < deep || !std::isfinite(Pf) || !std::isfinite(P1)) continue;
+    ++compared;
+    worst_q2 = std::max(worst_q2, std::abs(p.P - Pf) / Pf);
+    worst_q1 = std::max(worst_q1, std::abs(P1 - Pf) / Pf);
+  }
+  CAPTURE(compared, worst_q2, worst_q1);
+  REQUIRE(compared >= 3);
+  CHECK(worst_q2 < worst_q1);
+}

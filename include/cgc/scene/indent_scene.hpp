@@ -30,6 +30,7 @@ struct IndentSceneOptions {
   double u_max = 0.5;        // indenter travel at the turn, in R0
   double u_end = -0.2;       // unloading ends here (the indenter pulled off), in R0
   int quadrature = 8;
+  int order = 1;             // 1: Q1P0; 2: Q2P1 (the cone: mesh/elevate.hpp's 9-node rings)
   element::Kinematics kinematics = element::Kinematics::finite;
   assembly::Densities densities = assembly::Densities::current;
   double cutoff = 1e300;
