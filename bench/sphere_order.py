@@ -13,15 +13,15 @@ Usage: bench/sphere_order.py [--build build] [--ranks 1] [--models reduced,rubbe
 """
 import argparse
 import csv
-import json
 import os
-import subprocess
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from common import run_app  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -33,16 +33,6 @@ LOCATE = ["-minimum_du", "1e-3"]
 KEYS = ["model", "order", "h", "dofs", "steps", "newton", "wall", "P_lc", "P_dc", "err_lc", "err_dc", "reference"]
 
 
-def run(build, ranks, out, opts):
-    cmd = [os.path.join(build, "apps", "sphere"), "-options_file", os.path.join(ROOT, "data", "sphere.yaml"),
-           "-output_dir", out] + opts
-    if ranks > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + cmd
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
-
-
 def measure(build, ranks, quick, models):
     rows = []
     for model, opts in MODELS:
@@ -51,7 +41,8 @@ def measure(build, ranks, quick, models):
         for order, hs in SIZES.items():
             for h in (hs[:2] if quick else hs):
                 out = os.path.join("/tmp", "cgc_order", f"{model}_q{order}_h{h}")
-                s = run(build, ranks, out, opts + LOCATE + ["-order", str(order), "-h", str(h)])
+                s = run_app(build, "sphere", out, opts + LOCATE + ["-order", str(order), "-h", str(h)], ranks=ranks,
+                            rerun=True, options_file=os.path.join(ROOT, "data", "sphere.yaml"))
                 p = s["pulloff_P_over_ER02"]
                 rows.append(dict(model=model, order=order, h=h, dofs=s["dofs"], steps=s["steps"],
                                  newton=s["newton_iterations"], wall=s["wall_seconds"],

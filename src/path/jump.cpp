@@ -198,7 +198,8 @@ PetscErrorCode JumpStrategy::relax_past_limit(double u, const PathPoint& p, Cand
 }
 
 // Accepts the static step c from p (of length `step` in u), landing on a target it crossed by
-// static steps shorter from p; retried shorter where the landing fails.
+// static steps shorter from p; retried shorter where the landing fails, down to jump_du, where
+// the target is passed unrecorded.
 PetscErrorCode JumpStrategy::accept_static(const PathPoint& p, double step, Candidate* c, Outcome* outcome) {
   const double dir = retracting_ ? -1.0 : 1.0;
   bool landed = false;
@@ -212,7 +213,9 @@ PetscErrorCode JumpStrategy::accept_static(const PathPoint& p, double step, Cand
       PetscFunctionReturn(0);
     };
     PetscCall(land_on(*target, step, shorter, c, &landed));
-    if (!landed) {
+    bool passed = false;
+    if (!landed && step <= opt_.jump_du) PetscCall(pass_target(*target, step, shorter, c, &passed));
+    if (!landed && !passed) {
       step_ = std::max(0.5 * step, opt_.jump_du);
       *outcome = Outcome::retry;
       PetscFunctionReturn(0);

@@ -140,6 +140,18 @@ PetscErrorCode Strategy::land_on(const RecordTarget& target, double s1, const St
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode Strategy::pass_target(const RecordTarget& target, double s, const Step& step, Candidate* c, bool* ok) {
+  PetscFunctionBeginUser;
+  PetscCall(step(s, c, ok));
+  if (!*ok) PetscFunctionReturn(0);
+  PetscCall(PetscInfo(b_.snes(), "%s = %g not landed on from the least step %g: passed unrecorded\n", target.label.c_str(),
+                      target.value, s));
+  if (opt_.monitor)
+    PetscCall(PetscPrintf(b_.layout().comm, "  (%s = %g lies in a jump of its quantity: passed unrecorded)\n",
+                          target.label.c_str(), target.value));
+  PetscFunctionReturn(0);
+}
+
 // A target in u is met exactly, as the reports that read the state at u_max assume: the secant
 // above lands within record_tol, exactly only where u is linear in the step (along the tangent
 // predictor, whose held entry is u); one solve at that u from where it landed puts the state on it.

@@ -72,9 +72,11 @@ PetscErrorCode TraceStrategy::advance(Outcome* outcome) {
   bool landed = false;
   const RecordTarget* target = crossed_target(c);
   if (target) {
-    PetscCall(land_on(*target, ds, [this](double s, Candidate* cs, bool* conv) { return try_step(s, cs, conv); }, &c,
-                      &landed));
-    if (!landed) {  // no landing: retry from a shorter step
+    const Step step_of = [this](double s, Candidate* cs, bool* conv) { return try_step(s, cs, conv); };
+    PetscCall(land_on(*target, ds, step_of, &c, &landed));
+    bool passed = false;
+    if (!landed && 0.5 * ds < opt_.ds_min) PetscCall(pass_target(*target, ds, step_of, &c, &passed));
+    if (!landed && !passed) {  // no landing: retry from a shorter step
       PetscCall(PetscInfo(b_.snes(), "landing on %s failed from ds %g\n", target->label.c_str(), ds));
       ds *= 0.5;
       PetscFunctionReturn(0);

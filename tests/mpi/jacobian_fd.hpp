@@ -2,7 +2,8 @@
 // The assembled Jacobian of a problem against central differences of its assembled residual, in
 // a smooth direction at a smooth state, and its column dR/du against the difference in u: the
 // check of test_problem_jacobian.cpp (the sphere scene), shared with the refined film's
-// (test_refined_film.cpp). Collective over comm; Catch2's REQUIRE on every call.
+// (test_refined_film.cpp) and the second-order sphere's (test_q2_problem.cpp). Collective over
+// comm; Catch2's REQUIRE on every call.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -148,6 +149,21 @@ inline std::pair<double, double> jacobian_error(MPI_Comm comm, cgc::assembly::Pr
   }
   MatDestroy(&J);
   return {err[0], err[1]};
+}
+
+// |R(x, u)| and P at the smooth state of smooth_fields (the same whatever the partition).
+inline std::pair<double, double> residual_and_load(cgc::assembly::Problem& p, double u, const SmoothField& f) {
+  Vectors w;
+  smooth_fields(p, u, f, &w);
+  VecDuplicate(w.x, &w.rp);
+  bool dom = false;
+  REQUIRE(p.residual(w.x, u, w.rp, &dom) == 0);
+  REQUIRE(!dom);
+  PetscReal norm;
+  VecNorm(w.rp, NORM_2, &norm);
+  cgc::assembly::Observation obs;
+  REQUIRE(p.observe(w.x, u, &obs) == 0);
+  return {norm, obs.P};
 }
 
 }  // namespace cgc_test

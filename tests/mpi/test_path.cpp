@@ -603,3 +603,45 @@ TEST_CASE("the quadratic prediction is exact to second order along a known curve
     CHECK_FALSE(predictor.curved());
   }
 }
+
+namespace {
+// The springs with their height observed in steps of 0.1, as a contact radius is on a mesh
+// (it moves node by node): a value between two steps is crossed but never landed on.
+class SteppedHeight : public SpringsOnWall {
+public:
+  using SpringsOnWall::SpringsOnWall;
+  PetscErrorCode observe(Vec x, double u, cgc::assembly::Observation* obs) override {
+    PetscFunctionBeginUser;
+    PetscCall(SpringsOnWall::observe(x, u, obs));
+    obs->a = 0.1 * std::floor(10 * obs->a);
+    PetscFunctionReturn(0);
+  }
+};
+}  // namespace
+
+TEST_CASE("a target inside a jump of its quantity is passed unrecorded, traced and as the experiment") {
+  // Before the fix the experiment's path repeated the step at jump_du forever (the hard-case
+  // matrix's sphere at gamma_W = 2.17, -path jump: a record_a target between two nodes).
+  using F = cgc::path::PathOptions::Following;
+  for (F following : {F::trace, F::jump}) {
+    SteppedHeight sys(2);
+    cgc::path::PathOptions opt = springs_path(0.02, 0.05);
+    opt.following = following;
+    using T = cgc::path::RecordTarget;
+    opt.record = {T{T::Quantity::a, 3.05, T::Branch::any, "a"}};  // between the steps 3.0 and 3.1
+    cgc::path::PathFollower path(sys, opt);
+    REQUIRE(path.setup() == 0);
+    int recorded = 0;
+    REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; },
+                     [&](const T&, const cgc::path::PathPoint&, Vec) { return ++recorded, 0; }) == 0);
+    CAPTURE(following == F::trace ? "trace" : "jump", path.diagnosis());
+    CHECK(path.completed());
+    CHECK(recorded == 0);
+    bool above = false, below = false;  // (the path went through the target's height)
+    for (const auto& p : path.path()) {
+      above = above || p.a > 3.05;
+      below = below || p.a < 3.05;
+    }
+    CHECK((above && below));
+  }
+}

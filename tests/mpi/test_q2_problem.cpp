@@ -113,17 +113,7 @@ const cgc_test::SmoothField sphere_field{0.4, {0.09, 0, 0.05}, {0.13, 0, -0.07}}
 std::pair<double, double> residual_and_load(MPI_Comm comm, const cgc::scene::SphereSceneOptions& o, double u) {
   std::unique_ptr<cgc::assembly::Problem> p;
   REQUIRE(cgc::scene::make_sphere_problem(comm, o, &p) == 0);
-  cgc_test::Vectors w;
-  cgc_test::smooth_fields(*p, u, sphere_field, &w);
-  VecDuplicate(w.x, &w.rp);
-  bool dom = false;
-  REQUIRE(p->residual(w.x, u, w.rp, &dom) == 0);
-  REQUIRE(!dom);
-  PetscReal norm;
-  VecNorm(w.rp, NORM_2, &norm);
-  cgc::assembly::Observation obs;
-  REQUIRE(p->observe(w.x, u, &obs) == 0);
-  return {norm, obs.P};
+  return cgc_test::residual_and_load(*p, u, sphere_field);
 }
 
 }  // namespace

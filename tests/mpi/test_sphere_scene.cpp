@@ -337,6 +337,13 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
 }
 
 namespace {
+// The least of the located minima's loads.
+double least_load(const std::vector<cgc::path::PathPoint>& minima) {
+  double least = 0;
+  for (const auto& p : minima) least = std::min(least, p.P);
+  return least;
+}
+
 // Distance of the point p from the segment a-b in the plane.
 double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d d = b - a;
@@ -369,12 +376,15 @@ TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
   if (size == 1) return;  // run under mpirun -n 2: rank 0 alone is the 1-rank reference
   std::vector<double> serial;  // u, P of every state of the 1-rank run, on every rank
   int n = 0, serial_jumps = 0;
+  double least_serial = 0;
   if (rank == 0) {
     const Traced t = trace(PETSC_COMM_SELF, o);
     for (const auto& p : t.path) serial.insert(serial.end(), {p.u, p.P});
     n = static_cast<int>(t.path.size());
     serial_jumps = static_cast<int>(t.jumps.size());
+    least_serial = least_load(t.minima);
   }
+  MPI_Bcast(&least_serial, 1, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
   MPI_Bcast(&n, 1, MPI_INT, 0, PETSC_COMM_WORLD);
   MPI_Bcast(&serial_jumps, 1, MPI_INT, 0, PETSC_COMM_WORLD);
   serial.resize(2 * n);
@@ -383,22 +393,35 @@ TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
   CAPTURE(size);
   REQUIRE(t.completed);
   CHECK(static_cast<int>(t.jumps.size()) == serial_jumps);
-  // The partition changes the order of the sums in assembly and in the factorisation (MUMPS's
-  // on 2 ranks is not even repeatable), so Newton may stop one iteration apart: a state is only
-  // as exact as the correction SNES did not take (atol 1e-8 E r0^2), and the arclength step from
-  // it can slide the next states along the path (measured up to 1.4e-5 of the largest load where
-  // the coarse mesh snaps ring by ring, nearly singular there) until the next state at a
-  // prescribed u. So each 2-rank state is compared with the 1-rank path as a curve, not with the
-  // 1-rank state of its index: in (u / |u_start|, P / P_max) it lies within 1e-5 of one of the
-  // parabolas through three consecutive 1-rank states near its index (chords alone leave the
-  // curve by up to 8e-2 where it bends, a parabola by its third-order term). A partition error
-  // of the physics (a face or ghost missed) moves the path by 1e-3 and more.
+  // The partition changes the order of the sums in assembly and in the factorisation (MUMPS's on
+  // 2 ranks is not even repeatable), so Newton may stop one iteration apart: a state is only as
+  // exact as the correction SNES did not take (atol 1e-8 E r0^2), and the arclength step from it
+  // can slide the next states along the path until the next state at a prescribed u. So each
+  // 2-rank state is compared with the 1-rank path as a curve, not with the 1-rank state of its
+  // index: in (u / |u_start|, P / P_max) it lies within 1e-5 of one of the parabolas through
+  // three consecutive 1-rank states near its index (chords alone leave the curve by up to 8e-2
+  // where it bends, a parabola by its third-order term). The stable states only, not the last
+  // (past u_stop by a step of its own), and not within four states of a limit point (a change of
+  // stability): there the tangent stiffness vanishes, a state converged to atol may sit far off
+  // in u, and the turn, sampled by a few states of either run, is no parabola; and the unstable
+  // branch of this coarse mesh is a chain of small snaps, ring by ring, whose kinks the two runs'
+  // states straddle differently (measured: up to 4.5e-4 there, from either cause; 1.1e-5 three
+  // states past the lower limit point). The located least load, a minimum of P and so insensitive
+  // to the state's place, is compared instead. A partition error of the physics (a face or ghost
+  // missed) moves the path by 1e-3 and more everywhere.
   double Pmax = 0;
   for (int i = 0; i < n; ++i) Pmax = std::max(Pmax, std::abs(serial[2 * i + 1]));
   auto point = [&](double u, double P) { return Eigen::Vector2d(u / std::abs(o.u_start), P / Pmax); };
   auto vertex = [&](int k) { return point(serial[2 * k], serial[2 * k + 1]); };
   const int m = static_cast<int>(t.path.size()), window = 4 + std::abs(m - n);
+  auto near_limit = [&](int i) {
+    for (int k = std::max(0, i - 4); k <= std::min(m - 1, i + 4); ++k)
+      if (t.path[k].stable != t.path[i].stable) return true;
+    return false;
+  };
+  int compared = 0;
   for (int i = 0; i < m; ++i) {
+    if (!t.path[i].stable || near_limit(i) || i == m - 1) continue;
     CAPTURE(i, t.path[i].u, t.path[i].P);
     const Eigen::Vector2d p = point(t.path[i].u, t.path[i].P);
     double nearest = 1e300;
@@ -406,7 +429,11 @@ TEST_CASE("coarse sphere scene: 2 ranks trace the same path as 1 rank") {
       nearest = std::min(nearest, parabola_distance(p, vertex(k - 1), vertex(k), vertex(k + 1)));
     CAPTURE(nearest);
     CHECK(nearest <= 1e-5);
+    ++compared;
   }
+  CHECK(compared >= m / 2);  // (the approach and the retraction to the pull-off are most of the path)
+  REQUIRE(!t.minima.empty());
+  CHECK(least_load(t.minima) == Approx(least_serial).epsilon(1e-6));  // a minimum: P to second order in u
 }
 
 TEST_CASE("coarse sphere scene: body-force and surface-force formulations agree for a stiff sphere") {

@@ -81,6 +81,11 @@ protected:
   using Step = std::function<PetscErrorCode(double s, Candidate* c, bool* ok)>;
   PetscErrorCode land_on(const RecordTarget& target, double s1, const Step& step, Candidate* c, bool* ok);
   PetscErrorCode land_exactly_at_u(double u, Candidate* c, bool* ok);
+  // A step already at its least length s crosses `target` but no shorter one lands on it: its
+  // quantity jumps over the value there (the contact radius, as the surface snaps node by
+  // node). The whole step is taken again (c) and the target passed unrecorded, rather than
+  // repeated forever.
+  PetscErrorCode pass_target(const RecordTarget& target, double s, const Step& step, Candidate* c, bool* ok);
   PetscErrorCode locate_minimum();
   double next_step(double step, int its, double shortest) const;
   bool turn_reached(const PathPoint& p) const;
