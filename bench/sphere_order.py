@@ -8,8 +8,10 @@ against the finest order-2 run of the same model (named in the table): discretis
 Counts (dofs, states, Newton iterations) do not depend on the machine; walls do (run it alone).
 
 Models: "reduced" (-E2 1e12 -nu1 0: an E = 1, nu = 0 hemisphere on a rigid flat, the case of
-issue 19's table) and "rubber" (nu = 0.499 on the rigid flat of the same E*).
-Usage: bench/sphere_order.py [--build build] [--ranks 1] [--models reduced,rubber] [--quick] [--from-csv]
+issue 19's table), "reduced_refdens" (the same with the reference densities, J_k = 1: what the
+cell-mean density factor costs each order) and "rubber" (nu = 0.499 on the rigid flat of the
+same E*).
+Usage: bench/sphere_order.py [--build build] [--ranks 1] [--models reduced,reduced_refdens,rubber] [--quick] [--from-csv]
 """
 import argparse
 import csv
@@ -25,7 +27,9 @@ from common import run_app  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-MODELS = [("reduced", ["-rigid_flat", "-E2", "1e12", "-nu1", "0"]), ("rubber", ["-rigid_flat"])]
+MODELS = [("reduced", ["-rigid_flat", "-E2", "1e12", "-nu1", "0"]),
+          ("reduced_refdens", ["-rigid_flat", "-E2", "1e12", "-nu1", "0", "-densities", "reference"]),
+          ("rubber", ["-rigid_flat"])]
 SIZES = {1: [1.0, 0.5, 0.25, 0.125], 2: [2.0, 1.0, 0.5, 0.25]}
 # The least load located between states (to 1e-3 r0 in u), not the least sampled state: the
 # states lie ~0.004 R0 apart at the pull-off, where the sampled least load scatters by ~1 %.
@@ -76,7 +80,8 @@ def fmt(x, spec):
 def write_table(rows, ranks):
     with open(os.path.join(HERE, "results", "sphere_order.md"), "w") as f:
         f.write(f"`bench/sphere_order.py --ranks {ranks}`. Pull-off forces (load control, and displacement control "
-                "located between states) and their errors against the finest order-2 mesh of the same model; "
+                "located between states) and their differences from the finest order-2 mesh of the same model "
+                "(errors only where that has converged: docs/validation.md, 'Q2P1 in the scenes'); "
                 "walls on this machine, beside nothing else only if it was quiet.\n\n")
         f.write("| model | order | h [r0] | dofs | states | Newton | wall [s] | P_c load ctrl [E R0^2] | err | "
                 "P_c displ. ctrl | err |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
@@ -109,7 +114,7 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--quick", action="store_true", help="the two coarsest meshes of each order")
-    ap.add_argument("--models", default="reduced,rubber", help="comma-separated: reduced, rubber")
+    ap.add_argument("--models", default="reduced,reduced_refdens,rubber", help="comma-separated, of MODELS")
     ap.add_argument("--from-csv", action="store_true", help="redo the table and plot from the last results")
     a = ap.parse_args()
     path = os.path.join(HERE, "results", "sphere_order.csv")
