@@ -61,7 +61,35 @@ void add_own_density_tangent(const FaceCellDilatation<Face>& own, FaceContact<Fa
   out.cell_tangent.noalias() = (-1 / own.J) * out.force * own.gradient.transpose();
 }
 
+// J_k varies along the face: each point's share f_point carries 1 / J_k(point), so
+// d f_point / d x_cell = -f_point dJ_k(point)^T / J_k(point).
+void add_own_density_tangent(const FaceContact<AxisymEdge3>::Vector& share, double J,
+                             const AxisymQ2Vector& dJ, FaceContact<AxisymEdge3>& out) {
+  out.cell_tangent.noalias() += (-1 / J) * share * dJ.transpose();
+}
+
 }  // namespace
+
+FaceContact<AxisymEdge3> face_contact(const AxisymEdge3::Nodes& X, const AxisymEdge3::Nodes& x,
+                                      const ProjectedDilatation& own, const model::InteractionLaw& law,
+                                      const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise,
+                                      PointSink* points) {
+  FaceContact<AxisymEdge3> out;
+  const GaussRule& g = gauss_legendre(n_gauss, max_contact_gauss, "face_contact");
+  for (int i = 0; i < n_gauss; ++i) {
+    const FacePoint<AxisymEdge3> p = face_point(x, g.x[i]);
+    const model::Closest c = obstacle.closest(p.x);
+    if (c.r >= law.cutoff) continue;  // the law is exactly zero there
+    const Eigen::Vector2d X_point = X * QuadraticEdge::values(QuadraticEdge::Point(g.x[i]));
+    const double J = own.at(X_point);  // J_l = 1: the obstacle does not deform
+    const model::LawValue T = with_densities(model::surface_traction(law, c.r), density_factor(J));
+    const auto share = add_force(p, g.w[i], c, T, out, points);
+    if (linearise == Linearise::no) continue;
+    add_tangent(p, g.w[i], c, T, out);
+    add_own_density_tangent(share, J, own.gradient_at(X_point), out);
+  }
+  return out;
+}
 
 template <class Face>
 FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDilatation<Face>& own,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "bulk_point.hpp"
 
@@ -28,6 +29,20 @@ constexpr int flat(int i, int j) { return 3 * i + j; }
 // The P1 basis (1, (R - Rc)/L, (Z - Zc)/L) at a point; L, the element's size, only scales the
 // Gram matrix towards the identity (its span is that of {1, R, Z}).
 using Modes = Eigen::Vector3d;
+
+struct ModesFrame {
+  Eigen::Vector2d centre;  // (Rc, Zc): the centre node
+  double size;             // L: the sum of the diagonals
+};
+
+ModesFrame modes_frame(const Coords& X) {
+  return {X.col(8), (X.col(2) - X.col(0)).norm() + (X.col(3) - X.col(1)).norm()};
+}
+
+Modes basis_at(const Eigen::Vector2d& centre, double size, const Eigen::Vector2d& X) {
+  const Eigen::Vector2d d = (X - centre) / size;
+  return Modes(1.0, d(0), d(1));
+}
 
 // One Gauss point of the reference element: g rows dN_a/dR, dN_a/dZ, N_a/R; dV the weighted
 // reference volume 2 pi R det(dX/dxi) w; X the reference position.
@@ -91,16 +106,15 @@ struct State {
   std::array<Mat3, ngauss> F;
   std::array<double, ngauss> J;
   std::array<Modes, ngauss> phi;
+  ModesFrame frame;
   Eigen::Matrix3d M_inv;
 };
 
 void set_modes(const Coords& X, State& s) {
-  const Eigen::Vector2d centre = X.col(8);
-  const double L = (X.col(2) - X.col(0)).norm() + (X.col(3) - X.col(1)).norm();
+  s.frame = modes_frame(X);
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
   for (int q = 0; q < ngauss; ++q) {
-    const Eigen::Vector2d d = (s.points[q].X - centre) / L;
-    s.phi[q] = Modes(1.0, d(0), d(1));
+    s.phi[q] = basis_at(s.frame.centre, s.frame.size, s.points[q].X);
     M.noalias() += s.points[q].dV * s.phi[q] * s.phi[q].transpose();
   }
   s.M_inv = M.inverse();  // M is positive definite: 9 points, not collinear, dV > 0
@@ -178,16 +192,21 @@ Pointwise pointwise(const model::NeoHookean& m, Kinematics kin, const Mat3& F, d
   return w;
 }
 
-// Adds the pointwise part of Gauss point q to energy, force and tangent, and phi dJ/dx^T dV to G.
+// G = int phi dJ/dx^T dV, so that d Pr(J) / dx = M^-1 G: adds Gauss point q's term, dJ = dJ/dF there.
+using Moments = Eigen::Matrix<double, 3, 2 * nodes>;
+void add_dilatation_moment(const State& s, int q, const Operator& B, const Mat3& dJ, Moments& G) {
+  G.noalias() += (s.points[q].dV * s.phi[q]) * (B.transpose() * active_part(dJ)).transpose();
+}
+
+// Adds the pointwise part of Gauss point q to energy, force and tangent, and its term to G.
 void add_point(const model::NeoHookean& m, Kinematics kin, const State& s, const Condensed& c,
-               int q, double& energy, Vector& f, Eigen::Matrix<double, 3, 2 * nodes>& G,
-               Matrix* K) {
+               int q, double& energy, Vector& f, Moments& G, Matrix* K) {
   const double dV = s.points[q].dV;
   const Operator B = gradient_operator(s.points[q]);
   const Pointwise w = pointwise(m, kin, s.F[q], c.pressure[q], K != nullptr);
   energy += dV * w.W;
   f.noalias() += dV * B.transpose() * active_part(w.P);
-  G.noalias() += (dV * s.phi[q]) * (B.transpose() * active_part(w.dJ)).transpose();
+  add_dilatation_moment(s, q, B, w.dJ, G);
   if (!K) return;
   const Eigen::Matrix<double, 5, 5> A5 = dV * active_part(w.A);
   K->noalias() += B.transpose().lazyProduct((A5 * B).eval());
@@ -204,7 +223,7 @@ ElementStatus evaluate(const model::NeoHookean& m, Kinematics kin, const Coords&
   Condensed c;
   if (!condense(m, kin, s, c)) return ElementStatus::inverted;
   energy = c.energy;
-  Eigen::Matrix<double, 3, 2 * nodes> G = Eigen::Matrix<double, 3, 2 * nodes>::Zero();
+  Moments G = Moments::Zero();
   for (int q = 0; q < ngauss; ++q) add_point(m, kin, s, c, q, energy, f, G, K);
   // int U'(theta) dtheta dV = int p dJ dV (Pr is self-adjoint in dV), and dtheta = phi^T M^-1 G.
   f.noalias() += G.transpose() * c.pressure_modes;
@@ -237,6 +256,28 @@ ElementStatus axisym_q2p1_stress(const model::NeoHookean& mat, Kinematics kin,
     out.pressure[q] = c.pressure[q];
     out.gauss[q] = point_stress(mat, kin, c.pressure[q], s.F[q]);
   }
+  return ElementStatus::ok;
+}
+
+Eigen::Vector3d ProjectedDilatation::basis(const Eigen::Vector2d& X) const {
+  return basis_at(centre, size, X);
+}
+
+ElementStatus axisym_q2p1_dilatation(Kinematics kin, const AxisymQ2Coords& X, const AxisymQ2Coords& x,
+                                     ProjectedDilatation* theta) {
+  if (kin != Kinematics::finite)
+    throw std::invalid_argument("axisym_q2p1_dilatation: only finite kinematics has current densities");
+  *theta = ProjectedDilatation{};
+  State s;
+  const ElementStatus status = kinematics(kin, X, x, s);
+  if (status != ElementStatus::ok) return status;
+  const Modes modes = projection(s, s.J);
+  Moments G = Moments::Zero();
+  for (int q = 0; q < ngauss; ++q) {
+    if (!(s.phi[q].dot(modes) > 0)) return ElementStatus::inverted;
+    add_dilatation_moment(s, q, gradient_operator(s.points[q]), model::determinant_gradient(s.F[q]), G);
+  }
+  *theta = {modes, s.M_inv * G, s.frame.centre, s.frame.size};
   return ElementStatus::ok;
 }
 

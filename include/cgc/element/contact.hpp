@@ -16,6 +16,7 @@
 
 #include "cgc/element/coupling.hpp"
 #include "cgc/element/dilatation.hpp"
+#include "cgc/element/q2p1.hpp"
 #include "cgc/model/law.hpp"
 #include "cgc/model/obstacle.hpp"
 #include "cgc/element/surface.hpp"
@@ -119,6 +120,21 @@ FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDila
                                const model::InteractionLaw& law, const NeighbourSurface& neighbour, int n_gauss,
                                Linearise linearise, FaceCouplingSink<Face>* coupling = nullptr,
                                PointSink* points = nullptr);
+
+// Contact of the 3-node face x of a Q2P1 ring against a rigid obstacle, with J_k the ring's
+// projected dilatation theta (q2p1.hpp) at each quadrature point: J_k = theta(X(xi)), X(xi) the
+// point's reference position on the face's reference nodes X (the cell's reference nodes of this
+// edge, in the face's order), the traction divided by it there, and the tangent's own-density term
+// per point, d f_point / d x_cell = -f_point dtheta(X(xi))^T / theta(X(xi)), in cell_tangent.
+// Why pointwise: a density constant over the cell (the overload above with the mean dilatation)
+// is a first-order approximation of the current density, which limits the pull-off of a second-
+// order discretisation to first-order convergence (docs/validation.md, "Q2P1 in the scenes");
+// theta is the ring's own P1 dilatation, exact wherever det F is linear in the reference
+// position. Same n_gauss range, throws and outputs as the overload above.
+FaceContact<AxisymEdge3> face_contact(const AxisymEdge3::Nodes& X, const AxisymEdge3::Nodes& x,
+                                      const ProjectedDilatation& own, const model::InteractionLaw& law,
+                                      const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise,
+                                      PointSink* points = nullptr);
 
 // The same for a face of a body at its reference density (J_k = 1).
 template <class Face>

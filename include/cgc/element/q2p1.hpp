@@ -60,4 +60,28 @@ ElementStatus axisym_q2p1_stress(const model::NeoHookean& mat, Kinematics kin,
 // Reference positions of the Gauss points (column q), to place the output stresses.
 AxisymQ2Coords axisym_q2_gauss_points(const AxisymQ2Coords& X);
 
+// The cell's projected dilatation theta = Pr(det F) (finite kinematics), the P1 field the bulk
+// energy's U(theta) sees, for the current density beta_0 / theta of the ring's contact face
+// (contact.hpp's pointwise overload for AxisymEdge3): unlike the cell's mean dilatation it varies
+// linearly over the cell, as det F does to first order. theta(R, Z) = modes . phi(R, Z) with the
+// basis phi = (1, (R - centre_R)/size, (Z - centre_Z)/size) of the formulation above, (R, Z) a
+// reference position; gradient = d modes / d x over the cell's 18 dofs (node-major). The default is
+// a body at its reference density: theta = 1 without a gradient.
+struct ProjectedDilatation {
+  Eigen::Vector3d modes = Eigen::Vector3d(1, 0, 0);
+  Eigen::Matrix<double, 3, 18> gradient = Eigen::Matrix<double, 3, 18>::Zero();
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double size = 1;
+
+  Eigen::Vector3d basis(const Eigen::Vector2d& X) const;
+  double at(const Eigen::Vector2d& X) const { return modes.dot(basis(X)); }
+  AxisymQ2Vector gradient_at(const Eigen::Vector2d& X) const { return gradient.transpose() * basis(X); }
+};
+
+// theta of cell x (reference X) into *theta; status as axisym_q2p1's with finite kinematics
+// (inverted also if theta <= 0 at a Gauss point), theta then the default. Only finite kinematics
+// has current densities (with small kinematics J_k = 1): kin == small throws std::invalid_argument.
+ElementStatus axisym_q2p1_dilatation(Kinematics kin, const AxisymQ2Coords& X, const AxisymQ2Coords& x,
+                                     ProjectedDilatation* theta);
+
 }  // namespace cgc::element
