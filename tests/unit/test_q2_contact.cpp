@@ -8,6 +8,7 @@
 #include <cmath>
 #include <complex>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "cgc/element/contact.hpp"
@@ -322,4 +323,165 @@ TEST_CASE("q2 dilatation: J = 1 at rest, lambda^3 under x = lambda X, gradient a
   // J is a cubic in the coordinates: central FD's truncation h^2 |J'''| / 6 ~ 1e-12; roundoff
   // eps |J| / h ~ 1e-10 against |dJ/dx| ~ 1: 1e-8 bounds both with margin.
   CHECK((d.gradient - fd).cwiseAbs().maxCoeff() < 1e-8 * d.gradient.cwiseAbs().maxCoeff());
+}
+
+// ---- The projected dilatation theta = Pr(det F) of the ring (q2p1.hpp) and the face kernel that
+// carries it pointwise (contact.hpp's AxisymEdge3 overload with reference nodes).
+
+namespace {
+
+ProjectedDilatation projected_dilatation(const AxisymQ2Coords& X, const AxisymQ2Coords& x) {
+  ProjectedDilatation theta;
+  REQUIRE(axisym_q2p1_dilatation(Kinematics::finite, X, x, &theta) == ElementStatus::ok);
+  return theta;
+}
+
+// A parallelogram ring with its bottom edge on Z = 0: the map from the parameter domain is affine,
+// so every polynomial of degree 2 in (R, Z) is biquadratic in xi and the nodes interpolate it
+// exactly.
+AxisymQ2Coords parallelogram_ring() {
+  Eigen::Matrix<double, 2, 4> c;
+  c << 0.5, 1.7, 1.9, 0.7, 0.0, 0.0, 1.0, 1.0;
+  return straight_ring(c);
+}
+
+// r = lambda R, z = h + Z + c Z^2 / 2 + d R Z: det F = (r/R) (dr/dR dz/dZ - dr/dZ dz/dR)
+// = lambda^2 (1 + c Z + d R), linear in (R, Z); on the edge Z = 0 the face is flat at z = h.
+struct Bending {
+  double lambda, c, d, h;
+  Eigen::Vector2d map(const Eigen::Vector2d& X) const {
+    return {lambda * X(0), h + X(1) + c * X(1) * X(1) / 2 + d * X(0) * X(1)};
+  }
+  double det_F(const Eigen::Vector2d& X) const { return lambda * lambda * (1 + c * X(1) + d * X(0)); }
+  AxisymQ2Coords of(const AxisymQ2Coords& X) const {
+    AxisymQ2Coords x;
+    for (int a = 0; a < 9; ++a) x.col(a) = map(X.col(a));
+    return x;
+  }
+};
+
+// The curved ring deformed non-homogeneously: stretched, bent (det F varies by ~ 30% over the
+// cell) and jiggled node by node; its bottom edge about 0.6 to 0.9 above z = 0.
+AxisymQ2Coords bent_ring(const AxisymQ2Coords& X, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.06, 0.06);
+  AxisymQ2Coords x;
+  for (int a = 0; a < 9; ++a) {
+    const double R = X(0, a), Z = X(1, a) - 1.0;
+    x.col(a) << 1.1 * R + 0.1 * R * Z, 0.8 + Z + 0.15 * Z * Z + 0.12 * R * Z;
+    x.col(a) += Eigen::Vector2d(u(rng), u(rng));
+  }
+  return x;
+}
+
+// The test's own 3x3 Gauss rule on the ring: the reference position, dV = 2 pi R det(dX/dxi) w,
+// and det F = (r/R) det(dx/dxi) / det(dX/dxi), from this file's polynomials.
+struct RingPoint {
+  Eigen::Vector2d X;
+  double dV, det_F;
+};
+std::vector<RingPoint> ring_points(const AxisymQ2Coords& X, const AxisymQ2Coords& x) {
+  const int s[9][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {2, 0}, {1, 2}, {2, 1}, {0, 2}, {2, 2}};
+  const GaussRule& g = gauss_legendre(3, 3, "test");
+  std::vector<RingPoint> points;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Eigen::Matrix2d dX = Eigen::Matrix2d::Zero(), dx = dX;  // columns d/dxi, d/deta
+      Eigen::Vector2d P = Eigen::Vector2d::Zero(), p = P;
+      for (int a = 0; a < 9; ++a) {
+        const double lx = lagrange(s[a][0], g.x[i]), ly = lagrange(s[a][1], g.x[j]);
+        const Eigen::Vector2d dN(lagrange_derivative(s[a][0], g.x[i]) * ly, lx * lagrange_derivative(s[a][1], g.x[j]));
+        P += lx * ly * X.col(a);
+        p += lx * ly * x.col(a);
+        dX += X.col(a) * dN.transpose();
+        dx += x.col(a) * dN.transpose();
+      }
+      points.push_back({P, g.w[i] * g.w[j] * 2 * pi * P(0) * dX.determinant(),
+                        p(0) / P(0) * dx.determinant() / dX.determinant()});
+    }
+  return points;
+}
+
+// Reference positions where theta is compared: the nodes and the centroids of the corners.
+std::vector<Eigen::Vector2d> sample_points(const AxisymQ2Coords& X) {
+  std::vector<Eigen::Vector2d> at;
+  for (int a = 0; a < 9; ++a) at.push_back(X.col(a));
+  at.push_back(X.leftCols<4>().rowwise().mean());
+  return at;
+}
+
+}  // namespace
+
+TEST_CASE("q2 density: theta = det F wherever det F is in P1", "[q2contact][q2density]") {
+  SECTION("homogeneous: u_r = a r, u_z = b z on the curved ring, det F = (1 + a)^2 (1 + b)") {
+    const double a = GENERATE(0.15, -0.2), b = GENERATE(-0.1, 0.25);
+    CAPTURE(a, b);
+    const AxisymQ2Coords X = curved_ring();
+    AxisymQ2Coords x = X;
+    x.row(0) *= 1 + a;
+    x.row(1) *= 1 + b;
+    const double J = (1 + a) * (1 + a) * (1 + b);
+    const ProjectedDilatation theta = projected_dilatation(X, x);
+    // det F is J at every Gauss point up to roundoff; the projection of a constant is that
+    // constant (1 is in P1), through a 3x3 solve with a Gram matrix near the identity.
+    for (const Eigen::Vector2d& P : sample_points(X)) CHECK(theta.at(P) == Approx(J).epsilon(1e-13));
+  }
+  SECTION("bending on an affine ring: det F = lambda^2 (1 + c Z + d R)") {
+    const Bending bend{1.2, 0.3, -0.25, 0.0};
+    const AxisymQ2Coords X = parallelogram_ring();
+    const ProjectedDilatation theta = projected_dilatation(X, bend.of(X));
+    // x is interpolated exactly (degree 2 on an affine map), so det F is the linear field at every
+    // Gauss point and its projection is itself: roundoff only.
+    for (const Eigen::Vector2d& P : sample_points(X)) CHECK(theta.at(P) == Approx(bend.det_F(P)).epsilon(1e-13));
+  }
+}
+
+TEST_CASE("q2 density: theta is the dV-weighted least-squares fit of det F in {1, R, Z}", "[q2contact][q2density]") {
+  const unsigned seed = GENERATE(1u, 2u);
+  CAPTURE(seed);
+  const AxisymQ2Coords X = curved_ring(), x = bent_ring(X, seed);
+  // The fit from the test's own quadrature, in the unscaled basis (1, R, Z) (same span).
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  double volume = 0, mean = 0;
+  for (const RingPoint& q : ring_points(X, x)) {
+    const Eigen::Vector3d b(1, q.X(0), q.X(1));
+    normal += q.dV * b * b.transpose();
+    rhs += q.dV * q.det_F * b;
+    volume += q.dV;
+  }
+  const Eigen::Vector3d fit = normal.ldlt().solve(rhs);
+  const ProjectedDilatation theta = projected_dilatation(X, x);
+  // The condition number of the unscaled normal matrix (2e2 here, R and Z ~ 1) times eps and
+  // the 9-term sums: 1e-12 bounds the roundoff of either solve with margin.
+  for (const Eigen::Vector2d& P : sample_points(X))
+    CHECK(theta.at(P) == Approx(fit.dot(Eigen::Vector3d(1, P(0), P(1)))).epsilon(1e-12));
+  // theta really varies over the cell (otherwise the cell's mean would do) ...
+  CHECK(std::abs(theta.at(X.col(0)) - theta.at(X.col(2))) > 0.05);
+  // ... and keeps its mean: int Pr(J) dV = int J dV = v, the cell's current volume, so the mean of
+  // theta is the mean dilatation (exact rules both, dilatation.hpp): roundoff only.
+  for (const RingPoint& q : ring_points(X, x)) mean += q.dV * theta.at(q.X) / volume;
+  CHECK(mean == Approx(mean_dilatation(X, x).J).epsilon(1e-13));
+}
+
+TEST_CASE("q2 density: the gradient of theta against central FD; small kinematics refused", "[q2contact][q2density]") {
+  const AxisymQ2Coords X = curved_ring(), x = bent_ring(X, 3);
+  const ProjectedDilatation theta = projected_dilatation(X, x);
+  const Eigen::Vector2d P = X.col(4);  // a point on the contact edge, off the basis centre
+  Eigen::Matrix<double, 3, 18> fd;
+  Eigen::Matrix<double, 18, 1> fd_at;
+  for (int k = 0; k < 18; ++k) {
+    AxisymQ2Coords xp = x, xm = x;
+    xp(k) += fd_h;  // column-major: entry k is dof k, node-major (r, z)
+    xm(k) -= fd_h;
+    const ProjectedDilatation tp = projected_dilatation(X, xp), tm = projected_dilatation(X, xm);
+    fd.col(k) = (tp.modes - tm.modes) / (2 * fd_h);
+    fd_at(k) = (tp.at(P) - tm.at(P)) / (2 * fd_h);
+  }
+  // The modes are cubic in x (M^-1 int phi det F dV, M fixed by X): central FD's truncation
+  // h^2 |theta'''| / 6 ~ 1e-12; roundoff eps |theta| / h ~ 1e-10 against gradients ~ 1: 1e-8.
+  CHECK(rel_error(theta.gradient, fd) < 1e-8);
+  CHECK(rel_error(theta.gradient_at(P), fd_at) < 1e-8);
+  ProjectedDilatation unused;
+  CHECK_THROWS_AS(axisym_q2p1_dilatation(Kinematics::small, X, x, &unused), std::invalid_argument);
 }
