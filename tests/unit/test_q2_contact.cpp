@@ -360,8 +360,8 @@ struct Bending {
   }
 };
 
-// The curved ring deformed non-homogeneously: stretched, bent (det F varies by ~ 30% over the
-// cell) and jiggled node by node; its bottom edge about 0.6 to 0.9 above z = 0.
+// The curved ring deformed non-homogeneously: stretched, bent (det F from about 1.3 at node 0 to
+// 2.3 at node 2) and jiggled node by node; its bottom edge about 0.65 to 1 above z = 0.
 AxisymQ2Coords bent_ring(const AxisymQ2Coords& X, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-0.06, 0.06);
@@ -484,4 +484,78 @@ TEST_CASE("q2 density: the gradient of theta against central FD; small kinematic
   CHECK(rel_error(theta.gradient_at(P), fd_at) < 1e-8);
   ProjectedDilatation unused;
   CHECK_THROWS_AS(axisym_q2p1_dilatation(Kinematics::small, X, x, &unused), std::invalid_argument);
+}
+
+TEST_CASE("q2 density: a homogeneous deformation carries the cell-mean kernel's force and tangent", "[q2contact][q2density]") {
+  const bool cut = GENERATE(false, true);
+  CAPTURE(cut);
+  const InteractionLaw law = cut ? law_with(0.7, 1.2, 0.2) : law_with(0.7);
+  const TestHalfSpace plane(Vec3(0.2, 0, 1.0));
+  TestSphere sphere(3.0);
+  sphere.position = Vec3(0, 0, -3.0);
+  const AxisymQ2Coords X = curved_ring();
+  AxisymQ2Coords x = X;  // u_r = 0.15 r, u_z = -0.1 z, then down by 0.1: det F = 1.19 throughout
+  x.row(0) *= 1.15;
+  x.row(1) = 0.9 * x.row(1).array() - 0.1;
+  const ProjectedDilatation theta = projected_dilatation(X, x);
+  const Dilatation<18> mean = mean_dilatation(X, x);
+  for (const RigidObstacle* ob : both(plane, sphere)) {
+    const auto p = face_contact(bottom_edge(X), bottom_edge(x), theta, law, *ob, 6, Linearise::yes);
+    const auto m = face_contact<AxisymEdge3>(bottom_edge(x), mean, law, *ob, 6, Linearise::yes);
+    REQUIRE(m.active_points > 0);
+    CHECK(p.active_points == m.active_points);
+    // theta(X(xi)) and the mean are both det F up to roundoff (1e-15 relative), which the two
+    // kernels carry through the same terms: 1e-12 of the largest entry bounds it with margin.
+    CHECK(p.normal_force == Approx(m.normal_force).epsilon(1e-12));
+    CHECK(rel_error(p.force, m.force) < 1e-12);
+    CHECK(rel_error(p.tangent, m.tangent) < 1e-12);
+  }
+}
+
+TEST_CASE("q2 density: pointwise J_k on a flat face is int T(h) / theta 2 pi r dr, not the mean's force", "[q2contact][q2density]") {
+  const double w0 = 0.9;
+  const InteractionLaw law = law_with(w0);
+  const Bending bend{1.2, 0.3, 0.5, 0.9};
+  const AxisymQ2Coords X = parallelogram_ring(), x = bend.of(X);
+  const ProjectedDilatation theta = projected_dilatation(X, x);
+  const TestHalfSpace flat(axis_z);
+  const auto c = face_contact(bottom_edge(X), bottom_edge(x), theta, law, flat, 16, Linearise::no);
+  // On the bottom edge (Z = 0, R from R1 to R2): r = lambda R, z = h and theta = det F =
+  // lambda^2 (1 + d R) (the ring reproduces it exactly, test above), so the normal force is
+  // 2 pi T(h) int R / (1 + d R) dR = 2 pi T(h) [R/d - ln(1 + d R) / d^2] from R1 to R2.
+  const double R1 = X(0, 0), R2 = X(0, 1), d = bend.d;
+  auto primitive = [&](double R) { return R / d - std::log(1 + d * R) / (d * d); };
+  const double P = 2 * pi * traction(w0, bend.h) * (primitive(R2) - primitive(R1));
+  // Along the edge R = 1.1 + 0.6 xi: the integrand's pole R = -1/d = -2 sits at xi = -5.17, a
+  // Bernstein ellipse rho = 10.2, so 16 Gauss points leave rho^-32 ~ 1e-32: roundoff of 16 terms
+  // of one sign remains.
+  CHECK(c.normal_force == Approx(P).epsilon(1e-13));
+  CHECK(c.total_force(2) == Approx(P).epsilon(1e-13));
+  CHECK(c.force(1) + c.force(3) + c.force(5) == Approx(-P).epsilon(1e-13));
+  // The cell's mean dilatation also sees c Z and the rest of the cell: 12% off here.
+  const auto m = face_contact<AxisymEdge3>(bottom_edge(x), mean_dilatation(X, x), law, flat, 16, Linearise::no);
+  CHECK(std::abs(m.normal_force - P) > 0.05 * std::abs(P));
+}
+
+TEST_CASE("q2 density: the pointwise kernel's tangent matches central FD over the 9-node cell", "[q2contact][q2density]") {
+  const unsigned seed = GENERATE(1u, 2u, 3u);
+  const bool cut = GENERATE(false, true);
+  CAPTURE(seed, cut);
+  // With the cut-off part of the face lies beyond it (and some points in the taper).
+  const InteractionLaw law = cut ? law_with(0.7, 1.2, 0.2) : law_with(0.7);
+  const TestHalfSpace plane(Vec3(0.2, 0, 1.0));
+  TestSphere sphere(3.0);
+  sphere.position = Vec3(0, 0, -3.0);
+  const AxisymQ2Coords X = curved_ring(), cell = bent_ring(X, seed);
+  for (const RigidObstacle* ob : both(plane, sphere)) {
+    const auto eval = [&](const AxisymQ2Coords& y) {
+      return face_contact(bottom_edge(X), bottom_edge(y), projected_dilatation(X, y), law, *ob, 6, Linearise::yes);
+    };
+    const auto c = eval(cell);
+    CHECK(c.active_points > 0);
+    // fixtures' fd_h and fd_tol: theta is a cubic in x, smooth as the law's terms they are set for.
+    CHECK(rel_error(in_cell_dofs(c), fd_tangent<Q2Ring>(cell, eval)) < fd_tol);
+    // The own-density term is a real part of it (theta varies by a factor ~ 1.8 over the cell).
+    CHECK(max_abs(c.cell_tangent) > 0.05 * max_abs(c.tangent));
+  }
 }
