@@ -2,7 +2,10 @@
 // Q2P1 ring) against rigid obstacles, and the mean dilatation of the 9-node ring (dilatation.hpp)
 // that its current density carries: a straight edge is the 2-node edge's, a curved one carries
 // the force of its parabola (an independent quadrature of the law along it), tangents against
-// central FD (over the whole cell through J_k), ring volumes against closed forms.
+// central FD (over the whole cell through J_k), ring volumes against closed forms; the ring's
+// projected dilatation theta = Pr(det F) against det F where it is linear and an independent
+// least-squares fit, and the kernel carrying it pointwise against the cell-mean kernel, a closed
+// form on a flat face and FD over the cell.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -5,7 +5,8 @@
 // vector; its tangent d f_c / d x_e and, against a deformable neighbour, the coupling d f_c / d y
 // with the nodes of each neighbour element that holds a projection point.
 // With the current densities (MODEL.md §1) t_k carries 1/(J_k J_l): J_k the mean dilatation of
-// the face's own cell (dilatation.hpp), given by the caller with its gradient; J_l that of the
+// the face's own cell (dilatation.hpp), given by the caller with its gradient (for the Q2P1 ring's
+// edge also pointwise, its projected dilatation: the AxisymEdge3 overload); J_l that of the
 // neighbour's cell under the projection point (NeighbourSurface::dilatation; 1 for a rigid
 // obstacle or a surface without cells). The tangent then also has d f_c / d x over the face's
 // cell through J_k, and the coupling d f_c / d y over the neighbour's cell through J_l.
