@@ -1,6 +1,7 @@
 #include "cgc/assembly/problem.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 #include "cgc/assembly/element_matrix.hpp"
 #include "cgc/assembly/log_events.hpp"
@@ -18,6 +19,21 @@ template <class FaceT>
 double face_area(const typename FaceT::Nodes& x) {
   if constexpr (FaceT::dim == 2) return 2 * pi * 0.5 * (x(0, 0) + x(0, 1)) * (x.col(1) - x.col(0)).norm();
   else return 0.5 * (x.col(2) - x.col(0)).cross(x.col(3) - x.col(1)).norm();
+}
+
+// Order 2 with the current densities: J_k the cell's projected dilatation theta (Q2P1's, in P1)
+// at each of the face's quadrature points. The cell mean would be O(h) off wherever J varies
+// across the cell and hold the pull-off to first order (docs/validation.md, "Q2P1 in the
+// scenes"). False where the cell is inverted (a domain error).
+template <class FaceDofs, class CellDofs>
+bool pointwise_density_contact(const ProblemSpec& spec, const model::RigidObstacle& obstacle, const FaceDofs& e,
+                               const CellDofs& cell, element::Linearise lin, element::PointSink* points,
+                               element::FaceContact<element::AxisymEdge3>* res) {
+  element::ProjectedDilatation theta;
+  if (element::axisym_q2p1_dilatation(element::Kinematics::finite, cell.X, cell.x, &theta) != element::ElementStatus::ok)
+    return false;
+  *res = element::face_contact(e.X, e.x, theta, spec.law, obstacle, spec.contact_gauss, lin, points);
+  return true;
 }
 
 }  // namespace
@@ -186,14 +202,19 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
     dofs_.element<D, FaceT::nodes>(first<FaceT::nodes>(face.nodes), xl, &e);
     ElementDofs<D, npc> cell;  // the face's cell, whose J_k the traction divides by
     element::FaceCellDilatation<FaceT> own;
-    if (current) {
-      dofs_.element<D, npc>(first<npc>(cells_[face.cell].nodes), xl, &cell);
-      own = element::mean_dilatation(cell.X, cell.x);
-    }
+    constexpr bool pointwise = std::is_same_v<FaceT, element::AxisymEdge3>;  // (order 2: obstacles only)
+    if (current) dofs_.element<D, npc>(first<npc>(cells_[face.cell].nodes), xl, &cell);
+    if (current && !pointwise) own = element::mean_dilatation(cell.X, cell.x);
     SampleSink sink(D, q.samples);
     element::PointSink* points = q.samples && face.body == q.sample_body ? &sink : nullptr;
     element::FaceContact<FaceT> res;
-    PetscCall(face_force(i, e, own, q, lin, points, &res));
+    if constexpr (pointwise) {
+      if (current && !pointwise_density_contact(spec_, *face.contact->obstacle, e, cell, lin, points, &res)) {
+        *q.domain_error = true;
+        continue;
+      }
+    }
+    if (!(pointwise && current)) PetscCall(face_force(i, e, own, q, lin, points, &res));
     if (bf) continue;
     bool added;
     PetscCall(add_interaction<nf>(q, e, res, face.body, rl, &added));
