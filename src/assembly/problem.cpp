@@ -62,6 +62,9 @@ PetscErrorCode Problem::setup() {
   PetscCheck(dofs_.order() == 1 || (neighbours.empty() && spec_.formulation == Formulation::SF), comm(), PETSC_ERR_SUP,
              "meshes of order 2 carry the surface force (-formulation SF) against a rigid obstacle only");
   PetscCall(neighbours_.setup(dm_, dofs_, cells_, neighbours, current_densities()));
+  if (spec_.kinematics == element::Kinematics::finite)
+    for (int b : neighbours)
+      PetscCall(guard(comm(), [&] { neighbours_.surface(b).mesh->set_projection(spec_.projection); }));
   if (spec_.kinematics == element::Kinematics::small) {
     PetscCheck(spec_.formulation == Formulation::SF, comm(), PETSC_ERR_SUP,
                "the linear theory (-kinematics small) is built for the surface force (-formulation SF) only");

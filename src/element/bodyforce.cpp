@@ -115,11 +115,20 @@ void add_tangent(const CellPoint<Cell>& p, const model::Closest& c, const model:
   }
 }
 
-// d(B n_p dv)/dy = dv (B' n_p dr_dy + B dn_dy), y: the neighbour element's node dofs.
+// J_l along the normal field varies with the point x = N_b x_b: d share / d x_b = -share dJ_l/dx N_b / J_l.
+template <class Cell>
+void add_field_density_tangent(const CellPoint<Cell>& p, const NeighbourDensity& J_l,
+                               const typename BodyContact<Cell>::Vector& share, BodyContact<Cell>& out) {
+  const Eigen::Matrix<double, 1, Cell::dim> dJ = rows<Cell>(J_l.dJ_dx).transpose();
+  for (int b = 0; b < Cell::nodes; ++b)
+    out.tangent.template middleCols<Cell::dim>(Cell::dim * b).noalias() -= (p.N(b) / J_l.J) * share * dJ;
+}
+
+// d(B n_p dv)/dy = dv (B' n_p dr_dy + B dn_dy), y: the dofs of the projection's stencil.
 template <class Cell>
 void add_coupling(const CellPoint<Cell>& p, const SurfaceProjection& s, const model::LawValue& B,
-                  Eigen::Matrix<double, Cell::ndof, Cell::Face::ndof>& block) {
-  constexpr int nf = Cell::Face::ndof;
+                  Eigen::Matrix<double, Cell::ndof, Cell::Face::neighbour_ndof>& block) {
+  constexpr int nf = Cell::Face::neighbour_ndof;
   const Eigen::Matrix<double, 3, nf> G3 =
       p.dv * (B.derivative * s.closest.n_p * s.dr_dy.template leftCols<nf>() + B.value * s.dn_dy.template leftCols<nf>());
   const Eigen::Matrix<double, Cell::dim, nf> G = rows<Cell>(G3);
@@ -187,15 +196,16 @@ BodyContact<Cell> body_contact(const typename Cell::Nodes& x, const CellDilatati
     if (!s || s->closest.r >= law.cutoff) return;
     hint = s->element;
     measure(x, lin, p);
-    const double density = own_density * density_factor(neighbour.dilatation(s->element));
+    const NeighbourDensity J_l = neighbour.density_at(*s);
+    const double density = own_density * density_factor(J_l.J);
     const model::LawValue B = with_densities(body_force(law, s->closest.r), density);
     const auto share = add_force(p, s->closest, B, out);
     if (!lin) return;
     add_tangent(p, s->closest, B, out);
+    if (!J_l.dJ_dx.isZero()) add_field_density_tangent(p, J_l, share, out);
     if (!coupling) return;
-    const auto terms = buffer.terms(*s);
-    add_coupling(p, *s, B, terms.block);
-    terms.force += share;
+    add_coupling(p, *s, B, buffer.block(*s));
+    buffer.add_density(*s, J_l, share);
   });
   if (lin) add_own_density_tangent(own, out);
   if (coupling) buffer.flush();

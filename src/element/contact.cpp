@@ -42,15 +42,15 @@ void add_tangent(const FacePoint<Face>& p, double w, const model::Closest& c, co
   out.tangent.noalias() += w * p.dx.transpose() * dg;
 }
 
-// dg/dy = T' nA n dr_dy + T n (A^T dn_dy) + T nA dn_dy, y: the neighbour element's node dofs.
+// dg/dy = T' nA n dr_dy + T n (A^T dn_dy) + T nA dn_dy, y: the dofs of the projection's stencil.
 template <class Face>
 void add_coupling(const FacePoint<Face>& p, double w, const SurfaceProjection& s, const model::LawValue& T,
-                  Eigen::Matrix<double, Face::ndof, Face::ndof>& block) {
+                  Eigen::Matrix<double, Face::ndof, Face::neighbour_ndof>& block) {
   const Vec3& n = s.closest.n_p;
   const double nA = n.dot(p.A);
-  const auto dr_dy = s.dr_dy.template leftCols<Face::ndof>();
-  const auto dn_dy = s.dn_dy.template leftCols<Face::ndof>();
-  const Eigen::Matrix<double, 3, Face::ndof> dg =
+  const auto dr_dy = s.dr_dy.template leftCols<Face::neighbour_ndof>();
+  const auto dn_dy = s.dn_dy.template leftCols<Face::neighbour_ndof>();
+  const Eigen::Matrix<double, 3, Face::neighbour_ndof> dg =
       (T.derivative * nA * n) * dr_dy + (T.value * n) * (p.A.transpose() * dn_dy) + T.value * nA * dn_dy;
   block.noalias() += w * p.dx.transpose() * dg;
 }
@@ -126,15 +126,17 @@ FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDila
         cut ? neighbour.project_within(p.x, law.cutoff, hint) : neighbour.project(p.x, hint);
     if (!s || s->closest.r >= law.cutoff) return;
     hint = s->element;
-    const double density = own_density * density_factor(neighbour.dilatation(s->element));
+    const NeighbourDensity J_l = neighbour.density_at(*s);
+    const double density = own_density * density_factor(J_l.J);
     const model::LawValue T = with_densities(model::surface_traction(law, s->closest.r), density);
     const auto share = add_force(p, w, s->closest, T, out, points);
     if (linearise == Linearise::no) return;
     add_tangent(p, w, s->closest, T, out);
+    // J_l along the normal field varies with the projection point: d share / dx through it.
+    if (!J_l.dJ_dx.isZero()) out.tangent.noalias() -= (share / J_l.J) * (J_l.dJ_dx.transpose() * p.dx);
     if (!coupling) return;
-    const auto terms = buffer.terms(*s);
-    add_coupling(p, w, *s, T, terms.block);
-    terms.force += share;
+    add_coupling(p, w, *s, T, buffer.block(*s));
+    buffer.add_density(*s, J_l, share);
   });
   if (linearise == Linearise::yes) add_own_density_tangent(own, out);
   if (coupling) buffer.flush();

@@ -149,7 +149,7 @@ FaceContact<Face> linear_face_contact(const typename Face::Nodes& X, const typen
     if (!add_point(P, P.x + uk, w, pair, pair.gap + pair.nu.dot(uk - ul), law, linearise, out, points, &T)) return;
     if (linearise == Linearise::no || !coupling) return;
     // d g_vec / d y_b = -T' (nu . A_ref) nu nu^T N_b: the neighbour's displacement closes the gap.
-    auto& block = buffer.terms(pair.at).block;
+    auto& block = buffer.block(pair.at);
     const Eigen::Matrix<double, Face::ndof, 1> rows = (w * T.derivative * pair.nu.dot(P.A)) * (P.dx.transpose() * pair.nu);
     for (int b = 0; b < Face::nodes; ++b)
       for (int c = 0; c < Face::dim; ++c) block.col(Face::dim * b + c) -= rows * (N(b) * pair.nu(embedded<Face>(c)));

@@ -276,6 +276,7 @@ Candidate segment_candidate(const Vec3& x, const Vec3& y0, const Vec3& y1) {
 // Equal distances (to roundoff) happen at shared edges and nodes: there the element seeing x most
 // squarely gives the reliable side (at a sharp convex corner the other one may see x behind it).
 bool better(const Candidate& c, const Candidate& best) {
+  if (c.off_field != best.off_field) return best.off_field;
   const double tol = 1e-12 * (c.dist2 + best.dist2);
   if (c.dist2 < best.dist2 - tol) return true;
   return c.dist2 <= best.dist2 + tol && std::abs(c.cos) > std::abs(best.cos);

@@ -43,6 +43,43 @@ NeighbourSurface::NeighbourSurface(SurfaceKind kind, std::vector<double> coords,
   for (std::size_t e = 0; e < elements_.size(); ++e)
     for (int a = 0; a < 4; ++a) elements_[e][a] = a < npe ? connectivity[npe * e + a] : -1;
   update(coords);
+  if (kind_ == SurfaceKind::axisymmetric) link_segments();
+}
+
+// Each segment's predecessor ends at its node 0 and its successor starts at its node 1 (the
+// body on the left of both).
+void NeighbourSurface::link_segments() {
+  std::vector<int> starting(n_nodes(), -1), ending(n_nodes(), -1);
+  for (int e = 0; e < n_elements(); ++e) {
+    starting[elements_[e][0]] = e;
+    ending[elements_[e][1]] = e;
+  }
+  adjacent_.resize(elements_.size());
+  on_axis_.assign(elements_.size(), {false, false});
+  for (int e = 0; e < n_elements(); ++e) {
+    adjacent_[e] = {ending[elements_[e][0]], starting[elements_[e][1]]};
+    // An end on the axis (r = 0 to roundoff of the segment's length) stays there: its u_r is held.
+    const Vec3 &a = nodes_[elements_[e][0]], &b = nodes_[elements_[e][1]];
+    const double tol = 1e-9 * (b - a).norm();
+    on_axis_[e] = {adjacent_[e][0] < 0 && std::abs(a(0)) <= tol, adjacent_[e][1] < 0 && std::abs(b(0)) <= tol};
+  }
+}
+
+void NeighbourSurface::set_projection(NeighbourProjection projection) {
+  if (projection == NeighbourProjection::normal_field && kind_ != SurfaceKind::axisymmetric)
+    throw std::invalid_argument("NeighbourSurface: the normal-field projection is for axisymmetric surfaces only");
+  projection_ = projection;
+}
+
+std::array<int, 4> NeighbourSurface::stencil(int e) const {
+  const auto& el = elements_[e];
+  const auto& [before, after] = adjacent_[e];
+  return {el[0], el[1], before >= 0 ? elements_[before][0] : el[0], after >= 0 ? elements_[after][1] : el[1]};
+}
+
+NormalFieldSegment NeighbourSurface::field_segment(int e) const {
+  const std::array<int, 4> k = stencil(e);
+  return {nodes_[k[0]], nodes_[k[1]], nodes_[k[2]], nodes_[k[3]], on_axis_[e][0], on_axis_[e][1]};
 }
 
 void NeighbourSurface::update(const std::vector<double>& coords) {
@@ -161,7 +198,12 @@ NeighbourSurface::Candidate NeighbourSurface::candidate(const Vec3& x, int e) co
   const auto& el = elements_[e];
   Candidate c;
   if (kind_ == SurfaceKind::axisymmetric) {
+    if (projection_ == NeighbourProjection::normal_field && normal_field_candidate(x, field_segment(e), c)) {
+      c.element = e;
+      return c;
+    }
     c = segment_candidate(x, nodes_[el[0]], nodes_[el[1]]);
+    c.off_field = projection_ == NeighbourProjection::normal_field;
   } else {
     c = quad_candidate(x, QuadNodes{nodes_[el[0]], nodes_[el[1]], nodes_[el[2]], nodes_[el[3]]});
   }
@@ -245,12 +287,20 @@ SurfaceProjection NeighbourSurface::finish(const Vec3& x, const Candidate& c) co
   p.feature = c.feature;
   p.xi = c.xi;
   p.x_p = c.x_p;
-  p.n_dofs = nodes_per_element() * dofs_per_node();
-  for (int a = 0; a < nodes_per_element(); ++a) p.node_ids[a] = global_ids_[el[a]];
-  if (kind_ == SurfaceKind::axisymmetric)
-    segment_derivatives(x, nodes_[el[0]], nodes_[el[1]], c, p);
-  else
+  if (kind_ == SurfaceKind::quad3d) {
+    p.n_dofs = 12;
+    for (int a = 0; a < 4; ++a) p.node_ids[a] = global_ids_[el[a]];
     quad_derivatives(x, QuadNodes{nodes_[el[0]], nodes_[el[1]], nodes_[el[2]], nodes_[el[3]]}, c, p);
+    return p;
+  }
+  const std::array<int, 4> k = stencil(c.element);
+  p.n_dofs = 8;
+  for (int a = 0; a < 4; ++a) p.node_ids[a] = global_ids_[k[a]];
+  p.along_field = projection_ == NeighbourProjection::normal_field && !c.off_field;
+  if (p.along_field)
+    normal_field_derivatives(x, field_segment(c.element), c, p);
+  else
+    segment_derivatives(x, nodes_[el[0]], nodes_[el[1]], c, p);
   return p;
 }
 
@@ -271,6 +321,26 @@ SurfaceProjection NeighbourSurface::project_brute_force(const Vec3& x) const {
     if (better(c, best)) best = c;
   }
   return finish(x, best);
+}
+
+NeighbourDensity NeighbourSurface::density_at(const SurfaceProjection& s) const {
+  NeighbourDensity d;
+  if (cells_.empty()) return d;
+  const int e = s.element;
+  d.cells = {-1, e, -1};
+  d.weights = {0, 1, 0};
+  d.J = cells_[e].J;
+  if (!s.along_field) return d;
+  const auto [before, after] = adjacent_[e];
+  const double Ja = before >= 0 ? 0.5 * (cells_[before].J + d.J) : d.J;
+  const double Jb = after >= 0 ? 0.5 * (d.J + cells_[after].J) : d.J;
+  const double wa = before >= 0 ? 0.5 : 1.0, wb = after >= 0 ? 0.5 : 1.0;
+  d.cells = {before, e, after};
+  d.weights = {before >= 0 ? (1 - s.s) * 0.5 : 0.0, (1 - s.s) * wa + s.s * wb, after >= 0 ? s.s * 0.5 : 0.0};
+  d.J = (1 - s.s) * Ja + s.s * Jb;
+  d.dJ_dx = (Jb - Ja) * s.ds_dx;
+  d.dJ_dy = (Jb - Ja) * s.ds_dy;
+  return d;
 }
 
 }  // namespace cgc::element

@@ -75,6 +75,11 @@ PetscErrorCode read_discretisation(PetscOptionItems* PetscOptionsObject, SphereS
   PetscCall(PetscOptionsInt("-body_quadrature", "BF: Gauss points per direction in a cell, [1, 16]", "", o->body_quadrature, &o->body_quadrature, nullptr));
   PetscCall(read_kinematics(PetscOptionsObject, &o->kinematics));
   PetscCall(read_densities(PetscOptionsObject, &o->densities));
+  PetscCall(read_choice<element::NeighbourProjection>(
+      PetscOptionsObject, "-projection",
+      "two bodies: where a point projects onto the other surface, closest (point) or normal_field (continuous at the nodes)",
+      {{"closest", element::NeighbourProjection::closest_point}, {"normal_field", element::NeighbourProjection::normal_field}},
+      &o->projection));
   PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0, > 2 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
   PetscFunctionReturn(0);
 }
@@ -138,6 +143,7 @@ assembly::ProblemSpec sphere_problem_spec(const SphereSceneOptions& o) {
   spec.contact_gauss = o.quadrature;
   spec.formulation = o.formulation;
   spec.densities = o.densities;
+  spec.projection = o.projection;
   spec.body_gauss = o.body_quadrature;
   if (o.rigid_flat) {
     // (r, 0, z) embedding: the flat z = 0 with normal +z.

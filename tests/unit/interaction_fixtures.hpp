@@ -227,12 +227,13 @@ public:
       : C(Eigen::MatrixXd::Zero(Rows, Face::dim * n_nodes)), index_(std::move(index)) {}
   void add(const CouplingBlock<Rows, Face>& b) override {
     elements.push_back(b.element);
-    for (int a = 0; a < Face::nodes; ++a)
+    for (int a = 0; a < Face::neighbour_nodes; ++a)
       C.middleCols(Face::dim * index_.at(b.node_ids[a]), Face::dim) += b.block.middleCols(Face::dim * a, Face::dim);
-    with_cells += b.has_cell;
-    if (b.has_cell)
+    with_cells += b.n_cells > 0;
+    for (int k = 0; k < b.n_cells; ++k)
       for (int a = 0; a < Face::cell_nodes; ++a)
-        C.middleCols(Face::dim * index_.at(b.cell_node_ids[a]), Face::dim) += b.cell_block.middleCols(Face::dim * a, Face::dim);
+        C.middleCols(Face::dim * index_.at(b.cell_node_ids[k][a]), Face::dim) +=
+            b.cell_blocks[k].middleCols(Face::dim * a, Face::dim);
   }
   Eigen::MatrixXd C;
   std::vector<int> elements;

@@ -268,9 +268,13 @@ TEST_CASE("bodyforce: tangent and coupling blocks match central FD against a def
     std::sort(sink.elements.begin(), sink.elements.end());
     CHECK(std::unique(sink.elements.begin(), sink.elements.end()) - sink.elements.begin() >= 3);
   }
+  // Both projections onto an axisymmetric neighbour (closest point, normal field).
+  const NeighbourProjection projection = GENERATE(NeighbourProjection::closest_point, NeighbourProjection::normal_field);
+  CAPTURE(static_cast<int>(projection));
   SECTION("axisymmetric quadrilateral over a bent polyline") {
     std::map<int, int> index;
     NeighbourSurface s = bent_polyline([&] { return u(rng); }, &index);
+    s.set_projection(projection);
     AxisymCell::Nodes x = ring(0.4, 2.5, 0.8, 1.7);
     for (int a = 0; a < 4; ++a) x.col(a) += Eigen::Vector2d(u(rng), u(rng));
     const auto eval = [&](const AxisymCell::Nodes& y) { return body_contact<AxisymCell>(y, law, s, 8, Linearise::no); };
@@ -303,6 +307,7 @@ TEST_CASE("bodyforce: tangent and coupling blocks match central FD against a def
   SECTION("axisymmetric quadrilateral over a bent layer of rings") {
     std::map<int, int> index;
     NeighbourSurface s = bent_ring_layer(rng, &index);
+    s.set_projection(projection);
     const AxisymCoords X = ring(0.4, 2.5, 0.8, 1.4);
     AxisymCell::Nodes x = ring(0.4, 2.5, 0.8, 1.7);
     for (int a = 0; a < 4; ++a) x.col(a) += Eigen::Vector2d(u(rng), u(rng));

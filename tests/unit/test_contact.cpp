@@ -306,9 +306,14 @@ TEST_CASE("contact: tangent and coupling blocks match central FD against a defor
     std::sort(sink.elements.begin(), sink.elements.end());
     CHECK(std::unique(sink.elements.begin(), sink.elements.end()) - sink.elements.begin() >= 3);
   }
+  // Both projections onto an axisymmetric neighbour (closest point, normal field); the normal
+  // field's derivatives run over the segment's stencil and, with cells, J_l's three cells.
+  const NeighbourProjection projection = GENERATE(NeighbourProjection::closest_point, NeighbourProjection::normal_field);
+  CAPTURE(static_cast<int>(projection));
   SECTION("axisymmetric edge over a bent polyline") {
     std::map<int, int> index;
     NeighbourSurface s = bent_polyline([&] { return u(rng); }, &index);
+    s.set_projection(projection);
     AxisymEdge::Nodes x;
     x << 0.4 + u(rng), 2.5 + u(rng), 0.9 + u(rng), 1.1 + u(rng);
     const auto eval = [&](const AxisymEdge::Nodes& y) { return face_contact<AxisymEdge>(y, law, s, 8, Linearise::no); };
@@ -339,6 +344,7 @@ TEST_CASE("contact: tangent and coupling blocks match central FD against a defor
   SECTION("edge of an axisymmetric quadrilateral over a bent layer of rings") {
     std::map<int, int> index;
     NeighbourSurface s = bent_ring_layer(rng, &index);
+    s.set_projection(projection);
     const AxisymCoords X = ring_cell(0.4, 2.5, 0.0, 1.0);
     AxisymCoords x = ring_cell(0.4, 2.5, 0.0, 1.3);
     for (int a = 0; a < 4; ++a) x.col(a) += Eigen::Vector2d(u(rng), 0.9 + u(rng));

@@ -2,6 +2,7 @@
 // continuity across element boundaries, global minimality, bucket search against brute force.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -81,7 +82,7 @@ struct FdResult {
 // FD of r and n_p in x and in the nodes of the holding element (by moving the global node).
 FdResult fd_check(NeighbourSurface& s, const Vec3& x, const SurfaceProjection& p) {
   FdResult out;
-  const int dpn = s.dofs_per_node(), npe = s.nodes_per_element();
+  const int dpn = s.dofs_per_node();
   const int comps[3] = {0, dpn == 2 ? 2 : 1, 2};  // x components to vary (axisymmetric: r and z)
   auto same = [&](const SurfaceProjection& q) { return q.element == p.element && q.feature == p.feature; };
   Eigen::MatrixXd num(4, 3), ana(4, 3);
@@ -100,13 +101,25 @@ FdResult fd_check(NeighbourSurface& s, const Vec3& x, const SurfaceProjection& p
     ana.block(1, k, 3, 1) = p.closest.dn_dx.col(c);
   }
   out.err_dx = rel_error(ana, num);
-  // Node ids are 1000 + 7 i (quads) or 500 + 3 i (polyline): recover the local node index.
+  // Node ids are 1000 + 7 i (quads) or 500 + 3 i (polyline): recover the local node index. A
+  // segment's stencil may name a node twice (at a surface's end): moving it moves both slots, so
+  // the analytic columns are summed per node before the comparison.
   const std::vector<double> base = s.coordinates();
-  Eigen::MatrixXd numy(4, p.n_dofs), anay(4, p.n_dofs);
-  anay.row(0) = p.dr_dy.head(p.n_dofs);
-  anay.bottomRows(3) = p.dn_dy.leftCols(p.n_dofs);
-  for (int a = 0; a < npe; ++a) {
+  std::vector<int> nodes;
+  for (int a = 0; a < p.n_dofs / dpn; ++a) {
     const int node = dpn == 3 ? (p.node_ids[a] - 1000) / 7 : (p.node_ids[a] - 500) / 3;
+    if (std::find(nodes.begin(), nodes.end(), node) == nodes.end()) nodes.push_back(node);
+  }
+  const int nu = static_cast<int>(nodes.size());
+  Eigen::MatrixXd numy(4, dpn * nu), anay = Eigen::MatrixXd::Zero(4, dpn * nu);
+  for (int a = 0; a < p.n_dofs / dpn; ++a) {
+    const int node = dpn == 3 ? (p.node_ids[a] - 1000) / 7 : (p.node_ids[a] - 500) / 3;
+    const int k = static_cast<int>(std::find(nodes.begin(), nodes.end(), node) - nodes.begin());
+    anay.block(0, dpn * k, 1, dpn) += p.dr_dy.segment(dpn * a, dpn);
+    anay.block(1, dpn * k, 3, dpn) += p.dn_dy.middleCols(dpn * a, dpn);
+  }
+  for (int k = 0; k < nu; ++k) {
+    const int node = nodes[k];
     for (int c = 0; c < dpn; ++c) {
       std::vector<double> cp = base, cm = base;
       cp[dpn * node + c] += fd_h;
@@ -116,8 +129,8 @@ FdResult fd_check(NeighbourSurface& s, const Vec3& x, const SurfaceProjection& p
       s.update(cm);
       const SurfaceProjection qb = s.project(x);
       out.stable = out.stable && same(qa) && same(qb);
-      numy(0, dpn * a + c) = (qa.closest.r - qb.closest.r) / (2 * fd_h);
-      numy.block(1, dpn * a + c, 3, 1) = (qa.closest.n_p - qb.closest.n_p) / (2 * fd_h);
+      numy(0, dpn * k + c) = (qa.closest.r - qb.closest.r) / (2 * fd_h);
+      numy.block(1, dpn * k + c, 3, 1) = (qa.closest.n_p - qb.closest.n_p) / (2 * fd_h);
     }
   }
   s.update(base);
@@ -289,6 +302,114 @@ TEST_CASE("surface: at a concave kink n_p jumps by the kink angle on the bisecto
   const double angle = 2 * std::atan(0.2);
   CHECK(std::acos(left.closest.n_p.dot(right.closest.n_p)) == Approx(angle).epsilon(1e-6));
   CHECK(left.closest.r == Approx(right.closest.r).margin(1e-8));  // r itself stays continuous
+}
+
+TEST_CASE("normal field: projection derivatives match central FD on a bent polyline", "[surface][normal_field]") {
+  const unsigned seed = GENERATE(4u, 5u, 6u);
+  CAPTURE(seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> bend(-0.25, 0.25);
+  std::vector<double> r, z;
+  for (int i = 0; i <= 6; ++i) {
+    r.push_back(0.5 * i);  // from the axis: its node's normal is the mirrored surface's
+    z.push_back(bend(rng));
+  }
+  NeighbourSurface s = polyline(r, z);
+  s.set_projection(NeighbourProjection::normal_field);
+  std::uniform_real_distribution<double> ur(0.0, 3.4), uz(-0.6, 0.6);
+  int along = 0, unstable = 0, negative = 0;
+  double worst_dx = 0, worst_dy = 0, worst_ds = 0;
+  for (int q = 0; q < 150; ++q) {
+    const Vec3 x(ur(rng), 0.0, uz(rng));
+    const SurfaceProjection p = s.project(x);
+    if (!p.along_field || std::abs(p.closest.r) < 0.05) continue;
+    const FdResult fd = fd_check(s, x, p);
+    if (!fd.stable) {
+      ++unstable;
+      continue;
+    }
+    // ds/dx by FD (s is what J_l is interpolated with).
+    Eigen::Vector2d ds_num;
+    for (int k = 0; k < 2; ++k) {
+      Vec3 xp = x, xm = x;
+      xp(2 * k) += fd_h;
+      xm(2 * k) -= fd_h;
+      ds_num(k) = (s.project(xp).s - s.project(xm).s) / (2 * fd_h);
+    }
+    const double err_ds = (Eigen::Vector2d(p.ds_dx(0), p.ds_dx(2)) - ds_num).cwiseAbs().maxCoeff() /
+                          std::max(1.0, ds_num.cwiseAbs().maxCoeff());
+    CAPTURE(x.transpose(), p.element, p.s, p.closest.r);
+    CHECK(fd.err_dx < fd_tol);
+    CHECK(fd.err_dy < fd_tol);
+    CHECK(err_ds < fd_tol);
+    CHECK(p.closest.n_p(1) == 0.0);
+    CHECK(std::abs(p.closest.n_p.norm() - 1) < 1e-14);
+    worst_dx = std::max(worst_dx, fd.err_dx);
+    worst_dy = std::max(worst_dy, fd.err_dy);
+    worst_ds = std::max(worst_ds, err_ds);
+    ++along;
+    negative += p.closest.r < 0;
+  }
+  CAPTURE(worst_dx, worst_dy, worst_ds);
+  CHECK(along >= 60);
+  CHECK(negative >= 20);
+  CHECK(unstable <= 3);  // x within ~1e-6 of a node's normal ray
+}
+
+TEST_CASE("normal field: r, n_p and J_l are continuous across a concave node, where the closest point's n_p jumps",
+          "[surface][normal_field]") {
+  // The valley of the kink test above, with a cell under each segment of different dilatation.
+  // Its middle node's normal is vertical (the chord of its neighbours is level): x on either side
+  // of that ray projects to either segment, at the same point.
+  const std::vector<double> coords = {2, 0.2, 1, 0, 0, 0.2, 2, -1, 1, -1, 0, -1};
+  NeighbourSurface s(SurfaceKind::axisymmetric, coords, {0, 1, 1, 2}, {10, 11, 12, 13, 14, 15});
+  s.set_cells({4, 3, 0, 1, 5, 4, 1, 2}, {0.8 * pi * 3 * 1.1, 1.1 * pi * 1 * 1.1});
+  const SurfaceProjection closest_l = s.project(Vec3(1.0 - 1e-9, 0, 0.5));
+  const SurfaceProjection closest_r = s.project(Vec3(1.0 + 1e-9, 0, 0.5));
+  CHECK(closest_l.closest.n_p.dot(closest_r.closest.n_p) < std::cos(0.3));  // the jump: 2 atan(0.2)
+  s.set_projection(NeighbourProjection::normal_field);
+  const SurfaceProjection left = s.project(Vec3(1.0 - 1e-9, 0, 0.5));
+  const SurfaceProjection right = s.project(Vec3(1.0 + 1e-9, 0, 0.5));
+  REQUIRE(left.along_field);
+  REQUIRE(right.along_field);
+  CHECK(left.element != right.element);
+  // Differences O(1e-9) (the offset times the O(1) derivatives).
+  CHECK((left.closest.n_p - right.closest.n_p).norm() < 1e-8);
+  CHECK(std::abs(left.closest.r - right.closest.r) < 1e-8);
+  CHECK((left.x_p - right.x_p).norm() < 1e-8);
+  CHECK(left.closest.n_p.isApprox(Vec3(0, 0, 1), 1e-8));
+  CHECK(left.closest.r == Approx(0.5).margin(1e-8));
+  const double J_l = s.density_at(left).J, J_r = s.density_at(right).J;
+  CHECK(s.dilatation(left.element) != Approx(s.dilatation(right.element)).epsilon(0.01));  // the cells differ
+  CHECK(J_l == Approx(J_r).margin(1e-8));
+  CHECK(J_l == Approx(0.5 * (s.dilatation(0) + s.dilatation(1))).epsilon(1e-8));  // the node's value
+}
+
+TEST_CASE("normal field: a straight surface gives the closest point; the axis node's normal is along z",
+          "[surface][normal_field]") {
+  NeighbourSurface line = polyline({0.2, 0.7, 1.5, 2.0}, {0.1, 0.1 + 0.25, 0.1 + 0.65, 0.1 + 0.9});
+  NeighbourSurface field = line;
+  field.set_projection(NeighbourProjection::normal_field);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> ur(0.3, 1.7), uz(-0.5, 1.5);
+  for (int q = 0; q < 20; ++q) {
+    const Vec3 x(ur(rng), 0, uz(rng));
+    const SurfaceProjection a = line.project(x), b = field.project(x);
+    if (a.feature != Feature::face) continue;
+    CHECK(b.along_field);
+    CHECK(b.closest.r == Approx(a.closest.r).margin(1e-12));
+    CHECK((b.closest.n_p - a.closest.n_p).norm() < 1e-12);
+  }
+  // On the axis above a surface's node there: the mirrored surface's normal, +z, at that node.
+  NeighbourSurface cone = polyline({0.0, 0.7, 1.5}, {0.1, 0.45, 0.85});
+  cone.set_projection(NeighbourProjection::normal_field);
+  const SurfaceProjection axis = cone.project(Vec3(0, 0, 0.6));
+  CHECK(axis.along_field);
+  CHECK(axis.closest.n_p.isApprox(Vec3(0, 0, 1), 1e-12));
+  CHECK(axis.closest.r == Approx(0.5).margin(1e-12));
+  CHECK_THROWS_AS(quad_patch(1, 1, 0, 1, 0, 1, [](double, double) { return 0.0; })
+                      .set_projection(NeighbourProjection::normal_field),
+                  std::invalid_argument);
 }
 
 TEST_CASE("surface: bucket search equals brute force, bounded search honours its limit", "[surface]") {

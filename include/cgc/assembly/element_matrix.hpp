@@ -111,8 +111,8 @@ public:
   CouplingToMatrix(Mat J, const std::array<PetscInt, NR>& rows, const GatheredSurface& s, PetscInt col_u)
       : J_(J), rows_(rows), s_(s), col_u_(col_u) {}
   void add(const element::CouplingBlock<NR, Face>& b) override {
-    add_columns<Face::nodes>(b.node_ids, b.block);
-    if (b.has_cell) add_columns<Face::cell_nodes>(b.cell_node_ids, b.cell_block);
+    add_columns<Face::neighbour_nodes>(b.node_ids, b.block);
+    for (int k = 0; k < b.n_cells; ++k) add_columns<Face::cell_nodes>(b.cell_node_ids[k], b.cell_blocks[k]);
   }
   PetscErrorCode error = 0;
 

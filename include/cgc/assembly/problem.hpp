@@ -53,6 +53,9 @@ struct ProblemSpec {
   Formulation formulation = Formulation::SF;
   int body_gauss = element::default_body_gauss;  // BF: Gauss points per direction in a cell
   Densities densities = Densities::current;
+  // Finite kinematics against a deformable axisymmetric neighbour: the closest point or the
+  // normal field (element/normal_field.hpp); small kinematics pairs on the reference surface.
+  element::NeighbourProjection projection = element::NeighbourProjection::closest_point;
   std::vector<ContactSpec> contacts;
   int load_body = 1;                // P is the contact force on this body ...
   Vec3 load_direction{0, 0, 1};     // ... along this direction (with any symmetry factor)

@@ -31,6 +31,8 @@ struct QuadFace {
   static constexpr int nodes = 4, dim = 3, ndof = 12;
   static constexpr int cell_nodes = 8, cell_ndof = 24;
   static constexpr SurfaceKind neighbour_kind = SurfaceKind::quad3d;
+  // A projection onto a neighbour quad depends on its 4 nodes (surface.hpp).
+  static constexpr int neighbour_nodes = 4, neighbour_ndof = 12;
   using Nodes = Eigen::Matrix<double, 3, 4>;  // column a: current position of node a
 };
 
@@ -42,6 +44,9 @@ struct AxisymEdge {
   static constexpr int nodes = 2, dim = 2, ndof = 4;
   static constexpr int cell_nodes = 4, cell_ndof = 8;
   static constexpr SurfaceKind neighbour_kind = SurfaceKind::axisymmetric;
+  // A projection onto a neighbour segment depends on its 2 nodes and, along the normal field
+  // (normal_field.hpp), on the nodes before and after it: the stencil (a, b, p, q).
+  static constexpr int neighbour_nodes = 4, neighbour_ndof = 8;
   using Nodes = Eigen::Matrix<double, 2, 2>;  // column a: (r, z) of node a
 };
 

@@ -2,8 +2,8 @@
 // The coupling of an interaction element with a deformable neighbour: d f / d y, the derivative
 // of the element's interaction force f (an SF face's f_c, contact.hpp, or a BF cell's f_b,
 // bodyforce.hpp) in the positions y of the nodes of each neighbour surface element that holds a
-// projection point. One block per neighbour element: rows the element's own dofs, columns that
-// neighbour element's node dofs (node-major as in surface.hpp); and, where the neighbour surface
+// projection point. One block per neighbour element: rows the element's own dofs, columns the
+// dofs of the nodes its projections depend on (node-major as in surface.hpp); and, where the neighbour surface
 // has its cells (the current densities, MODEL.md §1), a second block through the neighbour's
 // density 1/J_l, columns the node dofs of the cell under that element.
 #include <array>
@@ -19,12 +19,13 @@ namespace cgc::element {
 // the blocks.
 template <int Rows, class Face>
 struct CouplingBlock {
+  static constexpr int max_cells = 3;     // NeighbourDensity's cells
   int element = -1;                       // element index in the NeighbourSurface
-  std::array<int, Face::nodes> node_ids;  // global ids of its nodes
-  Eigen::Matrix<double, Rows, Face::ndof> block;  // through r and n_p
-  bool has_cell = false;                  // the surface has cells: the block below is set
-  std::array<int, Face::cell_nodes> cell_node_ids;  // global ids of the cell's nodes, kernel order
-  Eigen::Matrix<double, Rows, Face::cell_ndof> cell_block;  // through J_l of that cell
+  std::array<int, Face::neighbour_nodes> node_ids;  // global ids of the nodes the projection depends on
+  Eigen::Matrix<double, Rows, Face::neighbour_ndof> block;  // through r, n_p (and s: J_l along the field)
+  int n_cells = 0;                        // cells whose J enters J_l: the blocks below
+  std::array<std::array<int, Face::cell_nodes>, max_cells> cell_node_ids;  // global ids, kernel order
+  std::array<Eigen::Matrix<double, Rows, Face::cell_ndof>, max_cells> cell_blocks;  // through their J
 };
 
 template <int Rows, class Face>
@@ -36,51 +37,73 @@ public:
 
 // Gathers the quadrature points' contributions per neighbour element in a fixed buffer that
 // spills to the sink when full (no heap allocation per quadrature point). Besides the block
-// through r and n_p it sums the force of the points that project onto each element: with
-// f = f_0 / J_l there, d f / d y through J_l is -f dJ_l/dy / J_l, added when the block leaves.
+// through r and n_p it sums, per cell entering J_l (NeighbourDensity), the forces of the points
+// weighted by that cell's share of J_l over J_l: with f = f_0 / J_l, d f / d y through the cell's
+// J is -f w dJ/dy / J_l, added when the block leaves.
 template <int Rows, class Face>
 class CouplingBuffer {
 public:
-  using Block = Eigen::Matrix<double, Rows, Face::ndof>;
+  using Block = Eigen::Matrix<double, Rows, Face::neighbour_ndof>;
   using Force = Eigen::Matrix<double, Rows, 1>;
-  struct Terms {
-    Block& block;
-    Force& force;
-  };
 
   CouplingBuffer(CouplingSink<Rows, Face>* sink, const NeighbourSurface& surface) : sink_(sink), surface_(surface) {}
 
-  Terms terms(const SurfaceProjection& s) {
-    for (int i = 0; i < size_; ++i)
-      if (blocks_[i].element == s.element) return {blocks_[i].block, forces_[i]};
-    if (size_ == capacity) flush();
-    CouplingBlock<Rows, Face>& b = blocks_[size_];
-    b.element = s.element;
-    for (int a = 0; a < Face::nodes; ++a) b.node_ids[a] = s.node_ids[a];
-    b.block.setZero();
-    forces_[size_].setZero();
-    return {b.block, forces_[size_++]};
+  // The block of the element holding s, to which the caller adds its terms through r and n_p.
+  Block& block(const SurfaceProjection& s) { return entry(s).b.block; }
+
+  // The point's force share f (already divided by J_l = d.J): its terms through J_l, by the
+  // cells' J (at the flush) and through s (now).
+  void add_density(const SurfaceProjection& s, const NeighbourDensity& d, const Force& share) {
+    Entry& en = entry(s);
+    for (int k = 0; k < CouplingBlock<Rows, Face>::max_cells; ++k) {
+      if (d.cells[k] < 0 || d.weights[k] == 0) continue;
+      en.cells[k] = d.cells[k];  // (the element's neighbours: the same for every point on it)
+      en.cell_force[k] += (d.weights[k] / d.J) * share;
+    }
+    if (!d.dJ_dy.isZero()) en.b.block.noalias() -= (share / d.J) * d.dJ_dy.template leftCols<Face::neighbour_ndof>();
   }
 
   void flush() {
     for (int i = 0; i < size_; ++i) {
-      CouplingBlock<Rows, Face>& b = blocks_[i];
-      b.has_cell = surface_.has_cells();
-      if (b.has_cell) {
-        const NeighbourCell& c = surface_.cell(b.element);
-        for (int a = 0; a < Face::cell_nodes; ++a) b.cell_node_ids[a] = c.node_ids[a];
-        b.cell_block.noalias() = (-1 / c.J) * forces_[i] * c.gradient.template head<Face::cell_ndof>().transpose();
-      }
+      Entry& en = entries_[i];
+      CouplingBlock<Rows, Face>& b = en.b;
+      b.n_cells = 0;
+      if (surface_.has_cells())
+        for (int k = 0; k < CouplingBlock<Rows, Face>::max_cells; ++k) {
+          if (en.cells[k] < 0 || en.cell_force[k].isZero()) continue;
+          const NeighbourCell& c = surface_.cell(en.cells[k]);
+          for (int a = 0; a < Face::cell_nodes; ++a) b.cell_node_ids[b.n_cells][a] = c.node_ids[a];
+          b.cell_blocks[b.n_cells++].noalias() =
+              -en.cell_force[k] * c.gradient.template head<Face::cell_ndof>().transpose();
+        }
       sink_->add(b);
     }
     size_ = 0;
   }
 
 private:
+  struct Entry {
+    CouplingBlock<Rows, Face> b;
+    std::array<int, CouplingBlock<Rows, Face>::max_cells> cells{-1, -1, -1};
+    std::array<Force, CouplingBlock<Rows, Face>::max_cells> cell_force;
+  };
+
+  Entry& entry(const SurfaceProjection& s) {
+    for (int i = 0; i < size_; ++i)
+      if (entries_[i].b.element == s.element) return entries_[i];
+    if (size_ == capacity) flush();
+    Entry& en = entries_[size_++];
+    en.b.element = s.element;
+    for (int a = 0; a < Face::neighbour_nodes; ++a) en.b.node_ids[a] = s.node_ids[a];
+    en.b.block.setZero();
+    en.cells = {-1, -1, -1};
+    for (Force& f : en.cell_force) f.setZero();
+    return en;
+  }
+
   // An element of about r0 over a surface meshed at about r0 projects onto a few elements.
   static constexpr int capacity = 8;
-  std::array<CouplingBlock<Rows, Face>, capacity> blocks_;
-  std::array<Force, capacity> forces_;
+  std::array<Entry, capacity> entries_;
   int size_ = 0;
   CouplingSink<Rows, Face>* sink_;
   const NeighbourSurface& surface_;

@@ -27,12 +27,20 @@ struct SurfaceProjection {
   int element = -1;               // index of the neighbour element holding x_p
   Feature feature = Feature::face;
   Eigen::Vector2d xi = Eigen::Vector2d::Zero();  // local coordinates of x_p (segments: xi(0))
-  std::array<int, 4> node_ids{};  // global ids of that element's nodes (segments: the first two)
-  int n_dofs = 0;                 // columns used below: 4 (axisymmetric) or 12 (quad3d)
+  // Global ids of the nodes r and n_p depend on: a quad's 4; a segment's stencil (a, b, p, q),
+  // its 2 nodes and those before and after it (normal_field.hpp; the closest point uses a, b).
+  std::array<int, 4> node_ids{};
+  int n_dofs = 0;                 // columns used below: 8 (axisymmetric) or 12 (quad3d)
   // Derivatives in the element's node coordinates, node-major: column d*a + c is component c of
   // node a, with d = 2 components (r, z) per node (axisymmetric) or 3 (x, y, z) (quad3d).
   Eigen::Matrix<double, 1, 12> dr_dy = Eigen::Matrix<double, 1, 12>::Zero();
   Eigen::Matrix<double, 3, 12> dn_dy = Eigen::Matrix<double, 3, 12>::Zero();
+  // Along the normal field (normal_field.hpp): the segment parameter s of x_p and its derivatives
+  // (what the neighbour's density, interpolated along the segment, varies with); else zero.
+  bool along_field = false;
+  double s = 0;
+  Vec3 ds_dx = Vec3::Zero();
+  Eigen::Matrix<double, 1, 12> ds_dy = Eigen::Matrix<double, 1, 12>::Zero();
 };
 
 // The closest point on one element before its derivatives: what the search compares.
@@ -45,6 +53,9 @@ struct ProjectionCandidate {
   double s = 0;      // edge parameter from a (0) to b (1)
   Eigen::Vector2d xi = Eigen::Vector2d::Zero();
   Vec3 x_p = Vec3::Zero();
+  // Along the normal field (normal_field.hpp): the closest point taken where x lies outside
+  // every segment's wedge of normals (beyond a surface's end); any candidate on the field wins.
+  bool off_field = false;
 };
 
 // A quad's nodes, counterclockwise seen from outside.

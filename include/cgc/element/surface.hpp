@@ -26,11 +26,17 @@
 #include <Eigen/Dense>
 
 #include "cgc/core/math.hpp"
+#include "cgc/element/normal_field.hpp"
 #include "cgc/element/projection.hpp"
 
 namespace cgc::element {
 
 enum class SurfaceKind { axisymmetric, quad3d };
+
+// Where a point projects to: the closest point (projection.hpp), or along the surface's
+// continuous normal field (normal_field.hpp; axisymmetric surfaces only), which keeps r and n_p
+// continuous where the segments meet at a concave angle.
+enum class NeighbourProjection { closest_point, normal_field };
 
 // The cell under a surface element: its dilatation J and dJ/dy over its nodes' coordinates
 // (node-major in kernel order; 8 of the 24 entries used for an axisymmetric quadrilateral), and
@@ -39,6 +45,20 @@ struct NeighbourCell {
   double J = 1;
   Eigen::Matrix<double, 24, 1> gradient = Eigen::Matrix<double, 24, 1>::Zero();
   std::array<int, 8> node_ids{};
+};
+
+// The neighbour's dilatation J_l at a projection point (the density beta_l = beta_0l / J_l): the
+// mean dilatation of the cell under the element holding it (the closest point); along the normal
+// field the node values (each node's the mean of the cells on either side of it) interpolated
+// linearly in s, continuous where the projection passes from one element to the next. J_l is
+// sum_k weights[k] J(cells[k]), cells[k] elements whose cells enter (-1: none); dJ_dx and dJ_dy
+// (stencil columns, as SurfaceProjection's) are its derivatives through s at fixed cells.
+struct NeighbourDensity {
+  double J = 1;
+  std::array<int, 3> cells{-1, -1, -1};
+  std::array<double, 3> weights{0, 0, 0};
+  Vec3 dJ_dx = Vec3::Zero();
+  Eigen::Matrix<double, 1, 12> dJ_dy = Eigen::Matrix<double, 1, 12>::Zero();
 };
 
 class NeighbourSurface {
@@ -71,6 +91,13 @@ public:
   const NeighbourCell& cell(int e) const { return cells_[e]; }  // has_cells() only
   // J_l of element e's cell; 1 (the reference density) without cells.
   double dilatation(int e) const { return cells_.empty() ? 1.0 : cells_[e].J; }
+  // J_l at the projection s (see NeighbourDensity); J = 1 and no cells without cells.
+  NeighbourDensity density_at(const SurfaceProjection& s) const;
+
+  // How points project (closest_point unless set). Throws std::invalid_argument for
+  // normal_field on a quad3d surface.
+  void set_projection(NeighbourProjection projection);
+  NeighbourProjection projection() const { return projection_; }
 
   // The closest point over all elements (bucket search; grows with the distance to the surface).
   // `hint`: an element likely to be near (e.g. that of a neighbouring query point), tried first;
@@ -98,6 +125,9 @@ private:
   };
 
   Candidate candidate(const Vec3& x, int e) const;
+  void link_segments();
+  NormalFieldSegment field_segment(int e) const;
+  std::array<int, 4> stencil(int e) const;  // local nodes a, b, p, q of segment e
   void consider(const Vec3& x, int e, double limit2, std::optional<Candidate>& best) const;
   void visit_cell(const Vec3& x, const std::array<int, 3>& ijk, double limit2, int skip,
                   std::optional<Candidate>& best) const;
@@ -110,6 +140,9 @@ private:
   std::vector<double> coords_;
   std::vector<Vec3> nodes_;  // embedded current positions
   std::vector<std::array<int, 4>> elements_;
+  NeighbourProjection projection_ = NeighbourProjection::closest_point;
+  std::vector<std::array<int, 2>> adjacent_;  // segments: the one before and the one after, -1 at an end
+  std::vector<std::array<bool, 2>> on_axis_;  // segments: whether an end node lies on the axis (as built)
   std::vector<int> global_ids_;
   std::vector<Box> boxes_;
   Grid grid_;
