@@ -6,14 +6,14 @@ summary.json's "completed", e.g. a step size below ds_min at a named u, max_step
 keep what it had: curve.csv of whole rows without NaN, summary.json, the checkpoint (indent).
 A case that ends otherwise (no summary, no reason, NaN, a crash) is a bug and is marked FAIL.
 
-Usage: bench/hard_cases.py [--build build] [--set tiny|matrix] [--only SUBSTRING] [--timeout S]
+Usage: bench/hard_cases.py [--build build] [--set tiny|matrix] [--only SUBSTRING] [--skip SUBSTRING] [--timeout S]
   --set tiny    a few seconds per case on tiny meshes (ctest runs it: "hard cases: ...")
   --set matrix  the whole matrix (hours on 2 cores); writes bench/results/hard_cases.{md,json}
 The matrix takes longer than a session: each judged case is added to bench/results/hard_cases.json
 (and the table hard_cases.md rewritten) as soon as it ends, and a case already there is not run
 again (--rerun runs it anyway), so the matrix is run in parts (e.g. --only sphere, --only cone),
 one after the other or side by side (each merges its results into the file under a lock).
-A case still running at --timeout is stopped by SIGTERM, saves what it has, and is marked stopped
+A case still running at --timeout is stopped by SIGUSR1, saves what it has, and is marked stopped
 at the matrix's time limit: a cost, not a diagnosis, which the table shows as such.
 Exit status 1 if any case FAILs.
 """
@@ -33,12 +33,14 @@ ROOT = os.path.dirname(HERE)
 MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n"]
 
 
-def sphere_case(body, kinematics, gamma_w, nu, h, path, steps):
+def sphere_case(body, kinematics, gamma_w, nu, h, path, steps, projection="closest"):
     opts = ["-options_file", os.path.join(ROOT, "data", "sphere.yaml"), "-gamma_w", gamma_w, "-nu1", nu, "-nu2", nu,
-            "-h", h, "-kinematics", kinematics, "-path", path, "-max_steps", str(steps)]
+            "-h", h, "-kinematics", kinematics, "-path", path, "-max_steps", str(steps), "-projection", projection]
     if body == "rigid flat":
         opts.append("-rigid_flat")
     name = f"sphere {body} {kinematics} gW={gamma_w} nu={nu} h={h} {path}"
+    if projection != "closest":  # (the cases run before the option existed keep their names)
+        name += f" {projection}"
     return dict(name=name, app="sphere", opts=opts)
 
 
@@ -73,6 +75,11 @@ def matrix_set():
                         cases.append(sphere_case(body, kinematics, gamma_w, nu, h, "trace", 2000))
                         if gamma_w in ("2.17", "1"):  # where the trace stops in node-by-node snapping
                             cases.append(sphere_case(body, kinematics, gamma_w, nu, h, "jump", 2000))
+                        # Two bodies at finite strain: the closest point's residual jumps behind
+                        # concave nodes stop the relaxations (docs/theory.md); the normal field.
+                        if gamma_w in ("2.17", "1") and body == "two bodies" and kinematics == "finite":
+                            for path in ["trace", "jump"]:
+                                cases.append(sphere_case(body, kinematics, gamma_w, nu, h, path, 2000, "normal_field"))
             for mesh in ["10", "25"]:
                 for path in ["trace", "jump"]:
                     cases.append(indent_case("cone", gamma_w, nu, mesh, path, 2000))
@@ -112,10 +119,17 @@ def run_case(build, case, ranks, out, timeout):
         proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         try:
             status = proc.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:  # the polite stop: the run saves what it has and says so
-            os.killpg(proc.pid, signal.SIGTERM)
-            status = proc.wait()
+        except subprocess.TimeoutExpired:
+            # The polite stop: SIGUSR1, which mpirun forwards to the ranks; they finish the state
+            # in hand and save what they have. (SIGTERM to mpirun kills the ranks 1 s after it,
+            # OpenMPI's odls_base_sigkill_timeout: a 3D state and its files take longer.)
+            os.killpg(proc.pid, signal.SIGUSR1)
             timed_out = True
+            try:
+                status = proc.wait(timeout=600)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                status = proc.wait()
     return status, time.time() - t0, timed_out
 
 
@@ -145,7 +159,7 @@ def judge(case, out, status, wall, timed_out, timeout):
     if r["verdict"] == "completed" and status != 0:
         r["verdict"], r["why"] = "FAIL", f"completed but exit status {status}"
     if timed_out and r["verdict"] == "stopped":
-        r["verdict"], r["why"] = "time limit", f"{r['why']} (SIGTERM at the matrix's {timeout:.0f} s limit)"
+        r["verdict"], r["why"] = "time limit", f"{r['why']} (SIGUSR1 at the matrix's {timeout:.0f} s limit)"
     return r
 
 
@@ -174,7 +188,10 @@ def save_matrix(order, fresh):
         fcntl.flock(lock, fcntl.LOCK_EX)
         judged = read_judged()
         judged.update(fresh)
-        results = [judged[c["name"]] for c in order if c["name"] in judged]
+        # In the matrix's order; cases another version of this script added (a part started
+        # before them) are kept after those.
+        names = [c["name"] for c in order]
+        results = [judged[n] for n in names if n in judged] + [r for n, r in judged.items() if n not in set(names)]
         tmp = os.path.join(HERE, "results", "hard_cases.json.tmp")
         with open(tmp, "w") as f:
             json.dump(results, f, indent=1)
@@ -198,9 +215,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--set", choices=["tiny", "matrix"], default="tiny")
-    ap.add_argument("--only", default="")
+    ap.add_argument("--only", default="", help="the cases whose name holds this")
+    ap.add_argument("--skip", default="", help="not the cases whose name holds this (parts side by side)")
     ap.add_argument("--ranks", type=int, default=2)
-    ap.add_argument("--timeout", type=float, default=0, help="seconds per case before SIGTERM (0: tiny 120, matrix 1800)")
+    ap.add_argument("--timeout", type=float, default=0, help="seconds per case before SIGUSR1 (0: tiny 120, matrix 1800)")
     ap.add_argument("--work", default="")
     ap.add_argument("--rerun", action="store_true", help="run cases already in hard_cases.json again")
     a = ap.parse_args()
@@ -212,7 +230,7 @@ def main():
     fresh = {}
     results = []
     for case in cases:
-        if a.only not in case["name"]:
+        if a.only not in case["name"] or (a.skip and a.skip in case["name"]):
             continue
         if not tiny and case["name"] in judged and not a.rerun:
             continue

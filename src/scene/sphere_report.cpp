@@ -215,6 +215,20 @@ PetscErrorCode SphereReport::finish(assembly::Problem& problem, const path::Path
                         path.completed() ? "completed" : path.diagnosis().c_str(), least.c_str(), pl.P / F, its,
                         wall_seconds));
   PetscCall(report_pairing(path.path()));
+  if (!path.completed()) PetscCall(advise_projection(path.diagnosis()));
+  PetscFunctionReturn(0);
+}
+
+// The stops of two bodies at finite strain that the closest point's jumps behind concave nodes
+// cause (docs/theory.md, "Projection along the normal field") name their remedy.
+PetscErrorCode SphereReport::advise_projection(const std::string& diagnosis) const {
+  PetscFunctionBeginUser;
+  const bool jumps_in_residual =
+      diagnosis.find("no stable state found") != std::string::npos || diagnosis.find("does not shrink with the step") != std::string::npos;
+  if (!opt_.rigid_flat && opt_.kinematics == element::Kinematics::finite &&
+      opt_.projection == element::NeighbourProjection::closest_point && jumps_in_residual)
+    PetscCall(PetscPrintf(comm_, "sphere: two bodies at finite strain: behind the concave nodes of a snapped surface the "
+                                 "closest point's residual jumps; -projection normal_field keeps it continuous\n"));
   PetscFunctionReturn(0);
 }
 

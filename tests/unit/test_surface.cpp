@@ -48,6 +48,17 @@ NeighbourSurface polyline(const std::vector<double>& r, const std::vector<double
   return NeighbourSurface(SurfaceKind::axisymmetric, coords, conn, ids);
 }
 
+// Six segments of 0.5 in r from r_first, at random heights in [-0.25, 0.25].
+NeighbourSurface bent_line(std::mt19937& rng, double r_first) {
+  std::uniform_real_distribution<double> bend(-0.25, 0.25);
+  std::vector<double> r, z;
+  for (int i = 0; i <= 6; ++i) {
+    r.push_back(r_first + 0.5 * i);
+    z.push_back(bend(rng));
+  }
+  return polyline(r, z);
+}
+
 // A roof with a peak node at the centre, ridges along both axes (shared convex edges) and random
 // node heights on top, so the bilinear quads are curved and non-planar.
 NeighbourSurface curved_roof(std::mt19937& rng) {
@@ -178,13 +189,7 @@ TEST_CASE("axisymmetric surface: projection derivatives match central FD on a be
   const unsigned seed = GENERATE(4u, 5u, 6u);
   CAPTURE(seed);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> bend(-0.25, 0.25);
-  std::vector<double> r, z;
-  for (int i = 0; i <= 6; ++i) {
-    r.push_back(0.4 + 0.5 * i);
-    z.push_back(bend(rng));
-  }
-  NeighbourSurface s = polyline(r, z);
+  NeighbourSurface s = bent_line(rng, 0.4);
   std::uniform_real_distribution<double> ur(0.0, 4.0), uz(-0.8, 0.8);
   int count[3] = {0, 0, 0}, unstable = 0, negative = 0;
   double worst_dx = 0, worst_dy = 0;
@@ -308,13 +313,7 @@ TEST_CASE("normal field: projection derivatives match central FD on a bent polyl
   const unsigned seed = GENERATE(4u, 5u, 6u);
   CAPTURE(seed);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> bend(-0.25, 0.25);
-  std::vector<double> r, z;
-  for (int i = 0; i <= 6; ++i) {
-    r.push_back(0.5 * i);  // from the axis: its node's normal is the mirrored surface's
-    z.push_back(bend(rng));
-  }
-  NeighbourSurface s = polyline(r, z);
+  NeighbourSurface s = bent_line(rng, 0.0);  // from the axis: its node's normal is the mirrored surface's
   s.set_projection(NeighbourProjection::normal_field);
   std::uniform_real_distribution<double> ur(0.0, 3.4), uz(-0.6, 0.6);
   int along = 0, unstable = 0, negative = 0;

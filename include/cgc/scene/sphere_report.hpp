@@ -53,6 +53,7 @@ private:
   PetscErrorCode write_maugis_curve();
   io::Json states_json(const std::vector<path::PathPoint>& path) const;
   PetscErrorCode report_pairing(const std::vector<path::PathPoint>& path) const;
+  PetscErrorCode advise_projection(const std::string& diagnosis) const;
 
   MPI_Comm comm_;
   const SphereSceneOptions& opt_;
