@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -41,6 +42,7 @@ struct Traced {
   std::vector<double> residual;  // equilibrium residual norm at every state
   std::vector<std::pair<cgc::path::RecordTarget, cgc::path::PathPoint>> recorded;
   bool completed = false;
+  std::string diagnosis;  // why it stopped, when it did not complete
 };
 
 Traced trace(MPI_Comm comm, const cgc::scene::SphereSceneOptions& o) {
@@ -78,6 +80,7 @@ Traced trace(MPI_Comm comm, const cgc::scene::SphereSceneOptions& o) {
   t.minima = path.minima();
   t.jumps = path.jumps();
   t.completed = path.completed();
+  t.diagnosis = path.diagnosis();
   return t;
 }
 
@@ -469,3 +472,51 @@ TEST_CASE("coarse sphere scene: body-force and surface-force formulations agree 
   CAPTURE(sf, bf);
   CHECK(bf == Approx(sf).epsilon(5e-3));
 }
+
+TEST_CASE("two bodies at finite strain and gamma_W = 2.17: along the normal field the experiment path passes the snap where the closest point stops") {
+  // Strong adhesion on a coarse mesh: the contact front snaps ring by ring, and behind the
+  // concave nodes of the snapped surfaces the closest point's residual jumps (docs/theory.md,
+  // "Projection along the normal field"): there the relaxation after a limit point finds no
+  // stable state. Along the normal field the residual is continuous and the same path goes on
+  // through further snaps. 1 rank (the 2-rank assembly of both projections is
+  // test_problem_jacobian.cpp's); about 10 s each.
+  PetscMPIInt size;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  if (size > 1) return;
+  using cgc::element::NeighbourProjection;
+  cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
+  o.rigid_flat = false;
+  o.numbers.gamma_W = 2.17;
+  o.sphere.nu = o.block.nu = 0.45;
+  o.mesh.fine_extent = 0.3;
+  o.path.following = cgc::path::PathOptions::Following::jump;
+  o.path.residual_floor = true;
+  o.path.max_steps = 45;
+  o.mesh.R = o.R();
+  o.validate();
+  o.projection = NeighbourProjection::closest_point;
+  const Traced closest = trace(PETSC_COMM_WORLD, o);
+  o.projection = NeighbourProjection::normal_field;
+  const Traced field = trace(PETSC_COMM_WORLD, o);
+  // If the closest point no longer stops here, this case no longer tests what the normal field
+  // is for: find a harder one.
+  CAPTURE(closest.diagnosis, field.diagnosis);
+  REQUIRE(!closest.completed);
+  REQUIRE(closest.diagnosis.find("no stable state found") != std::string::npos);
+  REQUIRE(static_cast<int>(closest.path.size()) < o.path.max_steps);
+  const double u_stop = closest.path.back().u;
+  REQUIRE(static_cast<int>(field.path.size()) == o.path.max_steps);  // stopped by max_steps only
+  // Measured: the closest point stops at u = -2.44 r0 after 2 jumps, the normal field reaches
+  // -1.21 r0 in its 45 states; a third of that lead is asked for.
+  CHECK(field.path.back().u > u_stop + 0.4);
+  int jumps_beyond = 0;
+  for (const auto& j : field.jumps) jumps_beyond += j.u > u_stop;
+  CHECK(jumps_beyond >= 1);
+  for (size_t i = 0; i < field.residual.size(); ++i) {
+    CAPTURE(i, field.path[i].u);
+    // SNES stops at 1e-8 or 1e-10 of its first residual (as above); measured at most 5.1e-9.
+    CHECK(field.residual[i] < 5e-8);
+    CHECK(field.path[i].stable);
+  }
+}
+

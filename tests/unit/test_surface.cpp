@@ -384,7 +384,7 @@ TEST_CASE("normal field: r, n_p and J_l are continuous across a concave node, wh
   CHECK(J_l == Approx(0.5 * (s.dilatation(0) + s.dilatation(1))).epsilon(1e-8));  // the node's value
 }
 
-TEST_CASE("normal field: a straight surface gives the closest point; the axis node's normal is along z",
+TEST_CASE("normal field: a straight surface gives the closest point and the axis node has the normal along z",
           "[surface][normal_field]") {
   NeighbourSurface line = polyline({0.2, 0.7, 1.5, 2.0}, {0.1, 0.1 + 0.25, 0.1 + 0.65, 0.1 + 0.9});
   NeighbourSurface field = line;
