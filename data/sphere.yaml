@@ -16,7 +16,7 @@ quadrature: 6        # contact Gauss points per element
 formulation: SF        # or BF (body force; needs a cut-off, 20 r0 unless cutoff is set)
 body_quadrature: 6   # BF: Gauss points per direction in a cell
 kinematics: finite   # or small
-projection: closest  # two bodies: closest (point) or normal_field (continuous where segments meet: docs/theory.md)
+projection: normal_field  # two bodies: along the normal field (continuous where segments meet: docs/theory.md) or closest (point)
 lambda: 1.3          # Maugis parameter of the comparison
 record_a: 0.050,0.186,0.329,0.420   # Maugis contact radii of the recorded states, R0
 u_start: -5.0        # first approach, r0 (apart, before the jump-in)

@@ -33,7 +33,9 @@ struct SphereSceneOptions {
   element::Kinematics kinematics = element::Kinematics::finite;
   assembly::Formulation formulation = assembly::Formulation::SF;
   assembly::Densities densities = assembly::Densities::current;
-  element::NeighbourProjection projection = element::NeighbourProjection::closest_point;  // two bodies, finite
+  // Two bodies at finite strain: along the normal field, continuous where the closest point's
+  // residual jumps (docs/theory.md); -projection closest for the projection before it.
+  element::NeighbourProjection projection = element::NeighbourProjection::normal_field;
   int body_quadrature = element::default_body_gauss;  // BF: Gauss points per direction in a cell
   double cutoff = 1e300;     // law cut-off, in r0 (1e300: none; BF: 20 unless given)
   double lambda = 1.3;       // Maugis parameter of the comparison
