@@ -1,8 +1,9 @@
 #pragma once
 // The discretised surface of a deformable neighbour body (MODEL.md §1-2): for a point x of body k,
-// the closest point on the neighbour's surface, the signed distance r and the normal n_p that
-// enter the traction t_k = T(r) n_p (E4), with their derivatives in x and in the nodes of the
-// neighbour element holding the closest point (the coupling terms of the linearised E6).
+// its projection onto the neighbour's surface (the closest point, or along the normal field of an
+// axisymmetric surface: NeighbourProjection), the signed distance r and the normal n_p that
+// enter the traction t_k = T(r) n_p (E4), with their derivatives in x and in the nodes the
+// projection depends on (the coupling terms of the linearised E6).
 //
 // Element kinds and orientation:
 //  - axisymmetric: straight 2-node segments in the (r, z) half-plane, nodes ordered so that the body
@@ -12,12 +13,13 @@
 //  - quad3d: bilinear 4-node quadrilaterals, nodes counterclockwise seen from outside (local
 //    coordinates (xi, eta) in [-1, 1]^2, node order (-1,-1), (1,-1), (1,1), (-1,1)); outward
 //    normal along a_xi x a_eta.
-// The geometry on one element (closest point, r, n_p and their derivatives) is projection.hpp's;
-// this class finds the element, by a bucket search.
+// The geometry on one element (r, n_p and their derivatives) is projection.hpp's (closest point)
+// and normal_field.hpp's; this class finds the element, by a bucket search, and knows each
+// segment's neighbours.
 //
 // The surface may also know the body's cells under its elements (set_cells): then each element
 // carries the neighbour's density beta_l = beta_0l / J_l (MODEL.md §1), J_l the mean dilatation
-// of its cell (dilatation.hpp), kept current by update(). The cells' other nodes are nodes of
+// of its cell (dilatation.hpp), kept current by update(); density_at gives J_l at a projection. The cells' other nodes are nodes of
 // the surface too (they belong to no element), so that coordinates() and update() cover them.
 #include <array>
 #include <optional>
