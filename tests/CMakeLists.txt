@@ -106,7 +106,7 @@ cgc_refusal_test(sphere unknown_formulation "-formulation must be SF or BF, got 
 cgc_refusal_test(sphere unknown_projection "-projection must be closest or normal_field, got nearest" "-projection|nearest")
 cgc_refusal_test(sphere unknown_partitioner "-partitioner must be metis, ptscotch or simple" "-partitioner|parmetis")
 cgc_refusal_test(sphere unreadable_options_file "Unable to open options file missing.txt" "-options_file|missing.txt")
-cgc_refusal_test(sphere unknown_path "-path must be trace or jump, got jumps" "-path|jumps")
+cgc_refusal_test(sphere unknown_path "-path must be trace, jump or auto, got jumps" "-path|jumps")
 cgc_refusal_test(sphere small_body_force "-kinematics small (the linear theory) is built for -formulation SF only" "-kinematics|small|-formulation|BF")
 cgc_refusal_test(sphere unknown_densities "-densities must be current or reference, got curent" "-densities|curent")
 # A checkpoint damaged or of another cgc, an earlier run's results beside it left as they were.

@@ -11,7 +11,7 @@ namespace cgc::path {
 
 namespace {
 // -path's choices, in the order of PathOptions::Following.
-constexpr const char* following_names[] = {"trace", "jump"};
+constexpr const char* following_names[] = {"trace", "jump", "auto"};
 // -predictor's, in the order of PathOptions::Prediction.
 constexpr const char* prediction_names[] = {"tangent", "quadratic"};
 }  // namespace
@@ -57,6 +57,7 @@ void PathOptions::validate() const {
   need(start_backoff >= 0 && max_backoff >= 0, "path: start_backoff and max_backoff must be >= 0");
   need(jump_du > 0 && jump_du < ds_max, "-jump_du: need 0 < jump_du < ds_max");
   need(minimum_du >= 0, "-minimum_du must be >= 0 (0: minima of P not located)");
+  need(following != Following::automatic, "-path auto: the scene chooses trace or jump (scene::chosen_following)");
   need(reuse_its >= 0, "-reuse_its must be >= 0 (0: factor at every Newton iteration)");
 }
 
@@ -67,7 +68,7 @@ PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm,
   PetscCall(PetscOptionsReal("-ds_min", "smallest path step before the run stops", "", p->ds_min, &p->ds_min, nullptr));
   PetscCall(PetscOptionsInt("-max_steps", "most path steps, >= 2", "", p->max_steps, &p->max_steps, nullptr));
   PetscCall(PetscOptionsInt("-reuse_its", "keep the factorisation while GMRES needs at most this many iterations more than after it (0: factor at every Newton iteration)", "", p->reuse_its, &p->reuse_its, nullptr));
-  PetscCall(read_choice_index(PetscOptionsObject, "-path", "trace (the whole path, unstable parts too) or jump (stable states and jumps, as the experiment)", {std::begin(following_names), std::end(following_names)}, &following));
+  PetscCall(read_choice_index(PetscOptionsObject, "-path", "trace (the whole path, unstable parts too), jump (stable states and jumps, as the experiment) or auto (the scene chooses from gamma_W)", {std::begin(following_names), std::end(following_names)}, &following));
   PetscCall(PetscOptionsReal("-jump_du", "path jump: limit points located to this step in u, r0", "", p->jump_du, &p->jump_du, nullptr));
   PetscCall(PetscOptionsReal("-minimum_du", "local minima of P (pull-off, attraction) located to this tolerance in u, r0 (0: off)", "", p->minimum_du, &p->minimum_du, nullptr));
   PetscBool monitor = p->monitor ? PETSC_TRUE : PETSC_FALSE;

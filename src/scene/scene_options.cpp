@@ -20,6 +20,27 @@ PetscErrorCode read_model_numbers(PetscOptionItems* PetscOptionsObject, const ch
   PetscFunctionReturn(0);
 }
 
+path::PathOptions::Following chosen_following(path::PathOptions::Following f, double gamma_W) {
+  using F = path::PathOptions::Following;
+  if (f != F::automatic) return f;
+  return gamma_W < trace_least_gamma_W ? F::jump : F::trace;
+}
+
+const char* following_name(path::PathOptions::Following f) {
+  using F = path::PathOptions::Following;
+  return f == F::jump ? "jump" : f == F::trace ? "trace" : "auto";
+}
+
+PetscErrorCode say_chosen_following(MPI_Comm comm, path::PathOptions::Following f, double gamma_W) {
+  PetscFunctionBeginUser;
+  if (f == path::PathOptions::Following::automatic && chosen_following(f, gamma_W) == path::PathOptions::Following::jump)
+    PetscCall(PetscPrintf(comm,
+                          "path: followed as the experiment (jump): gamma_W = %g is below %.1f, where the traced path "
+                          "snaps node by node (-path trace traces it)\n",
+                          gamma_W, trace_least_gamma_W));
+  PetscFunctionReturn(0);
+}
+
 void ElasticBody::validate(const std::string& suffix, bool may_be_rigid) const {
   if (may_be_rigid) need(E > 0, "-E" + suffix + " must be > 0 (inf: rigid)", E);
   else need(E > 0 && std::isfinite(E), "-E" + suffix + " must be > 0 and finite", E);

@@ -77,3 +77,29 @@ TEST_CASE("need: a user's value checked, the message naming the option, its rang
   CHECK_THROWS_WITH(cgc::need(false, "-x must be > 0", -1.0), "-x must be > 0, got -1");
   CHECK_THROWS_WITH(cgc::need(false, "-x must be > 0"), "-x must be > 0");
 }
+
+TEST_CASE("the path mode auto (the scenes' default) follows the experiment below gamma_W = 5 and traces above it") {
+  using F = cgc::path::PathOptions::Following;
+  cgc::scene::IndentSceneOptions indent;  // the defaults: gamma_W = 1000, -path auto
+  REQUIRE(cgc::scene::read_indent_options(PETSC_COMM_WORLD, &indent) == 0);
+  CHECK(indent.path.following == F::automatic);
+  CHECK(cgc::scene::indent_path_options(indent).following == F::trace);
+  cgc::scene::SphereSceneOptions sphere;  // gamma_W = 11.55: the traced S-curve beside Maugis'
+  REQUIRE(cgc::scene::read_sphere_options(PETSC_COMM_WORLD, &sphere) == 0);
+  CHECK(cgc::scene::sphere_path_options(sphere, cgc::scene::sphere_maugis(sphere)).following == F::trace);
+  // Either side of the threshold, and a mode given is kept whatever gamma_W.
+  PetscOptionsInsertString(nullptr, "-gamma_w 2.17");
+  REQUIRE(cgc::scene::read_indent_options(PETSC_COMM_WORLD, &indent) == 0);
+  CHECK(cgc::scene::indent_path_options(indent).following == F::jump);
+  PetscOptionsInsertString(nullptr, "-path trace");
+  REQUIRE(cgc::scene::read_indent_options(PETSC_COMM_WORLD, &indent) == 0);
+  CHECK(cgc::scene::indent_path_options(indent).following == F::trace);
+  PetscOptionsInsertString(nullptr, "-gamma_w 10 -path auto");
+  REQUIRE(cgc::scene::read_indent_options(PETSC_COMM_WORLD, &indent) == 0);
+  CHECK(cgc::scene::indent_path_options(indent).following == F::trace);
+  for (const char* name : {"-gamma_w", "-path"}) PetscOptionsClearValue(nullptr, name);
+  // The follower has no gamma_W: an unresolved choice is refused there, naming -path.
+  cgc::path::PathOptions unresolved;
+  unresolved.following = F::automatic;
+  CHECK_THROWS_WITH(unresolved.validate(), Catch::Contains("-path auto"));
+}

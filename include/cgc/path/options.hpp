@@ -32,7 +32,9 @@ const char* to_string(RecordTarget::Branch b);    // "any", "apart", "unstable",
 const char* to_string(RecordTarget::Side s);      // "any", "before the least load", "beyond the least load"
 
 struct PathOptions {
-  enum class Following { trace, jump };
+  // automatic: not chosen yet; the scene chooses from the case (-path auto,
+  // scene::chosen_following), and the follower refuses it.
+  enum class Following { trace, jump, automatic };
   Following following = Following::trace;
   double u_start = -2.0;      // first state (bodies apart), in r0
   // Where no equilibrium exists at u_start (strong adhesion: the surfaces jump together at

@@ -56,6 +56,7 @@ struct IndentSceneOptions {
     p.minimum_du = 1e-3;
     p.residual_floor = true;
     p.prediction = path::PathOptions::Prediction::quadratic;
+    p.following = path::PathOptions::Following::automatic;  // (scene_options.hpp)
     return p;
   }();
 

@@ -10,6 +10,7 @@
 #include "cgc/assembly/problem.hpp"
 #include "cgc/element/q1p0.hpp"
 #include "cgc/mesh/plex.hpp"
+#include "cgc/path/options.hpp"
 
 namespace cgc::scene {
 
@@ -23,6 +24,19 @@ struct ModelNumbers {
 // -gamma_l was given.
 PetscErrorCode read_model_numbers(PetscOptionItems* PetscOptionsObject, const char* size_help, ModelNumbers* n,
                                   PetscBool* size_set = nullptr);
+
+// -path auto (the scenes' default): how the path is followed, from the adhesion. Below
+// trace_least_gamma_W the surface's front advances node by node in snaps on every mesh the
+// hard-case matrix runs (the law's adhesive zone, a few gamma_W r0 wide, is not wider than the
+// elements): the trace stops at one of the many sharp limit points, the experiment's path
+// (jump) completes. The matrix (bench/results/hard_cases.md, sphere and cone): at gamma_W = 10
+// and 1000 every traced case completed, at 2.17 and 1 nearly every one stopped; 5 lies between.
+// `f` other than automatic is returned as it is.
+constexpr double trace_least_gamma_W = 5.0;
+path::PathOptions::Following chosen_following(path::PathOptions::Following f, double gamma_W);
+const char* following_name(path::PathOptions::Following f);  // "trace", "jump", "auto"
+// One line on rank 0 when -path auto follows the experiment, naming why and the other mode.
+PetscErrorCode say_chosen_following(MPI_Comm comm, path::PathOptions::Following f, double gamma_W);
 
 // A linear-elastic (or Neo-Hookean) body's moduli: -E<suffix>, -nu<suffix>.
 struct ElasticBody {

@@ -43,7 +43,11 @@ struct SphereSceneOptions {
   double u_start = -5.0;     // first approach (bodies apart, before the jump-in), in r0
   mesh::Partitioner partitioner = mesh::Partitioner::metis;
   std::string output_dir = "results/sphere";
-  path::PathOptions path;
+  path::PathOptions path = [] {
+    path::PathOptions p;
+    p.following = path::PathOptions::Following::automatic;  // (scene_options.hpp)
+    return p;
+  }();
 
   void validate() const;     // throws std::invalid_argument naming the option and its range
   double R() const { return numbers.gamma_L; }
