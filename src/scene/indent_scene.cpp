@@ -129,6 +129,10 @@ PetscErrorCode read_experiment(PetscOptionItems* PetscOptionsObject, MPI_Comm co
   PetscCall(PetscOptionsReal("-cutoff", "interaction cut-off, r0, > 2 (1e300: none)", "", o->cutoff, &o->cutoff, nullptr));
   PetscCall(PetscOptionsBool("-attraction", "false: repulsive wall only (adhesion switched off)", "", o->attraction, &o->attraction, nullptr));
   PetscCall(PetscOptionsReal("-azimuth", "pyramid rotation about its axis, degrees", "", o->azimuth, &o->azimuth, nullptr));
+  // The round film's section factors in 6 triangular solves' time (12,660 dofs, 1 rank), so
+  // GMRES on a kept factorisation costs more than factoring afresh: 0.73 of the wall with 0
+  // (docs/performance.md). The 3D film's factors in some 40: it keeps them.
+  if (o->indenter == IndentSceneOptions::Indenter::cone) o->path.reuse_its = 0;
   PetscCall(path::read_path_options(PetscOptionsObject, comm, &o->path));
   PetscCall(read_partitioner(PetscOptionsObject, &o->partitioner));
   PetscCall(read_output_dir(PetscOptionsObject, &o->output_dir));

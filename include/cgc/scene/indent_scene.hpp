@@ -42,7 +42,8 @@ struct IndentSceneOptions {
   double checkpoint_interval = 60;  // seconds between checkpoints (0: after every state)
   double memory_limit = 0;          // GB a mesh may be estimated to need (0: the machine's memory)
   // 3D: a factorisation costs about 50 triangular solves (docs/performance.md), so it is kept
-  // while GMRES needs at most 10 iterations more than right after it. The least forces (before
+  // while GMRES needs at most 10 iterations more than right after it (the cone's 2D film is read
+  // with 0: read_indent_options). The least forces (before
   // contact, on unloading) are located to 1e-3 r0 in u: on the coarse gamma_W = 1000 film that
   // gives P to 2e-6 of its value located to 1e-5 r0, in the same 9 solves per minimum.
   // The path control of issue 19 (docs/performance.md): Newton converged at the residual's
