@@ -56,7 +56,7 @@ LawValue pair_potential(double eps, double r0, double r) {
 }
 
 LawValue body_force(const InteractionLaw& law, double r) {
-  const double s = law.r0 / r, s4 = std::pow(s, 4), s10 = std::pow(s, 10);
+  const double s = law.r0 / r, s2 = s * s, s4 = s2 * s2, s10 = s4 * s4 * s2;
   const double c = pi * law.w0 / law.r0;
   const double a = law.attraction ? 1.0 : 0.0;
   return tapered(law, r, {c * (s10 / 5.0 - a * s4), c * (-2.0 * s10 + 4.0 * a * s4) / r});

@@ -12,8 +12,12 @@ constexpr double delta(int i, int j) { return i == j ? 1.0 : 0.0; }
 
 Mat3 deviator(const Mat3& S) { return S - S.trace() / 3.0 * Mat3::Identity(); }
 
-// J^(-2/3) of the isochoric split (E7).
-double isochoric_factor(double J) { return std::pow(J, -2.0 / 3.0); }
+// J^(-2/3) of the isochoric split (E7), by the cube root: a third of pow's cost, and the bulk
+// kernel calls it at every Gauss point (4 % of a cone run's instructions went to pow).
+double isochoric_factor(double J) {
+  const double c = std::cbrt(J);
+  return 1.0 / (c * c);
+}
 
 // T(3i + J, 3k + L) = G_iL G_kJ: the derivative -dG_iJ/dF_kL of G = F^-T.
 Mat9 crossed_product(const Mat3& G) {
