@@ -103,3 +103,20 @@ TEST_CASE("the path mode auto (the scenes' default) follows the experiment below
   unresolved.following = F::automatic;
   CHECK_THROWS_WITH(unresolved.validate(), Catch::Contains("-path auto"));
 }
+
+TEST_CASE("the cone factors at every Newton iteration unless -reuse_its says otherwise; the 3D film keeps its factorisation") {
+  // (docs/performance.md: on the round film's section a factorisation costs 6 triangular
+  // solves, on the 3D film some 40.)
+  cgc::scene::IndentSceneOptions film;
+  REQUIRE(cgc::scene::read_indent_options(PETSC_COMM_WORLD, &film) == 0);
+  CHECK(film.path.reuse_its == 10);
+  PetscOptionsInsertString(nullptr, "-indenter cone");
+  cgc::scene::IndentSceneOptions cone;
+  REQUIRE(cgc::scene::read_indent_options(PETSC_COMM_WORLD, &cone) == 0);
+  CHECK(cone.path.reuse_its == 0);
+  PetscOptionsInsertString(nullptr, "-reuse_its 5");
+  cgc::scene::IndentSceneOptions kept;
+  REQUIRE(cgc::scene::read_indent_options(PETSC_COMM_WORLD, &kept) == 0);
+  CHECK(kept.path.reuse_its == 5);
+  for (const char* name : {"-indenter", "-reuse_its"}) PetscOptionsClearValue(nullptr, name);
+}
