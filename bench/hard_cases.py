@@ -199,6 +199,51 @@ def save_matrix(order, fresh):
         write_table(order, results)
 
 
+# What a stop says, in a few words (the reason in full is in the table).
+STOP_KINDS = [("turned back", "turned back"), ("not continuous", "residual not continuous"),
+              ("no stable state", "no stable state after a limit point"), ("ds_min", "step below ds_min"),
+              ("max_steps", "max_steps"), ("no equilibrium", "no equilibrium at the start")]
+
+
+def stop_kind(r):
+    if r["verdict"] in ("completed", "time limit", "FAIL"):
+        return r["verdict"]
+    return next((label for key, label in STOP_KINDS if key in r["why"]), "stopped: " + r["why"][:40])
+
+
+def group_of(name):
+    """The case's name without its gamma_W, nu and mesh: the row of the summary."""
+    words = [w for w in name.split() if not w.startswith(("gW=", "nu=", "h=", "mesh="))]
+    return " ".join(words)
+
+
+def summary(results):
+    """Per group and gamma_W: how many completed of those judged, and how the others ended."""
+    gammas = ["1000", "10", "2.17", "1"]
+    cells = {}
+    for r in results:
+        g = r["name"].split("gW=")[1].split()[0]
+        cells.setdefault(group_of(r["name"]), {}).setdefault(g, []).append(stop_kind(r))
+    lines = ["| cases | " + " | ".join(f"gamma_W = {g}" for g in gammas) + " |", "|---|" + "---|" * len(gammas)]
+    for group, by_g in cells.items():
+        row = []
+        for g in gammas:
+            kinds = by_g.get(g, [])
+            if not kinds:
+                row.append("-")
+                continue
+            others = {}
+            for k in kinds:
+                if k != "completed":
+                    others[k] = others.get(k, 0) + 1
+            text = f"{kinds.count('completed')} of {len(kinds)}"
+            if others:
+                text += ": " + ", ".join(f"{n} {k}" for k, n in sorted(others.items()))
+            row.append(text)
+        lines.append(f"| {group} | " + " | ".join(row) + " |")
+    return "\n".join(lines)
+
+
 def write_table(order, results):
     counts = {}
     for r in results:
@@ -208,6 +253,8 @@ def write_table(order, results):
                 "running beside it: indicative only; states, Newton iterations and dofs do not depend on it).\n\n")
         f.write(f"{len(results)} of {len(order)} cases judged: " +
                 ", ".join(f"{n} {v}" for v, n in sorted(counts.items())) + ".\n\n")
+        f.write("Completed of the cases judged, by group and gamma_W (each group over nu and the meshes), "
+                "and how the others ended:\n\n" + summary(results) + "\n\nCase by case:\n\n")
         f.write(table(results) + "\n")
 
 

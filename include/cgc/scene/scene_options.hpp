@@ -26,12 +26,13 @@ PetscErrorCode read_model_numbers(PetscOptionItems* PetscOptionsObject, const ch
                                   PetscBool* size_set = nullptr);
 
 // -path auto (the scenes' default): how the path is followed, from the adhesion. Below
-// trace_least_gamma_W the surface's front advances node by node in snaps on every mesh the
+// trace_least_gamma_W the surface's front advances node by node in snaps on the meshes the
 // hard-case matrix runs (the law's adhesive zone, a few gamma_W r0 wide, is not wider than the
-// elements): the trace stops at one of the many sharp limit points, the experiment's path
-// (jump) completes. The matrix (bench/results/hard_cases.md, sphere and cone): at gamma_W = 10
-// and 1000 every traced case completed, at 2.17 and 1 nearly every one stopped; 5 lies between.
-// `f` other than automatic is returned as it is.
+// elements), and the trace often stops at one of the many sharp limit points where the
+// experiment's path (jump) completes. The matrix (bench/results/hard_cases.md): at gamma_W = 10
+// and 1000 every traced case completed; at 2.17 and 1 every traced sphere case stopped and 7 of
+// the cone's 10 completed, while the experiment's path completed in every cone case and every
+// sphere case along the normal field. 5 lies between. `f` other than automatic is kept.
 constexpr double trace_least_gamma_W = 5.0;
 path::PathOptions::Following chosen_following(path::PathOptions::Following f, double gamma_W);
 const char* following_name(path::PathOptions::Following f);  // "trace", "jump", "auto"
