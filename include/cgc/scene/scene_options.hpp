@@ -30,9 +30,10 @@ PetscErrorCode read_model_numbers(PetscOptionItems* PetscOptionsObject, const ch
 // hard-case matrix runs (the law's adhesive zone, a few gamma_W r0 wide, is not wider than the
 // elements), and the trace often stops at one of the many sharp limit points where the
 // experiment's path (jump) completes. The matrix (bench/results/hard_cases.md): at gamma_W = 10
-// and 1000 every traced case completed; at 2.17 and 1 every traced sphere case stopped and 7 of
-// the cone's 10 completed, while the experiment's path completed in every cone case and every
-// sphere case along the normal field. 5 lies between. `f` other than automatic is kept.
+// and 1000 every traced case completed; at 2.17 and 1 most traced cases stopped (every sphere
+// case with the closest point, most along the normal field; 3 of the cone's 10), while the
+// experiment's path completed in every cone case and every sphere case along the normal field.
+// 5 lies between. `f` other than automatic is kept.
 constexpr double trace_least_gamma_W = 5.0;
 path::PathOptions::Following chosen_following(path::PathOptions::Following f, double gamma_W);
 const char* following_name(path::PathOptions::Following f);  // "trace", "jump", "auto"
