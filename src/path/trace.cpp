@@ -167,10 +167,18 @@ PetscErrorCode TraceStrategy::start(bool* ok) {
   if (*ok && u_started_ != opt_.u_start)
     PetscCall(PetscPrintf(comm, "path: the state at u = %g jumps at once; the path starts at u = %g\n", opt_.u_start,
                           u_started_));
-  if (*ok) PetscCall(solve_from_guess(u_started_ + opt_.du_first, guess, ok));
-  if (!*ok)
+  if (!*ok) {
     diagnosis_ = "no equilibrium found at the starting displacement u = " + std::to_string(u_started_) +
-                 " (start further apart: a larger negative u_start)";
+                 " (start further apart: the sphere's -u_start, the indent's -gap)";
+  } else {
+    // The trace's second state: where it fails, the surfaces jump together within du_first of
+    // the first one, which the trace cannot start on and the experiment's path can.
+    PetscCall(solve_from_guess(u_started_ + opt_.du_first, guess, ok));
+    if (!*ok)
+      diagnosis_ = "no equilibrium found at u = " + std::to_string(u_started_ + opt_.du_first) +
+                   ", one first step beyond the first state at u = " + std::to_string(u_started_) +
+                   ": the surfaces jump together there (follow the experiment's path: -path jump)";
+  }
   step_ = last_ds_;
   PetscFunctionReturn(0);
 }

@@ -413,3 +413,28 @@ TEST_CASE("cone at order 2: Q2P1 on a coarse film is nearer the fine film's P(u)
   REQUIRE(compared >= 3);
   CHECK(worst_q2 < worst_q1);
 }
+
+TEST_CASE("cone at gamma_W = 2.17 traced: a start from which the surfaces jump together says so and names the experiment's path") {
+  // nu = 0.45 at 10 el/R0 (the hard-case matrix's case): the state at u = 0 converges (the film
+  // already pulled to the tip), the trace's second state one first step on does not; the stop
+  // must say where and what to do, not advise a start further apart (the first state stood).
+  cgc::scene::IndentSceneOptions o = small_indent(20, 10);
+  o.quadrature = cgc::scene::IndentSceneOptions{}.quadrature;  // (the app's, as the matrix ran it)
+  o.indenter = cgc::scene::IndentSceneOptions::Indenter::cone;
+  o.numbers.gamma_W = 2.17;
+  o.film.nu = 0.45;
+  o.path.following = cgc::path::PathOptions::Following::trace;
+  auto problem = indent_problem(PETSC_COMM_WORLD, o);
+  cgc::path::PathFollower path(*problem, cgc::scene::indent_path_options(o));
+  REQUIRE(path.setup() == 0);
+  REQUIRE(path.run(no_point, no_state) == 0);
+  CHECK_FALSE(path.completed());
+  CHECK(path.path().size() == 1);
+  CHECK_THAT(path.diagnosis(), Catch::Contains("jump together") && Catch::Contains("-path jump"));
+  // Followed as the experiment (what -path auto picks here), the same case goes on.
+  o.path.following = cgc::path::PathOptions::Following::jump;
+  cgc::path::PathFollower experiment(*problem, cgc::scene::indent_path_options(o));
+  REQUIRE(experiment.setup() == 0);
+  REQUIRE(experiment.run(no_point, no_state) == 0);
+  CHECK(experiment.path().size() == 20);
+}
