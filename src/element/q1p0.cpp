@@ -167,10 +167,11 @@ void add_point(const model::NeoHookean& m, Kinematics kin, const Volumetric& vol
                const Point<El::nodes>& p, double& energy, typename El::Vector& f,
                typename El::Vector& b, typename El::Matrix* K) {
   if (kin == Kinematics::finite) {
-    energy += p.dV * model::isochoric_energy(m, F);
-    El::add_force(model::isochoric_piola(m, F), p, p.dV, f);
-    El::add_force(model::determinant_gradient(F), p, p.dV, b);
-    if (K) El::add_tangent(model::isochoric_tangent(m, F) + vol.dU * model::determinant_hessian(F), p, p.dV, *K);
+    const model::IsochoricPoint point(m, F);
+    energy += p.dV * point.energy;
+    El::add_force(point.piola, p, p.dV, f);
+    El::add_force(point.dJ, p, p.dV, b);
+    if (K) El::add_tangent(point.tangent(vol.dU), p, p.dV, *K);
     return;
   }
   const Mat3 H = F - Mat3::Identity();

@@ -90,6 +90,25 @@ Mat9 determinant_hessian(const Mat3& F) {
   return F.determinant() * (g * g.transpose() - crossed_product(G));
 }
 
+IsochoricPoint::IsochoricPoint(const NeoHookean& m, const Mat3& F)
+    : F_(F), G_(F.inverse().transpose()), J_(F.determinant()), I1_(F.squaredNorm()),
+      mu_a_(m.mu() * isochoric_factor(J_)) {
+  energy = 0.5 * (mu_a_ * I1_ - 3.0 * m.mu());
+  piola = mu_a_ * (F - I1_ / 3.0 * G_);
+  dJ = J_ * G_;
+}
+
+// mu a [I - 2/3 (f g^T + g f^T) + 2/9 I1 g g^T + I1/3 T] + p J (g g^T - T): the two tangents of
+// isochoric_tangent and determinant_hessian, sharing g g^T and T.
+Mat9 IsochoricPoint::tangent(double p) const {
+  const Vec9 f = flatten(F_), g = flatten(G_);
+  Mat9 A = (mu_a_ * I1_ / 3.0 - p * J_) * crossed_product(G_);
+  A.noalias() += (2.0 / 9.0 * mu_a_ * I1_ + p * J_) * g * g.transpose();
+  A.noalias() -= (2.0 / 3.0 * mu_a_) * (f * g.transpose() + g * f.transpose());
+  A.diagonal().array() += mu_a_;
+  return A;
+}
+
 double strain_energy(const NeoHookean& m, const Mat3& F) {
   return volumetric_energy(m, F.determinant()) + isochoric_energy(m, F);
 }

@@ -229,3 +229,22 @@ TEST_CASE("small strain: derivatives, Hooke's law closed form, finite-strain lim
   const Mat3 W = H - H.transpose();
   CHECK(small_strain_stress(m, W).norm() < 1e-15 * m.K());
 }
+
+TEST_CASE("a Gauss point from one inverse: the isochoric energy, stress, dJ/dF and the combined tangent", "[material]") {
+  // IsochoricPoint is what the Q1P0 kernel calls; the functions it fuses are held against finite
+  // differences above. They agree to roundoff: 1e-12 of the largest entry (the same products in
+  // another order, entries up to ~10 mu for these F).
+  std::mt19937 gen(11);
+  const NeoHookean m{1.0, 0.4999};
+  for (int trial = 0; trial < 20; ++trial) {
+    const Mat3 F = random_F(gen);
+    const double p = 7.5 * (trial - 10);  // the cell's pressure U'(theta), either sign
+    const cgc::model::IsochoricPoint point(m, F);
+    CHECK(point.energy == Approx(cgc::model::isochoric_energy(m, F)).epsilon(1e-12));
+    const Mat3 P = cgc::model::isochoric_piola(m, F), dJ = cgc::model::determinant_gradient(F);
+    CHECK((point.piola - P).norm() <= 1e-12 * P.norm());
+    CHECK((point.dJ - dJ).norm() <= 1e-12 * dJ.norm());
+    const cgc::model::Mat9 A = cgc::model::isochoric_tangent(m, F) + p * cgc::model::determinant_hessian(F);
+    CHECK((point.tangent(p) - A).cwiseAbs().maxCoeff() <= 1e-12 * A.cwiseAbs().maxCoeff());
+  }
+}

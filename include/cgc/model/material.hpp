@@ -45,6 +45,21 @@ Mat3 isochoric_cauchy_stress(const NeoHookean& m, const Mat3& F);  // (mu/J) dev
 Mat3 determinant_gradient(const Mat3& F);
 Mat9 determinant_hessian(const Mat3& F);
 
+// One Gauss point of a mean-dilatation kernel (Q1P0) at finite strain, from one F^-1 and one
+// J^(-2/3), which the functions above each recompute: the isochoric energy and Piola stress,
+// dJ/dF, and (tangent) isochoric_tangent + p determinant_hessian for the cell's pressure p.
+struct IsochoricPoint {
+  IsochoricPoint(const NeoHookean& m, const Mat3& F);
+  double energy;  // isochoric_energy
+  Mat3 piola;     // isochoric_piola
+  Mat3 dJ;        // determinant_gradient
+  Mat9 tangent(double p) const;
+
+private:
+  Mat3 F_, G_;
+  double J_, I1_, mu_a_;
+};
+
 // (E7) the full W(F) = U(J) + mu/2 (I1^ - 3): energy, P = dW/dF, A = d2W/dFdF, and the Cauchy
 // stress sigma = U'(J) I + (mu/J) dev(J^(-2/3) F F^T).
 double strain_energy(const NeoHookean& m, const Mat3& F);
