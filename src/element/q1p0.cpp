@@ -64,6 +64,10 @@ struct Hex {
         for (int a = b; a < 8; ++a) K.block<3, 1>(3 * a, 3 * b + k) += Ct * p.g.col(a);
       }
   }
+  static void add_point_tangent(const model::IsochoricPoint& q, double pressure, const Point<8>& p, double w,
+                                Matrix& K) {
+    add_tangent(q.tangent(pressure), p, w, K);
+  }
   // Upper blocks from the lower ones.
   static void complete_tangent(Matrix& K) {
     for (int b = 1; b < 8; ++b)
@@ -103,7 +107,7 @@ struct Axisym {
   static bool orientation_ok(const Mat3& F) { return F(2, 2) > 0 && F.determinant() > 0; }
 
   // The nonzero components of vec(F) (material.hpp's order): F_rR, F_rZ, F_zR, F_zZ, F_tt.
-  static constexpr int active[5] = {flat(0, 0), flat(0, 1), flat(1, 0), flat(1, 1), flat(2, 2)};
+  static constexpr std::array<int, 5> active{flat(0, 0), flat(0, 1), flat(1, 0), flat(1, 1), flat(2, 2)};
   using Operator = Eigen::Matrix<double, 5, 8>;
 
   // B = d(active components of F) / d(dofs).
@@ -124,9 +128,17 @@ struct Axisym {
   static void add_tangent(const model::Mat9& A, const Point<4>& p, double w, Matrix& K) {
     Eigen::Matrix<double, 5, 5> A5;
     for (int r = 0; r < 5; ++r)
-      for (int c = 0; c < 5; ++c) A5(r, c) = w * A(active[r], active[c]);
+      for (int c = 0; c < 5; ++c) A5(r, c) = A(active[r], active[c]);
+    add_active_tangent(A5, p, w, K);
+  }
+  // Finite strain: only the 5 x 5 part is formed.
+  static void add_point_tangent(const model::IsochoricPoint& q, double pressure, const Point<4>& p, double w,
+                                Matrix& K) {
+    add_active_tangent(q.tangent<5>(pressure, active), p, w, K);
+  }
+  static void add_active_tangent(const Eigen::Matrix<double, 5, 5>& A5, const Point<4>& p, double w, Matrix& K) {
     const Operator B = gradient_operator(p);
-    K.noalias() += B.transpose().lazyProduct((A5 * B).eval());
+    K.noalias() += w * B.transpose().lazyProduct((A5 * B).eval());
   }
   static void complete_tangent(Matrix&) {}  // add_tangent fills all of K
 };
@@ -171,7 +183,7 @@ void add_point(const model::NeoHookean& m, Kinematics kin, const Volumetric& vol
     energy += p.dV * point.energy;
     El::add_force(point.piola, p, p.dV, f);
     El::add_force(point.dJ, p, p.dV, b);
-    if (K) El::add_tangent(point.tangent(vol.dU), p, p.dV, *K);
+    if (K) El::add_point_tangent(point, vol.dU, p, p.dV, *K);
     return;
   }
   const Mat3 H = F - Mat3::Identity();

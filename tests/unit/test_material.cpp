@@ -246,5 +246,16 @@ TEST_CASE("a Gauss point from one inverse: the isochoric energy, stress, dJ/dF a
     CHECK((point.dJ - dJ).norm() <= 1e-12 * dJ.norm());
     const cgc::model::Mat9 A = cgc::model::isochoric_tangent(m, F) + p * cgc::model::determinant_hessian(F);
     CHECK((point.tangent(p) - A).cwiseAbs().maxCoeff() <= 1e-12 * A.cwiseAbs().maxCoeff());
+    // The entries between some components only (an axisymmetric element's, and a scattered
+    // set), each the full tangent's.
+    const std::array<int, 5> axisym{0, 1, 3, 4, 8};
+    const std::array<int, 4> scattered{7, 2, 5, 3};
+    const auto A5 = point.tangent<5>(p, axisym);
+    const auto A4 = point.tangent<4>(p, scattered);
+    for (int a = 0; a < 5; ++a)
+      for (int b = 0; b < 5; ++b) CHECK(std::abs(A5(a, b) - A(axisym[a], axisym[b])) <= 1e-12 * A.cwiseAbs().maxCoeff());
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        CHECK(std::abs(A4(a, b) - A(scattered[a], scattered[b])) <= 1e-12 * A.cwiseAbs().maxCoeff());
   }
 }

@@ -7,6 +7,8 @@
 //   A(3*i + J, 3*k + L) = d P_iJ / d F_kL ,
 // so the dof order of a node (x, y, z) matches the row index i. All finite-strain functions
 // require det F > 0 (the element checks it before calling them).
+#include <array>
+
 #include <Eigen/Dense>
 
 #include "cgc/core/math.hpp"
@@ -54,11 +56,32 @@ struct IsochoricPoint {
   Mat3 piola;     // isochoric_piola
   Mat3 dJ;        // determinant_gradient
   Mat9 tangent(double p) const;
+  // The same between the components `active` of vec F only (an axisymmetric element's 5
+  // nonzero ones), without forming the rest.
+  template <int N>
+  Eigen::Matrix<double, N, N> tangent(double p, const std::array<int, N>& active) const;
 
 private:
   Mat3 F_, G_;
   double J_, I1_, mu_a_;
 };
+
+// Entry (iJ, kL): mu a [d_ik d_JL - 2/3 (F_iJ G_kL + G_iJ F_kL) + 2/9 I1 G_iJ G_kL]
+//                + (mu a I1/3 - p J) G_iL G_kJ + p J G_iJ G_kL.
+template <int N>
+Eigen::Matrix<double, N, N> IsochoricPoint::tangent(double p, const std::array<int, N>& active) const {
+  const double c_gg = 2.0 / 9.0 * mu_a_ * I1_ + p * J_, c_T = mu_a_ * I1_ / 3.0 - p * J_, c_fg = 2.0 / 3.0 * mu_a_;
+  Eigen::Matrix<double, N, N> A;
+  for (int a = 0; a < N; ++a) {
+    const int i = active[a] / 3, J = active[a] % 3;
+    for (int b = 0; b < N; ++b) {
+      const int k = active[b] / 3, L = active[b] % 3;
+      A(a, b) = c_gg * G_(i, J) * G_(k, L) + c_T * G_(i, L) * G_(k, J) -
+                c_fg * (F_(i, J) * G_(k, L) + G_(i, J) * F_(k, L)) + (a == b ? mu_a_ : 0.0);
+    }
+  }
+  return A;
+}
 
 // (E7) the full W(F) = U(J) + mu/2 (I1^ - 3): energy, P = dW/dF, A = d2W/dFdF, and the Cauchy
 // stress sigma = U'(J) I + (mu/J) dev(J^(-2/3) F F^T).
