@@ -62,6 +62,10 @@ def tiny_set():
         indent_case("cone", "2.17", "0.4999", "4", "trace", 20),
         indent_case("cone", "1", "0.499", "4", "jump", 20),
         indent_case("pyramid", "10", "0.4999", "4", "trace", 4),
+        # The experiment's path past a record target (a Maugis contact radius) it can neither
+        # land on nor pass by a static step at the least step: it looped there for ever (the
+        # least step compared without the rounding of u, found by the matrix); 70 states pass it.
+        sphere_case("two bodies", "small", "1", "0.45", "1", "jump", 70),
     ]
 
 
@@ -284,6 +288,8 @@ def main():
         out = os.path.join(work, case["name"].replace(" ", "_").replace("=", ""))
         status, wall, timed_out = run_case(a.build, case, a.ranks, out, timeout)
         r = judge(case, out, status, wall, timed_out, timeout)
+        if tiny and r["verdict"] == "time limit":  # (a tiny case takes seconds: at its limit it runs away)
+            r["verdict"] = "FAIL"
         r["ranks"] = a.ranks
         results.append(r)
         print(f"{r['verdict']:9s} {r['name']}: {r['why'] or 'ok'} ({r.get('states')} states, {wall:.1f} s)", flush=True)

@@ -27,7 +27,8 @@ constexpr int max_pseudo_steps = 2000;
 PetscErrorCode JumpStrategy::setup() {
   PetscFunctionBeginUser;
   PetscCall(Strategy::setup());
-  for (OwnedVec* v : {&damping_, &anchor_, &relax_start_, &work_, &soft_rhs_, &soft_mode_}) PetscCall(b_.duplicate(v));
+  for (OwnedVec* v : {&damping_, &anchor_, &relax_start_, &work_, &soft_rhs_, &soft_mode_, &crossed_})
+    PetscCall(b_.duplicate(v));
   PetscFunctionReturn(0);
 }
 
@@ -199,9 +200,11 @@ PetscErrorCode JumpStrategy::relax_past_limit(double u, const PathPoint& p, Cand
 
 // Accepts the static step c from p (of length `step` in u), landing on a target it crossed by
 // static steps shorter from p; retried shorter where the landing fails, down to jump_du, where
-// the target is passed unrecorded.
+// the target is passed unrecorded: by a static step of jump_du, or, where none converges (c came
+// from a relaxation past a limit point), with c itself.
 PetscErrorCode JumpStrategy::accept_static(const PathPoint& p, double step, Candidate* c, Outcome* outcome) {
   const double dir = retracting_ ? -1.0 : 1.0;
+  const bool least = step <= opt_.jump_du * (1 + 1e-9);  // (as advance's shortest: u - p.u rounds)
   bool landed = false;
   PetscFunctionBeginUser;
   const RecordTarget* target = crossed_target(*c);
@@ -212,9 +215,18 @@ PetscErrorCode JumpStrategy::accept_static(const PathPoint& p, double step, Cand
       PetscCall(static_step(p.u + dir * s, opt_.max_iterations, cs, conv));
       PetscFunctionReturn(0);
     };
+    const Candidate crossing = *c;
+    PetscCall(VecCopy(b_.state(), crossed_));
     PetscCall(land_on(*target, step, shorter, c, &landed));
     bool passed = false;
-    if (!landed && step <= opt_.jump_du) PetscCall(pass_target(*target, step, shorter, c, &passed));
+    if (!landed && least) PetscCall(pass_target(*target, step, shorter, c, &passed));
+    if (!landed && !passed && least) {
+      *c = crossing;
+      PetscCall(VecCopy(crossed_, b_.state()));
+      passed = true;
+      PetscCall(PetscInfo(b_.snes(), "%s = %g: no static step of the least step lands or passes: the state that "
+                          "crossed it kept, unrecorded\n", target->label.c_str(), target->value));
+    }
     if (!landed && !passed) {
       step_ = std::max(0.5 * step, opt_.jump_du);
       *outcome = Outcome::retry;

@@ -49,6 +49,7 @@ private:
   // time step, and the state the relaxation started from.
   OwnedVec damping_, anchor_, relax_start_;
   OwnedVec work_, soft_rhs_, soft_mode_;  // differences of states; track_softening's solve
+  OwnedVec crossed_;  // accept_static: the state that crossed a target, while landing on it
   bool tangent_known_ = false;  // T_ holds dX/du at the last state
   // The squared least eigenvalue of the stiffness at the last state and at the one before it on
   // the same branch (0: unknown), which extrapolate to the limit point ahead (track_softening,
