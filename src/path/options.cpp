@@ -57,7 +57,7 @@ void PathOptions::validate() const {
   need(start_backoff >= 0 && max_backoff >= 0, "path: start_backoff and max_backoff must be >= 0");
   need(jump_du > 0 && jump_du < ds_max, "-jump_du: need 0 < jump_du < ds_max");
   need(minimum_du >= 0, "-minimum_du must be >= 0 (0: minima of P not located)");
-  need(following != Following::automatic, "-path auto: the scene chooses trace or jump (scene::chosen_following)");
+  need(following != Following::automatic, "-path auto: the scene chooses trace or jump (scene::chosen_path)");
   need(reuse_its >= 0, "-reuse_its must be >= 0 (0: factor at every Newton iteration)");
 }
 

@@ -92,7 +92,7 @@ io::Json indent_summary(MPI_Comm comm, const IndentSceneOptions& o, const path::
       .set("minima_located", static_cast<long>(path.minima().size()))
       .set("path_start_u_over_R0", path.u_started() / R0)
       .set("jumps_to_the_tip_at_the_initial_gap", std::string(jumps_at_once ? "yes" : "no"))
-      .set("path", std::string(following_name(chosen_following(o.path.following, o.numbers.gamma_W))))
+      .set("path", std::string(following_name(chosen_path(o.path, o.numbers.gamma_W).following)))
       .set("jumps_on_loading", jumps.on_loading)
       .set("jumps_on_unloading", static_cast<long>(jumps.u.size()) - jumps.on_loading)
       .set("jump_u_over_R0", jumps.u)

@@ -66,9 +66,7 @@ void IndentSceneOptions::validate() const {
   need(u_end < gap, "-u_end must lie below the initial gap (the indenter ends apart)", u_end);
   need(cutoff > 2, "-cutoff (law cut-off, in r0) must be > 2", cutoff);
   need(checkpoint_interval >= 0, "-checkpoint_interval (seconds) must be >= 0", checkpoint_interval);
-  path::PathOptions chosen = path;
-  chosen.following = chosen_following(path.following, numbers.gamma_W);
-  chosen.validate();
+  chosen_path(path, numbers.gamma_W).validate();
 }
 
 namespace {
@@ -153,7 +151,7 @@ PetscErrorCode read_indent_options(MPI_Comm comm, IndentSceneOptions* o) {
   }));
   o->mesh.R0 = o->R0();
   PetscCall(guard(comm, [&] { o->validate(); }));
-  PetscCall(say_chosen_following(comm, o->path.following, o->numbers.gamma_W));
+  PetscCall(say_chosen_following(comm, o->path, o->numbers.gamma_W));
   PetscFunctionReturn(0);
 }
 
@@ -196,8 +194,7 @@ PetscErrorCode make_indent_problem(MPI_Comm comm, const IndentSceneOptions& o, s
 }
 
 path::PathOptions indent_path_options(const IndentSceneOptions& o) {
-  path::PathOptions p = o.path;
-  p.following = chosen_following(o.path.following, o.numbers.gamma_W);
+  path::PathOptions p = chosen_path(o.path, o.numbers.gamma_W);
   p.u_start = 0.0;
   p.start_backoff = 0.02 * o.R0();  // strong adhesion: the film may jump to the tip at once
   p.du_first = 0.005 * o.R0();
@@ -223,7 +220,7 @@ std::string indent_scene_name(const IndentSceneOptions& o) {
                 o.numbers.gamma_L, o.numbers.gamma_W, o.film.E, o.film.nu, m.elements_per_R0, m.fine_extent, m.width, m.growth,
                 static_cast<int>(m.grade_depth), o.gap, o.u_max, o.u_end, o.quadrature,
                 o.kinematics == element::Kinematics::small ? "small" : "finite", o.cutoff, static_cast<int>(o.attraction),
-                o.azimuth, following_name(chosen_following(o.path.following, o.numbers.gamma_W)));
+                o.azimuth, following_name(chosen_path(o.path, o.numbers.gamma_W).following));
   // (The pyramid's name with the reference densities and free far sides is the one earlier
   // checkpoints carry: they were computed so.)
   std::string name = line;

@@ -20,10 +20,11 @@ PetscErrorCode read_model_numbers(PetscOptionItems* PetscOptionsObject, const ch
   PetscFunctionReturn(0);
 }
 
-path::PathOptions::Following chosen_following(path::PathOptions::Following f, double gamma_W) {
+path::PathOptions chosen_path(const path::PathOptions& p, double gamma_W) {
   using F = path::PathOptions::Following;
-  if (f != F::automatic) return f;
-  return gamma_W < trace_least_gamma_W ? F::jump : F::trace;
+  path::PathOptions chosen = p;
+  if (p.following == F::automatic) chosen.following = gamma_W < trace_least_gamma_W ? F::jump : F::trace;
+  return chosen;
 }
 
 const char* following_name(path::PathOptions::Following f) {
@@ -31,9 +32,10 @@ const char* following_name(path::PathOptions::Following f) {
   return f == F::jump ? "jump" : f == F::trace ? "trace" : "auto";
 }
 
-PetscErrorCode say_chosen_following(MPI_Comm comm, path::PathOptions::Following f, double gamma_W) {
+PetscErrorCode say_chosen_following(MPI_Comm comm, const path::PathOptions& p, double gamma_W) {
+  using F = path::PathOptions::Following;
   PetscFunctionBeginUser;
-  if (f == path::PathOptions::Following::automatic && chosen_following(f, gamma_W) == path::PathOptions::Following::jump)
+  if (p.following == F::automatic && chosen_path(p, gamma_W).following == F::jump)
     PetscCall(PetscPrintf(comm,
                           "path: followed as the experiment (jump): gamma_W = %g is below %.1f, where the traced path "
                           "snaps node by node (-path trace traces it)\n",

@@ -197,7 +197,7 @@ PetscErrorCode SphereReport::finish(assembly::Problem& problem, const path::Path
       .set("errors_vs_maugis", errors)
       .set("states", states_json(path.path()))
       .set("approach_limit_points", static_cast<long>(path::approach_parts(path.path()).limit_points()))
-      .set("path", std::string(following_name(chosen_following(opt_.path.following, opt_.numbers.gamma_W))))
+      .set("path", std::string(following_name(chosen_path(opt_.path, opt_.numbers.gamma_W).following)))
       .set("completed", std::string(path.completed() ? "yes" : "no: " + path.diagnosis()))
       .set("wall_seconds", wall_seconds)
       .set("newton_iterations", its)

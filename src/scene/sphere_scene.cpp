@@ -38,9 +38,7 @@ void SphereSceneOptions::validate() const {
   SphereMeshOptions m = mesh;
   m.R = R();
   m.validate();
-  path::PathOptions chosen = path;
-  chosen.following = chosen_following(path.following, numbers.gamma_W);
-  chosen.validate();
+  chosen_path(path, numbers.gamma_W).validate();
 }
 
 double SphereSceneOptions::sphere_modulus() const {
@@ -121,7 +119,7 @@ PetscErrorCode read_sphere_options(MPI_Comm comm, SphereSceneOptions* o) {
   o->path.u_start = o->u_start;
   o->path.u_stop = o->u_start;
   PetscCall(guard(comm, [&] { o->validate(); }));
-  PetscCall(say_chosen_following(comm, o->path.following, o->numbers.gamma_W));
+  PetscCall(say_chosen_following(comm, o->path, o->numbers.gamma_W));
   PetscFunctionReturn(0);
 }
 
@@ -198,8 +196,7 @@ path::Part maugis_part(const model::maugis::Model& model, double a) {
 }
 
 path::PathOptions sphere_path_options(const SphereSceneOptions& o, const model::maugis::Model& model) {
-  path::PathOptions p = o.path;
-  p.following = chosen_following(o.path.following, o.numbers.gamma_W);
+  path::PathOptions p = chosen_path(o.path, o.numbers.gamma_W);
   p.record.clear();
   double last = 0;
   for (size_t i = 0; i < o.record_a.size(); ++i) {

@@ -33,7 +33,7 @@ const char* to_string(RecordTarget::Side s);      // "any", "before the least lo
 
 struct PathOptions {
   // automatic: not chosen yet; the scene chooses from the case (-path auto,
-  // scene::chosen_following), and the follower refuses it.
+  // scene::chosen_path), and the follower refuses it.
   enum class Following { trace, jump, automatic };
   Following following = Following::trace;
   double u_start = -2.0;      // first state (bodies apart), in r0

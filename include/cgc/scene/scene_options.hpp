@@ -33,12 +33,12 @@ PetscErrorCode read_model_numbers(PetscOptionItems* PetscOptionsObject, const ch
 // and 1000 every traced case completed; at 2.17 and 1 most traced cases stopped (every sphere
 // case with the closest point, most along the normal field; 3 of the cone's 10), while the
 // experiment's path completed in every cone case and every sphere case along the normal field.
-// 5 lies between. `f` other than automatic is kept.
+// 5 lies between. Returns p with its `following` chosen (other than automatic, it is kept).
 constexpr double trace_least_gamma_W = 5.0;
-path::PathOptions::Following chosen_following(path::PathOptions::Following f, double gamma_W);
+path::PathOptions chosen_path(const path::PathOptions& p, double gamma_W);
 const char* following_name(path::PathOptions::Following f);  // "trace", "jump", "auto"
 // One line on rank 0 when -path auto follows the experiment, naming why and the other mode.
-PetscErrorCode say_chosen_following(MPI_Comm comm, path::PathOptions::Following f, double gamma_W);
+PetscErrorCode say_chosen_following(MPI_Comm comm, const path::PathOptions& p, double gamma_W);
 
 // A linear-elastic (or Neo-Hookean) body's moduli: -E<suffix>, -nu<suffix>.
 struct ElasticBody {
