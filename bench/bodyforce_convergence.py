@@ -20,7 +20,7 @@ import os
 
 from common import HERE, ROOT, measured, read_curve, rel, run_app, write_result
 
-COARSE = ["-h", "1", "-quadrature", "4"]
+COARSE = ["-h", "1", "-quadrature", "4", "-fine_depth", "0"]  # the graded meshes its results were measured on
 SOFT = ["-rigid_flat", "-fine_extent", "0.5", "-growth", "1.3", "-minimum_du", "1e-3"]
 # The runs: SF (the first, the reference of P at fixed u, without cut-off), SF's own quadrature,
 # then BF's ladder of volume quadrature n and cut-off c.

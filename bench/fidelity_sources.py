@@ -35,6 +35,8 @@ def run(build, ranks, app, out, opts, rerun):
             return json.load(f)
     cmd = [os.path.join(build, "apps", app), "-options_file", os.path.join(ROOT, "data", "sphere.yaml"),
            "-output_dir", out] + opts
+    if app == "sphere":
+        cmd += ["-fine_depth", "0"]  # the graded meshes its results were measured on
     if ranks > 1 and app == "sphere":
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + cmd
     t0 = time.time()

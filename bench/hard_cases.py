@@ -35,7 +35,8 @@ MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n"]
 
 def sphere_case(body, kinematics, gamma_w, nu, h, path, steps, projection="closest"):
     opts = ["-options_file", os.path.join(ROOT, "data", "sphere.yaml"), "-gamma_w", gamma_w, "-nu1", nu, "-nu2", nu,
-            "-h", h, "-kinematics", kinematics, "-path", path, "-max_steps", str(steps), "-projection", projection]
+            "-h", h, "-kinematics", kinematics, "-path", path, "-max_steps", str(steps), "-projection", projection,
+            "-fine_depth", "0"]  # the graded meshes the matrix was started on, before the refined default
     if body == "rigid flat":
         opts.append("-rigid_flat")
     name = f"sphere {body} {kinematics} gW={gamma_w} nu={nu} h={h} {path}"

@@ -8,10 +8,11 @@ against the finest order-2 run of the same model (named in the table): discretis
 Counts (dofs, states, Newton iterations) do not depend on the machine; walls do (run it alone).
 
 Models: "reduced" (-E2 1e12 -nu1 0: an E = 1, nu = 0 hemisphere on a rigid flat, the case of
-issue 19's table), "reduced_refdens" (the same with the reference densities, J_k = 1: what the
+issue 19's table, on the graded tensor mesh), "reduced_refined" (the same on the refined mesh,
+-fine_depth 3: its errors against the graded mesh's finest order-2 run), "reduced_refdens" (the same with the reference densities, J_k = 1: what the
 cell-mean density factor costs each order) and "rubber" (nu = 0.499 on the rigid flat of the
 same E*).
-Usage: bench/sphere_order.py [--build build] [--ranks 1] [--models reduced,reduced_refdens,rubber] [--quick] [--from-csv]
+Usage: bench/sphere_order.py [--build build] [--ranks 1] [--models reduced,reduced_refined,reduced_refdens,rubber] [--quick] [--from-csv]
 """
 import argparse
 import csv
@@ -27,9 +28,14 @@ from common import run_app  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-MODELS = [("reduced", ["-rigid_flat", "-E2", "1e12", "-nu1", "0"]),
-          ("reduced_refdens", ["-rigid_flat", "-E2", "1e12", "-nu1", "0", "-densities", "reference"]),
-          ("rubber", ["-rigid_flat"])]
+GRADED = ["-fine_depth", "0"]
+MODELS = [("reduced", ["-rigid_flat", "-E2", "1e12", "-nu1", "0"] + GRADED),
+          ("reduced_refined", ["-rigid_flat", "-E2", "1e12", "-nu1", "0", "-fine_depth", "3"]),
+          ("reduced_refdens", ["-rigid_flat", "-E2", "1e12", "-nu1", "0", "-densities", "reference"] + GRADED),
+          ("rubber", ["-rigid_flat"] + GRADED)]
+# A model whose errors are taken against another's finest order-2 run: the refined mesh against
+# the graded one's, an independent mesh family.
+REFERENCE = {"reduced_refined": "reduced"}
 SIZES = {1: [1.0, 0.5, 0.25, 0.125], 2: [2.0, 1.0, 0.5, 0.25]}
 # The least load located between states (to 1e-3 r0 in u), not the least sampled state: the
 # states lie ~0.004 R0 apart at the pull-off, where the sampled least load scatters by ~1 %.
@@ -66,9 +72,10 @@ def add_errors(rows):
         mine = [r for r in rows if r["model"] == model]
         if not mine:
             continue
-        ref = min((r for r in mine if r["order"] == 2), key=lambda r: r["h"])
+        of = REFERENCE.get(model, model)
+        ref = min((r for r in rows if r["model"] == of and r["order"] == 2), key=lambda r: r["h"])
         for r in mine:
-            r["reference"] = f"order 2 h={ref['h']}"
+            r["reference"] = f"{of} order 2 h={ref['h']}"
             r["err_lc"] = relative(r["P_lc"], ref["P_lc"])
             r["err_dc"] = relative(r["P_dc"], ref["P_dc"])
 
@@ -114,16 +121,20 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--quick", action="store_true", help="the two coarsest meshes of each order")
-    ap.add_argument("--models", default="reduced,reduced_refdens,rubber", help="comma-separated, of MODELS")
+    ap.add_argument("--models", default="reduced,reduced_refined,reduced_refdens,rubber",
+                    help="comma-separated, of MODELS; the rows of the others are kept from the csv")
     ap.add_argument("--from-csv", action="store_true", help="redo the table and plot from the last results")
     a = ap.parse_args()
     path = os.path.join(HERE, "results", "sphere_order.csv")
-    if a.from_csv:
+    rows = []
+    if os.path.exists(path):
         with open(path) as f:
             rows = [{k: (v if k in ("model", "reference") else float(v) if v else None) for k, v in r.items()}
                     for r in csv.DictReader(f)]
-    else:
-        rows = measure(a.build, a.ranks, a.quick, a.models.split(","))
+    if not a.from_csv:  # the models measured replace their rows; the others' are kept
+        models = a.models.split(",")
+        rows = [r for r in rows if r["model"] not in models] + measure(a.build, a.ranks, a.quick, models)
+        rows.sort(key=lambda r: ([m for m, _ in MODELS].index(r["model"]), r["order"], -r["h"]))
         add_errors(rows)
         with open(path, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=KEYS, extrasaction="ignore")

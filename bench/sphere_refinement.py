@@ -27,8 +27,10 @@ ROOT = os.path.dirname(HERE)
 
 
 def run(build, ranks, out, opts):
+    # The graded meshes its results were measured on; the refined meshes (the default since) are
+    # compared with them in docs/validation.md, "The refined sphere meshes".
     cmd = [os.path.join(build, "apps", "sphere"), "-options_file", os.path.join(ROOT, "data", "sphere.yaml"),
-           "-output_dir", out] + opts
+           "-output_dir", out, "-fine_depth", "0"] + opts
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + cmd
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)

@@ -10,6 +10,7 @@ rigid_flat: false    # true: the reduced model, a sphere on a rigid flat with th
 h: 0.5               # element size at the contact, r0
 fine_extent: 0.6     # radius of the zone of size h, R0
 growth: 1.15         # element size ratio outside it
+fine_depth: 3.0      # r0: the layer of size h; levels 3x coarser below (0: the graded tensor mesh)
 block_width: 3.0     # R0
 block_depth: 3.0     # R0
 quadrature: 6        # contact Gauss points per element

@@ -101,6 +101,7 @@ cgc_refusal_test(sphere negative_gamma_w "-gamma_w (E/w0) must be > 0" "-gamma_w
 cgc_refusal_test(sphere incompressible_nu1 "-nu1" "-nu1|0.5")
 cgc_refusal_test(sphere unknown_option "unknown option -bogus" "-bogus|1")
 cgc_refusal_test(sphere mesh_not_resolving_r0 "-h (element size at contact) must be <= 2 r0" "-h|3")
+cgc_refusal_test(sphere fine_depth_too_deep "-fine_depth (r0) must be 0 (the graded mesh) or in (0, R0 / 4], got 20" "-fine_depth|20")
 cgc_refusal_test(sphere quadrature_not_resolving_r0 "-h / -quadrature (contact point spacing) must be <= 0.5 r0" "-h|2|-quadrature|1")
 cgc_refusal_test(sphere unknown_formulation "-formulation must be SF or BF, got sf" "-formulation|sf")
 cgc_refusal_test(sphere unknown_projection "-projection must be closest or normal_field, got nearest" "-projection|nearest")

@@ -34,21 +34,33 @@ std::vector<double> every(const std::vector<double>& lines, int stride) {
   return out;
 }
 
+// Every third line; a tail of one or two edges beyond the last group of three is kept.
+std::vector<double> every_third(const std::vector<double>& lines) {
+  std::vector<double> out;
+  size_t i = 0;
+  for (; i < lines.size(); i += 3) out.push_back(lines[i]);
+  for (i -= 2; i < lines.size(); ++i) out.push_back(lines[i]);
+  return out;
+}
+
 void uniform_quads(const std::vector<double>& s, double zt, double zb, std::vector<SectionQuad>& out) {
   for (size_t i = 0; i + 1 < s.size(); ++i) out.push_back({{{s[i], zb}, {s[i + 1], zb}, {s[i + 1], zt}, {s[i], zt}}});
 }
 
 // Per coarse edge [a, d] below three fine edges a < b < c < d above: the left, middle and right
-// quads through the mid-height nodes (b, zm), (c, zm), and the bottom quad under them.
+// quads through the mid-height nodes (b, zm), (c, zm), and the bottom quad under them; a tail
+// of one or two edges beyond the last group of three passes through as single quads.
 void transition_quads(const std::vector<double>& s, double zt, double zb, std::vector<SectionQuad>& out) {
   const double zm = 0.5 * (zt + zb);
-  for (size_t i = 0; i + 3 < s.size(); i += 3) {
+  size_t i = 0;
+  for (; i + 3 < s.size(); i += 3) {
     const double a = s[i], b = s[i + 1], c = s[i + 2], d = s[i + 3];
     out.push_back({{{a, zb}, {b, zm}, {b, zt}, {a, zt}}});
     out.push_back({{{b, zm}, {c, zm}, {c, zt}, {b, zt}}});
     out.push_back({{{c, zm}, {d, zb}, {d, zt}, {c, zt}}});
     out.push_back({{{a, zb}, {d, zb}, {c, zm}, {b, zm}}});
   }
+  for (; i + 1 < s.size(); ++i) out.push_back({{{s[i], zb}, {s[i + 1], zb}, {s[i + 1], zt}, {s[i], zt}}});
 }
 
 double signed_area(const SectionQuad& q) {
@@ -161,6 +173,17 @@ void add_tensor(SectionBuilder& sb, const Frontier& f, double s_in, double d_in,
         sb.add({{{f.s[i], -f.d[j + 1]}, {f.s[i + 1], -f.d[j + 1]}, {f.s[i + 1], -f.d[j]}, {f.s[i], -f.d[j]}}}, level);
 }
 
+// Level l's transition under the frontier when it spans the whole width: the template under it
+// alone (coarsening s), `t` high.
+void add_transition_below(SectionBuilder& sb, Frontier& f, double t, int level) {
+  const double D = f.d.back();
+  std::vector<SectionQuad> quads;
+  transition_quads(f.s, -D, -(D + t), quads);
+  for (const SectionQuad& q : quads) sb.add(q, level);
+  f.s = every_third(f.s);
+  f.d.push_back(D + t);
+}
+
 // Level l's 2D transition around the frontier box: the template under it (coarsening s), turned
 // on its side beside it (coarsening the depth), the corner square; then, in 3D, the chord that
 // coarsens y, a layer `chord` across wrapping all that, its corner turned by a diagonal rung.
@@ -176,9 +199,9 @@ void add_transition(SectionBuilder& sb, Frontier& f, double t, double chord, int
     sb.add(q, level);
   }
   sb.add({{{S, -(D + t)}, {S + t, -(D + t)}, {S + t, -D}, {S, -D}}}, level);
-  f.s = every(f.s, 3);
+  f.s = every_third(f.s);
   f.s.push_back(S + t);
-  f.d = every(f.d, 3);
+  f.d = every_third(f.d);
   f.d.push_back(D + t);
   if (chord == 0) return;
   const double Sc = S + t, Dc = D + t;
@@ -228,35 +251,42 @@ std::vector<double> uniform_lines(double length, int n) {
 }
 
 // The section: the fine box, then per level its transition and a band of n0 cells of the next
-// size beyond, while the next size is no coarser than the -mesh size and a band, a transition and
-// a cell of the size after it still fit; the last level fills the film.
-void build_section(const IndentMeshOptions& o, RefinedFilmPlan& plan) {
-  const double h = o.refine_h, W = o.width * o.R0, H = o.R0, coarsest = o.R0 / o.elements_per_R0, tol = 1e-9 * o.R0;
-  const bool film3d = !o.axisymmetric;
-  const int n0 = cells_multiple_of_3(o.refine_depth * H, h, H - h);
-  const int nx = cells_multiple_of_3(o.refine_radius * o.R0, h, W);
+// size beyond, while the next size is no coarser than `coarsest` and a band, a transition and a
+// cell of the size after it still fit; the last level fills the section. With `depth_alone`, a
+// level for which the width has no room fills the width and coarsens under it only.
+void build_section(const SectionRefinement& o, RefinedFilmPlan& plan) {
+  const double h = o.h, W = o.width, H = o.height, tol = 1e-9 * std::max(W, H);
+  const int n0 = cells_multiple_of_3(o.fine_depth, h, H - h);
+  const int nx = cells_multiple_of_3(o.fine_width, h, W);
   SectionBuilder sb(plan, tol);
   Frontier f{uniform_lines(nx * h, nx), uniform_lines(n0 * h, n0)};
   plan.fine_width = f.s.back();
   plan.fine_depth = f.d.back();
   add_tensor(sb, f, 0, 0, 0, tol);
+  bool full_width = false;
   for (int l = 0;; ++l) {
-    const double hl = h * power_of_3(l), T = (film3d ? 4 : 2) * hl;
+    const double hl = h * power_of_3(l), T = (o.chords ? 4 : 2) * hl;
     const int ms = l == 0 ? 0 : band_cells(f.s, n0), md = l == 0 ? 0 : band_cells(f.d, n0);
-    const bool coarsen = 3 * hl <= coarsest * (1 + 1e-9) && f.s.back() + ms * hl + T + 3 * hl <= W * (1 + 1e-9) &&
-                         f.d.back() + md * hl + T + 3 * hl <= H * (1 + 1e-9);
+    const bool deeper = 3 * hl <= o.coarsest * (1 + 1e-9) && f.d.back() + md * hl + T + 3 * hl <= H * (1 + 1e-9);
+    const bool wider = !full_width && f.s.back() + ms * hl + T + 3 * hl <= W * (1 + 1e-9);
     const double S = f.s.back(), D = f.d.back();
-    if (!coarsen) {
+    if (!deeper || (!wider && !full_width && !o.depth_alone)) {
       extend_to(f.s, W, hl);
       extend_to(f.d, H, hl);
       add_tensor(sb, f, S, D, l, tol);
       plan.levels = l;
       return;
     }
-    extend_by(f.s, ms, hl);
+    if (wider) extend_by(f.s, ms, hl);
+    else extend_to(f.s, W, hl);
     extend_by(f.d, md, hl);
     add_tensor(sb, f, S, D, l, tol);
-    add_transition(sb, f, 2 * hl, film3d ? 2 * hl : 0, l);
+    if (wider) {
+      add_transition(sb, f, 2 * hl, o.chords ? 2 * hl : 0, l);
+    } else {
+      full_width = true;
+      add_transition_below(sb, f, 2 * hl, l);
+    }
   }
 }
 
@@ -344,10 +374,25 @@ std::vector<double> lateral_lines(double length, double h, double uniform_length
   return x;
 }
 
-RefinedFilmPlan refined_film_plan(const IndentMeshOptions& o) {
-  if (!(o.refine_h > 0)) throw std::invalid_argument("refined_film_plan: needs -refine_h > 0");
+RefinedFilmPlan refined_section(const SectionRefinement& o) {
+  if (!(o.h > 0) || !(o.width > 0) || !(o.height > 0) || !(o.coarsest >= o.h))
+    throw std::invalid_argument("refined_section: needs h > 0, a section and coarsest >= h");
   RefinedFilmPlan plan;
   build_section(o, plan);
+  return plan;
+}
+
+RefinedFilmPlan refined_film_plan(const IndentMeshOptions& o) {
+  if (!(o.refine_h > 0)) throw std::invalid_argument("refined_film_plan: needs -refine_h > 0");
+  SectionRefinement section;
+  section.width = o.width * o.R0;
+  section.height = o.R0;
+  section.h = o.refine_h;
+  section.fine_width = o.refine_radius * o.R0;
+  section.fine_depth = o.refine_depth * o.R0;
+  section.coarsest = o.R0 / o.elements_per_R0;
+  section.chords = !o.axisymmetric;
+  RefinedFilmPlan plan = refined_section(section);
   if (!o.axisymmetric) plan.y_lines = film_y_lines(o, plan);
   return plan;
 }

@@ -1,5 +1,6 @@
 #include "cgc/scene/scene_mesh.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -29,6 +30,17 @@ struct Patch {
   const Point2& at(int i, int j) const { return nodes[j * (nx + 1) + i]; }
 };
 
+// The Coons (transfinite) blend at (s, t) in [0, 1]^2 of the boundary points b(s), tp(s), l(t),
+// rt(t) and the corners c = {b(0), b(1), tp(0), tp(1)}.
+Point2 coons(Point2 b, Point2 tp, Point2 l, Point2 rt, const std::array<Point2, 4>& c, double s, double t) {
+  auto blend = [&](double bv, double tv, double lv, double rv, double k00, double k10, double k01, double k11) {
+    return (1 - t) * bv + t * tv + (1 - s) * lv + s * rv -
+           ((1 - s) * (1 - t) * k00 + s * (1 - t) * k10 + (1 - s) * t * k01 + s * t * k11);
+  };
+  return {blend(b.r, tp.r, l.r, rt.r, c[0].r, c[1].r, c[2].r, c[3].r),
+          blend(b.z, tp.z, l.z, rt.z, c[0].z, c[1].z, c[2].z, c[3].z)};
+}
+
 // Transfinite interpolation between four boundary node rows: bottom/top run along i, left/right
 // along j; corners shared. The blend parameters are the boundaries' own node fractions, so graded
 // boundaries carry their grading into the interior.
@@ -37,18 +49,9 @@ Patch transfinite(const std::vector<Point2>& bottom, const std::vector<Point2>& 
                   const std::vector<double>& xi, const std::vector<double>& eta) {
   Patch p{static_cast<int>(bottom.size()) - 1, static_cast<int>(left.size()) - 1, {}};
   p.nodes.reserve(bottom.size() * left.size());
-  const Point2 c00 = bottom.front(), c10 = bottom.back(), c01 = top.front(), c11 = top.back();
+  const std::array<Point2, 4> corners{bottom.front(), bottom.back(), top.front(), top.back()};
   for (int j = 0; j <= p.ny; ++j)
-    for (int i = 0; i <= p.nx; ++i) {
-      const double s = xi[i], t = eta[j];
-      auto blend = [&](double b, double tp, double l, double rt, double k00, double k10,
-                       double k01, double k11) {
-        return (1 - t) * b + t * tp + (1 - s) * l + s * rt -
-               ((1 - s) * (1 - t) * k00 + s * (1 - t) * k10 + (1 - s) * t * k01 + s * t * k11);
-      };
-      p.nodes.push_back({blend(bottom[i].r, top[i].r, left[j].r, right[j].r, c00.r, c10.r, c01.r, c11.r),
-                         blend(bottom[i].z, top[i].z, left[j].z, right[j].z, c00.z, c10.z, c01.z, c11.z)});
-    }
+    for (int i = 0; i <= p.nx; ++i) p.nodes.push_back(coons(bottom[i], top[i], left[j], right[j], corners, xi[i], eta[j]));
   return p;
 }
 
@@ -74,6 +77,13 @@ public:
         for (int n : {n0, n0 + 1, n0 + p.nx + 2, n0 + p.nx + 1}) mesh_.cells.push_back(id[n]);
         mesh_.cell_body.push_back(body);
       }
+  }
+
+  // Adds the quad of corners x (counterclockwise) to `body`; returns its cell index.
+  int add_quad(const std::array<Point2, 4>& x, int body) {
+    for (const Point2& p : x) mesh_.cells.push_back(node(p, body));
+    mesh_.cell_body.push_back(body);
+    return mesh_.num_cells() - 1;
   }
 
   int num_cells() const { return mesh_.num_cells(); }
@@ -103,50 +113,125 @@ private:
 
 Point2 on_sphere(double R, double theta) { return {R * std::sin(theta), R - R * std::cos(theta)}; }
 
-// Lower half of the sphere: patch A (pole to 45 degrees), patch B (45 to 90 degrees), and a core
-// square [0, s] x [R - s, R]. Arc nodes are graded from the pole, depth nodes from the surface.
-void add_half_sphere(MeshBuilder& mb, const SphereMeshOptions& o) {
-  const double R = o.R, s = 0.5 * R, quarter = 0.25 * pi * R;
-  const std::vector<double> arcA = graded_nodes(quarter, o.h, o.fine_extent * R, o.growth);
-  const double h_end = arcA[arcA.size() - 1] - arcA[arcA.size() - 2];
-  const std::vector<double> arcB = graded_nodes(quarter, h_end, 0.0, o.growth);
-  const std::vector<double> depth = graded_nodes(R - s, o.h, 2.0 * o.h, o.growth);
-  const std::vector<double> fA = fractions(arcA), fB = fractions(arcB), fd = fractions(depth);
-  const Point2 corner{s, R - s}, mid = on_sphere(R, 0.25 * pi);
-
-  std::vector<Point2> arc_a, core_bottom, arc_b, core_right, axis, diagonal, equator;
-  for (double f : fA) {
-    arc_a.push_back(on_sphere(R, 0.25 * pi * f));
-    core_bottom.push_back({s * f, R - s});
+// The lower half of the sphere in three patches: A (pole to 45 degrees, from the surface down to
+// the core), B (45 to 90 degrees) and the core square C = [0, s] x [R - s, R], s = R / 2.
+struct HalfSphere {
+  double R, s, quarter;  // quarter: the arc of A and of B
+  Point2 corner, mid;    // the core's corner (s, R - s); the surface at 45 degrees
+  explicit HalfSphere(double radius)
+      : R(radius), s(0.5 * radius), quarter(0.25 * pi * radius), corner{s, R - s}, mid(on_sphere(R, 0.25 * pi)) {}
+  double depth() const { return R - s; }  // A's depth along the axis
+  // A's point at the fractions xi along the arc from the pole, eta from the surface to the core.
+  Point2 in_a(double xi, double eta) const {
+    return coons(on_sphere(R, 0.25 * pi * xi), {s * xi, R - s}, {0.0, (R - s) * eta}, lerp(mid, corner, eta),
+                 {Point2{0.0, 0.0}, mid, Point2{0.0, R - s}, corner}, xi, eta);
   }
+};
+
+// B and C beside A, whose side on the diagonal has the depth fractions fd and whose top (the
+// core's bottom) the arc fractions fa; B's arc graded from h_end (A's last surface size).
+void add_equator_and_core(MeshBuilder& mb, const SphereMeshOptions& o, const HalfSphere& g, const std::vector<double>& fa,
+                          const std::vector<double>& fd, double h_end) {
+  const double R = g.R, s = g.s;
+  const std::vector<double> fB = fractions(graded_nodes(g.quarter, h_end, 0.0, o.growth));
+  std::vector<Point2> arc_b, core_right, axis_core, diagonal, equator, core_bottom, top;
   for (double f : fB) {
     arc_b.push_back(on_sphere(R, 0.25 * pi * (1 + f)));
     core_right.push_back({s, R - s + s * f});
+    axis_core.push_back({0.0, R - s + s * f});
   }
   for (double f : fd) {
-    axis.push_back({0.0, (R - s) * f});
-    diagonal.push_back(lerp(mid, corner, f));
+    diagonal.push_back(lerp(g.mid, g.corner, f));
     equator.push_back(lerp({R, R}, {s, R}, f));
   }
-  const Patch A = transfinite(arc_a, core_bottom, axis, diagonal, fA, fd);
+  for (double f : fa) {
+    core_bottom.push_back({s * f, R - s});
+    top.push_back({s * f, R});
+  }
   const Patch B = transfinite(arc_b, core_right, diagonal, equator, fB, fd);
-  std::vector<Point2> axis_core, top;
-  for (double f : fB) axis_core.push_back({0.0, R - s + s * f});
-  for (double f : fA) top.push_back({s * f, R});
-  const Patch C = transfinite(core_bottom, top, axis_core, core_right, fA, fB);
-
-  const int a0 = mb.num_cells();
-  mb.add(A, sphere_body);
   const int b0 = mb.num_cells();
   mb.add(B, sphere_body);
-  mb.add(C, sphere_body);
-  // The surface: the bottom edges (face 0) of the first cell rows of A and B, from the
-  // equator towards the pole.
-  for (int i = A.nx; i > 0; --i) mb.add_face(a0 + i - 1, 0, sphere_body);
-  for (int i = B.nx; i > 0; --i) mb.add_face(b0 + i - 1, 0, sphere_body);
+  mb.add(transfinite(core_bottom, top, axis_core, core_right, fa, fB), sphere_body);
+  for (int i = B.nx; i > 0; --i) mb.add_face(b0 + i - 1, 0, sphere_body);  // B's surface, towards the pole
 }
 
-void add_block(MeshBuilder& mb, const SphereMeshOptions& o) {
+// The graded tensor mesh: A's arc nodes graded from the pole, its depth nodes from the surface.
+void add_graded_half_sphere(MeshBuilder& mb, const SphereMeshOptions& o) {
+  const HalfSphere g(o.R);
+  const std::vector<double> arcA = graded_nodes(g.quarter, o.h, o.fine_extent * g.R, o.growth);
+  const std::vector<double> fA = fractions(arcA), fd = fractions(graded_nodes(g.depth(), o.h, 2.0 * o.h, o.growth));
+  std::vector<Point2> arc_a, core_bottom, axis, diagonal;
+  for (double f : fA) {
+    arc_a.push_back(on_sphere(g.R, 0.25 * pi * f));
+    core_bottom.push_back({g.s * f, g.R - g.s});
+  }
+  for (double f : fd) {
+    axis.push_back({0.0, g.depth() * f});
+    diagonal.push_back(lerp(g.mid, g.corner, f));
+  }
+  const Patch A = transfinite(arc_a, core_bottom, axis, diagonal, fA, fd);
+  const int a0 = mb.num_cells();
+  mb.add(A, sphere_body);
+  for (int i = A.nx; i > 0; --i) mb.add_face(a0 + i - 1, 0, sphere_body);  // A's surface, towards the pole
+  add_equator_and_core(mb, o, g, fA, fd, arcA[arcA.size() - 1] - arcA[arcA.size() - 2]);
+}
+
+SectionRefinement body_section(const SphereMeshOptions& o, double width, double height) {
+  SectionRefinement section;
+  section.width = width;
+  section.height = height;
+  section.h = o.h;
+  section.fine_width = o.fine_extent * o.R;
+  section.fine_depth = o.fine_depth;
+  section.coarsest = std::max(o.coarsest * o.R, o.h);  // below h: no coarser level
+  section.depth_alone = true;
+  return section;
+}
+
+// The plan's cells placed on `body` by `place`, counterclockwise; their edges on the plan's top
+// z = 0 go onto the body's contact surface.
+template <class Place>
+void add_section(MeshBuilder& mb, const RefinedFilmPlan& plan, Place place, int body, double tol) {
+  for (const SectionCell& c : plan.cells) {
+    std::array<int, 4> k = c.corners;
+    std::array<Point2, 4> x;
+    for (int i = 0; i < 4; ++i) x[i] = place(plan.points[k[i]]);
+    double twice_area = 0;
+    for (int i = 0; i < 4; ++i) twice_area += x[i].r * x[(i + 1) % 4].z - x[(i + 1) % 4].r * x[i].z;
+    if (twice_area < 0) {
+      std::swap(x[1], x[3]);
+      std::swap(k[1], k[3]);
+    }
+    const int cell = mb.add_quad(x, body);
+    for (int f = 0; f < 4; ++f)
+      if (std::abs(plan.points[k[f]][1]) < tol && std::abs(plan.points[k[(f + 1) % 4]][1]) < tol) mb.add_face(cell, f, body);
+  }
+}
+
+// The sorted positions along `axis` (0: s, 1: depth) of the plan's points whose other
+// coordinate is `at`.
+std::vector<double> plan_line(const RefinedFilmPlan& plan, int axis, double at, double tol) {
+  std::vector<double> out;
+  for (const auto& p : plan.points)
+    if (std::abs(p[1 - axis] - at) < tol) out.push_back(std::abs(p[axis]));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A refined (refined_mesh.hpp) in its (arc, depth) coordinates, placed by its Coons map; B and
+// C take the coarse lines of its sides.
+void add_refined_half_sphere(MeshBuilder& mb, const SphereMeshOptions& o) {
+  const HalfSphere g(o.R);
+  const double tol = 1e-9 * g.R;
+  const RefinedFilmPlan plan = refined_section(body_section(o, g.quarter, g.depth()));
+  add_section(mb, plan, [&](const std::array<double, 2>& p) { return g.in_a(p[0] / g.quarter, -p[1] / g.depth()); },
+              sphere_body, tol);
+  const std::vector<double> surface = plan_line(plan, 0, 0.0, tol);
+  add_equator_and_core(mb, o, g, fractions(plan_line(plan, 0, -g.depth(), tol)), fractions(plan_line(plan, 1, g.quarter, tol)),
+                       surface[surface.size() - 1] - surface[surface.size() - 2]);
+}
+
+void add_graded_block(MeshBuilder& mb, const SphereMeshOptions& o) {
   const std::vector<double> r = graded_nodes(o.block_width * o.R, o.h, o.fine_extent * o.R, o.growth);
   const std::vector<double> d = graded_nodes(o.block_depth * o.R, o.h, 2.0 * o.h, o.growth);
   std::vector<Point2> bottom, top, left, right;
@@ -165,6 +250,11 @@ void add_block(MeshBuilder& mb, const SphereMeshOptions& o) {
   mb.add(P, block_body);
   // The surface: the top edges (face 2) of the last cell row, outward normal +z, in -r.
   for (int i = P.nx; i > 0; --i) mb.add_face(top_row + i - 1, 2, block_body);
+}
+
+void add_refined_block(MeshBuilder& mb, const SphereMeshOptions& o) {
+  const RefinedFilmPlan plan = refined_section(body_section(o, o.block_width * o.R, o.block_depth * o.R));
+  add_section(mb, plan, [](const std::array<double, 2>& p) { return Point2{p[0], p[1]}; }, block_body, 1e-9 * o.R);
 }
 
 void set_constraints(mesh::CellMesh& m, const SphereMeshOptions& o) {
@@ -197,22 +287,26 @@ std::vector<double> graded_nodes(double length, double h, double uniform_length,
 }
 
 void SphereMeshOptions::validate() const {
-  auto need = [](bool ok, const std::string& msg) {
-    if (!ok) throw std::invalid_argument(msg);
-  };
   need(R > 0, "sphere mesh: R (gamma_L) must be > 0");
   need(h > 0 && h <= 0.05 * R, "sphere mesh: h (element size at contact, in r0) must be in (0, 0.05 R]");
   need(fine_extent > 0 && fine_extent <= 0.75, "sphere mesh: fine_extent must be in (0, 0.75] R");
   need(growth >= 1 && growth <= 2, "sphere mesh: growth must be in [1, 2]");
   need(block_width >= 1, "sphere mesh: block_width must be >= 1 R");
   need(block_depth >= 1, "sphere mesh: block_depth must be >= 1 R");
+  need(fine_depth >= 0 && fine_depth <= 0.25 * R, "-fine_depth (r0) must be 0 (the graded mesh) or in (0, R0 / 4]", fine_depth);
+  need(coarsest > 0 && coarsest <= 0.5, "sphere mesh: coarsest must be in (0, 0.5] R0");
 }
 
 mesh::CellMesh sphere_scene_mesh(const SphereMeshOptions& opt) {
   opt.validate();
   MeshBuilder mb(1e-9 * opt.R);
-  add_half_sphere(mb, opt);
-  if (!opt.rigid_flat) add_block(mb, opt);
+  const bool refined = opt.fine_depth > 0;
+  if (refined) add_refined_half_sphere(mb, opt);
+  else add_graded_half_sphere(mb, opt);
+  if (!opt.rigid_flat) {
+    if (refined) add_refined_block(mb, opt);
+    else add_graded_block(mb, opt);
+  }
   mesh::CellMesh m = mb.finish();
   set_constraints(m, opt);
   return m;

@@ -48,7 +48,8 @@ double SphereSceneOptions::sphere_modulus() const {
 }
 
 namespace {
-// The sphere's geometry and mesh: -gamma_l, -rigid_flat, -h, -order, -fine_extent, -growth, -block_*.
+// The sphere's geometry and mesh: -gamma_l, -rigid_flat, -h, -order, -fine_extent, -growth,
+// -fine_depth, -block_*.
 PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, SphereSceneOptions* o) {
   SphereMeshOptions& m = o->mesh;
   PetscBool rigid = o->rigid_flat ? PETSC_TRUE : PETSC_FALSE;
@@ -59,6 +60,7 @@ PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, SphereSceneOp
   PetscCall(PetscOptionsInt("-order", "of the elements: 1 (Q1P0) or 2 (Q2P1, -rigid_flat only)", "", o->order, &o->order, nullptr));
   PetscCall(PetscOptionsReal("-fine_extent", "radius of the zone of size h, R0, (0, 0.75]", "", m.fine_extent, &m.fine_extent, nullptr));
   PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", m.growth, &m.growth, nullptr));
+  PetscCall(PetscOptionsReal("-fine_depth", "depth of the layer of size h, r0, (0, R0/4] (3, 6, .. cells; levels 3x coarser below), or 0 (the graded mesh)", "", m.fine_depth, &m.fine_depth, nullptr));
   PetscCall(PetscOptionsReal("-block_width", "half-space block width, R0, >= 1", "", m.block_width, &m.block_width, nullptr));
   PetscCall(PetscOptionsReal("-block_depth", "half-space block depth, R0, >= 1", "", m.block_depth, &m.block_depth, nullptr));
   PetscFunctionReturn(0);

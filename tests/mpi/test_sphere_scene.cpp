@@ -131,9 +131,10 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
   // Against the half-space oracle (apps/halfspace: the same law, E* and sphere profile in the
   // linear theory, converged to 1e-5 in its rings). What separates the two is the finite
   // element discretisation and the finite body (a hemisphere driven at its equator, not a
-  // half-space). Measured (docs/validation.md): the least load at this mesh (h = 1 r0) is
-  // 0.59 % above the oracle's, at h = 0.5 r0 0.10 % below; the discretisation at h = 1 r0 is
-  // thus about 0.7 %, the finite body at the pull-off's contact radius (0.11 R0) about 0.1 %.
+  // half-space). Measured (docs/validation.md): the least load at this mesh (h = 1 r0, the
+  // refined mesh) is 0.49 % above the oracle's, at h = 0.5 r0 0.10 % below (the graded mesh:
+  // 0.59 % and 0.10 %); the discretisation at h = 1 r0 is thus about 0.6 %, the finite body at
+  // the pull-off's contact radius (0.11 R0) about 0.1 %.
   // 1.5 % holds both with margin; a factor error in the law, the contact force or E*, or the
   // hybrid kinematics this replaced (9 % off), is far outside.
   const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, cgc::scene::sphere_maugis(o), R, t.minima);
@@ -154,6 +155,28 @@ TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in e
   });
   REQUIRE(paired != t.path.end());
   CHECK((paired->P - oracle.recorded[1]->state.P) / std::abs(Pc) == Approx(0).margin(0.01));
+}
+
+TEST_CASE("coarse sphere scene: the refined mesh's least load is the graded mesh's, to its depth coarsening") {
+  // The same scene on the graded tensor mesh (-fine_depth 0), whose lines carry the contact's
+  // spacing through the body, and on the default refined one (3 r0 of size h, then levels 3 times
+  // coarser): the same surface, so what separates them is the coarser cells below 3 r0.
+  // Measured (docs/validation.md, "The refined sphere meshes"): 0.10 % at h = 1 r0 here, 0.14 %
+  // for two bodies at finite strain, 0.006 % and 0.027 % at h = 0.5; the surface's own
+  // discretisation error at h = 1 is 0.6 % (above). 0.3 % holds the coarsening with margin and
+  // is half the surface's error: a refined mesh that lost the contact's resolution, or whose
+  // transitions left a gap, is outside it.
+  cgc::scene::SphereSceneOptions graded = coarse_scene();
+  graded.mesh.fine_depth = 0;
+  const Traced g = trace(PETSC_COMM_WORLD, graded);
+  const Traced& r = coarse_traced();
+  REQUIRE(g.completed);
+  REQUIRE(r.completed);
+  const double R = graded.R();
+  const auto cg = cgc::scene::compare_with_maugis(g.path, g.jumps, cgc::scene::sphere_maugis(graded), R, g.minima);
+  const auto cr = cgc::scene::compare_with_maugis(r.path, r.jumps, cgc::scene::sphere_maugis(graded), R, r.minima);
+  CAPTURE(cg.pulloff_load, cr.pulloff_load);
+  CHECK((cr.pulloff_load - cg.pulloff_load) / std::abs(cg.pulloff_load) == Approx(0).margin(0.003));
 }
 
 TEST_CASE("coarse sphere scene: the quadratic predictor and the residual floor trace the same path") {
@@ -259,7 +282,7 @@ TEST_CASE("coarse sphere scene, finite strain: the linear theory's pull-off to f
   const cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
   const Traced t = trace(PETSC_COMM_WORLD, o);
   REQUIRE(t.completed);
-  const Traced lin = trace(PETSC_COMM_WORLD, coarse_scene());
+  const Traced& lin = coarse_traced();
   REQUIRE(lin.completed);
   const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, cgc::scene::sphere_maugis(o), o.R(), t.minima);
   const auto l = cgc::scene::compare_with_maugis(lin.path, lin.jumps, cgc::scene::sphere_maugis(o), o.R(), lin.minima);
@@ -276,8 +299,13 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   // jump it makes is one of the traced path's limit points, and it finds the same jump-in, the
   // same final separation and the same load-control pull-off (the least P, on a stable part).
   // Which of the small ring-by-ring snaps of this coarse mesh it meets in between depends on
-  // where each jump lands, so the two need not meet the same ones.
+  // where each jump lands, so the two need not meet the same ones. On the graded mesh, where
+  // the numbers below were measured: on the refined one (the default) the traced path's last
+  // pull-off comes out 1.4e-3 r0 after the jump's (u = -2.14631 against -2.14768 r0, beyond
+  // jump_du), an open finding of the trace near that fold (docs/validation.md, "The refined
+  // sphere meshes").
   cgc::scene::SphereSceneOptions o = coarse_scene(cgc::element::Kinematics::finite);
+  o.mesh.fine_depth = 0;
   const Traced traced = trace(PETSC_COMM_WORLD, o);
   o.path.following = cgc::path::PathOptions::Following::jump;
   const Traced jumped = trace(PETSC_COMM_WORLD, o);
@@ -489,6 +517,7 @@ TEST_CASE("two bodies at finite strain and gamma_W = 2.17: along the normal fiel
   o.numbers.gamma_W = 2.17;
   o.sphere.nu = o.block.nu = 0.45;
   o.mesh.fine_extent = 0.3;
+  o.mesh.fine_depth = 0;  // the graded mesh where the closest point stops (on the refined one it does not)
   o.path.following = cgc::path::PathOptions::Following::jump;
   o.path.residual_floor = true;
   o.path.max_steps = 45;

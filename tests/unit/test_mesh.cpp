@@ -5,9 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
+#include <utility>
+#include <vector>
 
 #include "cgc/core/math.hpp"
 #include "cgc/mesh/faces.hpp"
+#include "cgc/mesh/mesh_quality.hpp"
 #include "cgc/scene/scene_mesh.hpp"
 
 namespace {
@@ -98,11 +102,12 @@ TEST_CASE("sphere scene mesh: areas, orientation, contact faces", "[mesh]") {
   opt.h = 1.0;
   const bool rigid = GENERATE(false, true);
   opt.rigid_flat = rigid;
+  opt.fine_depth = GENERATE(0.0, 3.0);  // the graded tensor mesh, the refined one
   const cgc::mesh::CellMesh m = cgc::scene::sphere_scene_mesh(opt);
   double sphere_area = 0, block_area = 0, min_area = 1e300;
   for (int c = 0; c < m.num_cells(); ++c)
     (m.cell_body[c] == cgc::scene::sphere_body ? sphere_area : block_area) += cell_area(m, c, &min_area);
-  CAPTURE(rigid, m.num_cells(), m.num_nodes());
+  CAPTURE(rigid, opt.fine_depth, m.num_cells(), m.num_nodes());
   CHECK(min_area > 0);  // every cell counterclockwise, none degenerate
   // The quarter disk less the circular segments cut off by the straight surface faces; what
   // remains is roundoff of summing ~1e3 cell areas.
@@ -145,6 +150,71 @@ TEST_CASE("sphere scene mesh: areas, orientation, contact faces", "[mesh]") {
   CHECK(shared == 0);
   REQUIRE_THROWS_WITH(([&] { auto o = opt; o.h = -1; cgc::scene::sphere_scene_mesh(o); }()),
                       Catch::Contains("h (element size"));
+}
+
+TEST_CASE("sphere scene mesh: conforming, its surface and quality, the refined one cheaper", "[mesh]") {
+  cgc::scene::SphereMeshOptions opt;
+  opt.h = 0.5;
+  opt.rigid_flat = GENERATE(false, true);
+  opt.fine_depth = GENERATE(0.0, 3.0);
+  const cgc::mesh::CellMesh m = cgc::scene::sphere_scene_mesh(opt);
+  CAPTURE(opt.rigid_flat, opt.fine_depth, m.num_cells(), m.num_nodes());
+  // Conformity: an edge of one cell only is on a body's boundary; a hanging node (a coarse edge
+  // against two finer ones) would leave such edges inside, lengthening the boundary. Each body's
+  // boundary is its contact faces and its straight sides: for the sphere the axis (R) and the
+  // equatorial cut (R), for the block its rectangle (2 (3R + 3R)).
+  std::map<std::pair<int, int>, int> edges;
+  for (int c = 0; c < m.num_cells(); ++c)
+    for (int k = 0; k < 4; ++k) {
+      const int a = m.cells[4 * c + k], b = m.cells[4 * c + (k + 1) % 4];
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  auto length = [&](int a, int b) {
+    return std::hypot(m.coords[2 * b] - m.coords[2 * a], m.coords[2 * b + 1] - m.coords[2 * a + 1]);
+  };
+  std::vector<int> body_of(m.num_nodes());
+  for (int c = 0; c < m.num_cells(); ++c)
+    for (int k = 0; k < 4; ++k) body_of[m.cells[4 * c + k]] = m.cell_body[c];
+  double boundary[2] = {0, 0}, surface[2] = {0, 0};
+  for (const auto& [edge, count] : edges) {
+    REQUIRE(count <= 2);
+    if (count == 1) boundary[body_of[edge.first] == cgc::scene::sphere_body ? 0 : 1] += length(edge.first, edge.second);
+  }
+  double min_len = 1e300, max_len = 0;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const double len = length(m.contact_faces[2 * f], m.contact_faces[2 * f + 1]);
+    surface[m.face_body[f] == cgc::scene::sphere_body ? 0 : 1] += len;
+    min_len = std::min(min_len, len);
+    max_len = std::max(max_len, len);
+  }
+  // Roundoff of summing ~1e3 edge lengths.
+  CHECK(boundary[0] == Approx(surface[0] + 2 * opt.R).epsilon(1e-12));
+  if (!opt.rigid_flat) CHECK(boundary[1] == Approx(12 * opt.R).epsilon(1e-12));
+  // The arc's chords fall short of a quarter circle by O(h^2 / R^2) relative at most.
+  CHECK(surface[0] == Approx(0.5 * pi * opt.R).epsilon(0.01));
+  if (!opt.rigid_flat) CHECK(surface[1] == Approx(3 * opt.R).epsilon(1e-12));
+  CHECK(min_len == Approx(opt.h).epsilon(1e-3));  // size h at the contact (chords on the arc)
+
+  // Quality. The transition templates' flat corners have scaled Jacobians >= 1/sqrt(5) = 0.447
+  // (test_refined_mesh.cpp), bent a little on the sphere by the Coons map of its 45-degree patch;
+  // the graded mesh's corners are 45 degrees at worst (the patches' diagonal). The graded mesh's
+  // tensor lines carry the contact's spacing through the body (aspect ~40 deep below the pole);
+  // the refined mesh's worst cells are near the equator, where the arc is graded from the
+  // surface's size and the depth follows the refined patch's coarse side (aspect < 6).
+  const cgc::mesh::MeshQuality q = cgc::mesh::mesh_quality(m);
+  CAPTURE(q.max_aspect_ratio, q.min_scaled_jacobian);
+  CHECK(q.min_scaled_jacobian > 0.4);
+  if (opt.fine_depth > 0) CHECK(q.max_aspect_ratio < 6.0);
+
+  // The refined mesh: the same surface sizes near the contact with far fewer nodes in depth.
+  if (opt.fine_depth > 0) {
+    cgc::scene::SphereMeshOptions graded = opt;
+    graded.fine_depth = 0;
+    const int graded_nodes = cgc::scene::sphere_scene_mesh(graded).num_nodes();
+    CAPTURE(graded_nodes);
+    CHECK(m.num_nodes() < 0.6 * graded_nodes);
+    CHECK(max_len <= opt.coarsest * opt.R * (1 + 1e-9));
+  }
 }
 
 TEST_CASE("indent scene mesh: volume, surface, constraints", "[mesh]") {

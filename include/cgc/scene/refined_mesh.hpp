@@ -76,6 +76,23 @@ constexpr double lateral_size_cap = 2;
 // zone widened by a few h to get it).
 std::vector<double> lateral_lines(double length, double h, double uniform_length, double growth, int multiple);
 
+// A section [0, width] x [-height, 0] (r0) refined at its corner (0, 0): the fine box
+// fine_width x fine_depth of size h, levels 3 times coarser beyond it while the next size stays
+// within `coarsest` and fits; `chords` adds the 3D film's y-coarsening chords. With `depth_alone`
+// the levels go on below once the width is used up: that level fills the width, and its
+// transitions coarsen under it only (a tail of one or two edges at the far side passes through
+// uncoarsened). The film's section and the sphere scene's bodies (scene_mesh.hpp) are both such
+// sections.
+struct SectionRefinement {
+  double width = 0, height = 0;
+  double h = 0;
+  double fine_width = 0, fine_depth = 0;
+  double coarsest = 0;
+  bool chords = false;
+  bool depth_alone = false;
+};
+RefinedFilmPlan refined_section(const SectionRefinement& opt);
+
 RefinedFilmPlan refined_film_plan(const IndentMeshOptions& opt);
 // The node count of refined_film_mesh(opt), from the plan alone (no 3D mesh built).
 long long refined_film_nodes(const RefinedFilmPlan& plan, bool axisymmetric);

@@ -16,12 +16,18 @@ std::vector<double> graded_nodes(double length, double h, double uniform_length,
 // Sphere scene (MODEL.md §3), axisymmetric, reduced units (r0 = 1). The lower half of a sphere
 // of radius R with its pole at the origin (centre at z = R), loaded at the equatorial cut
 // (u_z = -u there); below it, unless `rigid_flat`, a block [0, width] x [-depth, 0] fixed at its
-// bottom. Both are graded from size h at the contact point.
+// bottom. Both have size h at the contact, over fine_extent R from the axis. With fine_depth = 0
+// they are tensor meshes graded from there (their lines run through the body at the contact's
+// spacing); with fine_depth > 0 that size fills a layer fine_depth deep only, and beneath and
+// beside it levels 3 times coarser each (refined_mesh.hpp's conforming templates) reach sizes
+// up to `coarsest` R.
 struct SphereMeshOptions {
   double R = 52.5;              // sphere radius (gamma_L r0)
   double h = 0.5;               // element size at the contact zone
   double fine_extent = 0.6;     // radius of the zone of size h, in R
   double growth = 1.15;         // size ratio of neighbouring elements outside it
+  double fine_depth = 3;        // r0, rounded to a multiple of 3 cells (at least 3); 0: graded
+  double coarsest = 0.3;        // in R, the refined mesh's largest level size
   double block_width = 3.0;     // in R
   double block_depth = 3.0;     // in R
   bool rigid_flat = false;      // no block: the sphere meets a rigid flat at z = 0
