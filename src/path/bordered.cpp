@@ -47,6 +47,27 @@ PetscErrorCode constraint_row(Mat J, PetscInt N, Vec W, PetscInt control, double
   PetscCall(VecRestoreArrayRead(W, &w));
   PetscFunctionReturn(0);
 }
+
+// SNES's domain errors are logically collective: every rank reports one where any rank found
+// it, or the ranks' line searches part ways (one backtracks, the other moves on: a deadlock).
+PetscErrorCode on_every_rank(MPI_Comm comm, bool* flag) {
+  int mine = *flag ? 1 : 0, any = 0;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_LOR, comm));
+  *flag = any != 0;
+  PetscFunctionReturn(0);
+}
+
+// Whether the user gave `option` to this solver (with its prefix).
+PetscErrorCode given(SNES snes, const char* option, bool* has) {
+  const char* prefix;
+  PetscBool found;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetOptionsPrefix(snes, &prefix));
+  PetscCall(PetscOptionsHasName(nullptr, prefix, option, &found));
+  *has = found;
+  PetscFunctionReturn(0);
+}
 }  // namespace
 
 BorderedSystem::BorderedSystem(assembly::EquilibriumSystem& system, int reuse_its)
@@ -90,7 +111,11 @@ PetscErrorCode BorderedSystem::create_solver() {
   // Forces are in E r0^2; the roundoff floor of the assembled residual is about 1e-9 on the
   // scene meshes, so the absolute tolerance sits above it (all overridable with -snes_*).
   PetscCall(SNESSetTolerances(snes_, 1e-8, 1e-10, 1e-12, 30, 100000));
+  SNESLineSearch line_search;
+  PetscCall(SNESGetLineSearch(snes_, &line_search));
+  PetscCall(SNESLineSearchSetType(line_search, SNESLINESEARCHBT));  // (full_steps switches it)
   PetscCall(SNESSetFromOptions(snes_));
+  PetscCall(given(snes_, "-snes_linesearch_type", &user_line_search_));
   PetscCall(set_convergence_test());
   PetscCall(SNESGetTolerances(snes_, &snes_atol_, &snes_rtol_, nullptr, &snes_max_its_, nullptr));
   PetscBool split;
@@ -102,11 +127,9 @@ PetscErrorCode BorderedSystem::create_solver() {
 // The default test, and the give-up of a stalled Newton (converged); a user's
 // -snes_convergence_test takes the place of both.
 PetscErrorCode BorderedSystem::set_convergence_test() {
-  const char* prefix;
-  PetscBool user_test;
+  bool user_test = false;
   PetscFunctionBeginUser;
-  PetscCall(SNESGetOptionsPrefix(snes_, &prefix));
-  PetscCall(PetscOptionsHasName(nullptr, prefix, "-snes_convergence_test", &user_test));
+  PetscCall(given(snes_, "-snes_convergence_test", &user_test));
   if (!user_test) PetscCall(SNESSetConvergenceTest(snes_, converged, this, nullptr));
   PetscFunctionReturn(0);
 }
@@ -174,7 +197,10 @@ PetscErrorCode BorderedSystem::choose_rebuild() {
 // (their corrections at roundoff, the residual no longer falling). On large meshes of nearly
 // incompressible bodies it lies above -snes_atol (4-5e-8 E r0^2 on the sphere scene's default
 // mesh: the bulk modulus times roundoff of the dilatation, times the outer cells' volumes), and
-// without it Newton spends one or two iterations per state at it.
+// without it Newton spends one or two iterations per state at it. Full steps (full_steps) have
+// no line search to fail where the residual meets the floor: a full step that does not lower a
+// residual already within floor_most of -snes_atol ends the solve, and solve() goes on from the
+// iterate before it with the backtracking line search (backtrack_from_stall).
 PetscErrorCode BorderedSystem::converged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal step, PetscReal fnorm,
                                          SNESConvergedReason* reason, void* ctx) {
   auto* self = static_cast<BorderedSystem*>(ctx);
@@ -185,6 +211,11 @@ PetscErrorCode BorderedSystem::converged(SNES snes, PetscInt it, PetscReal xnorm
   if (self->use_floor_) {
     if (*reason == SNES_CONVERGED_ITERATING && it > 0 && fnorm < floor_margin * self->floor_)
       *reason = SNES_CONVERGED_FNORM_ABS;
+    const bool undecided = *reason == SNES_CONVERGED_ITERATING || *reason == SNES_CONVERGED_SNORM_RELATIVE;
+    if (undecided && self->full_steps_ && it > 0 && fnorm >= self->last_fnorm_ && fnorm < floor_most * self->snes_atol_) {
+      self->full_step_stalled_ = true;
+      *reason = SNES_DIVERGED_LINE_SEARCH;
+    }
     if (*reason == SNES_CONVERGED_SNORM_RELATIVE && fnorm > self->snes_atol_ && fnorm < floor_most * self->snes_atol_)
       self->floor_ = std::max(self->floor_, static_cast<double>(fnorm));
   }
@@ -247,6 +278,7 @@ PetscErrorCode BorderedSystem::function(Vec X, Vec F) {
     PetscCall(VecPointwiseMult(damped_, damped_, damping_weights_));
     PetscCall(VecAXPY(F, damping_, damped_));
   }
+  PetscCall(on_every_rank(layout_.comm, &domain_error));
   if (domain_error) PetscCall(SNESSetFunctionDomainError(snes_));
   PetscFunctionReturn(0);
 }
@@ -266,6 +298,7 @@ PetscErrorCode BorderedSystem::jacobian(Vec X, Mat J) {
     PetscCall(VecAXPBY(damped_, damping_, 0.0, damping_weights_));
     PetscCall(MatDiagonalSet(J, damped_, ADD_VALUES));
   }
+  PetscCall(on_every_rank(layout_.comm, &domain_error));
   if (domain_error) PetscCall(SNESSetJacobianDomainError(snes_));
   PetscFunctionReturn(0);
 }
@@ -303,6 +336,7 @@ PetscErrorCode BorderedSystem::solve(int* its, bool* ok) {
   PetscFunctionBeginUser;
   if (!J_) PetscCall(build_matrix(X_));
   factored_this_step_ = reuse_its_ == 0;
+  full_step_stalled_ = false;
   if (reuse_its_ > 0) PetscCall(VecCopy(X_, retry_));
   PetscCall(SNESSolve(snes_, nullptr, X_));
   PetscCall(SNESGetConvergedReason(snes_, &reason));
@@ -313,10 +347,35 @@ PetscErrorCode BorderedSystem::solve(int* its, bool* ok) {
     PetscCall(SNESSolve(snes_, nullptr, X_));
     PetscCall(SNESGetConvergedReason(snes_, &reason));
   }
+  PetscInt its_before = 0;
+  if (full_step_stalled_) PetscCall(backtrack_from_stall(&reason, &its_before));
   if (reason == SNES_DIVERGED_LINE_SEARCH && use_floor_) PetscCall(accept_at_floor(&reason));
   PetscCall(SNESGetIterationNumber(snes_, &n));
-  *its = static_cast<int>(n);
+  *its = static_cast<int>(its_before + n);
   *ok = reason > 0;
+  PetscFunctionReturn(0);
+}
+
+// A full step stalled near the roundoff floor (converged()): back to the iterate before it (X +
+// Y: the basic line search took X - Y) and on from there, within the iterations left, with the
+// backtracking line search, which meets the floor as every other solve does (its line search
+// fails there, accept_at_floor). The residual at the prediction stays the first solve's.
+PetscErrorCode BorderedSystem::backtrack_from_stall(SNESConvergedReason* reason, PetscInt* its_before) {
+  Vec update;
+  PetscInt max_its;
+  const double first = first_fnorm_;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetIterationNumber(snes_, its_before));
+  PetscCall(SNESGetSolutionUpdate(snes_, &update));
+  PetscCall(VecAXPY(X_, 1.0, update));
+  PetscCall(SNESGetTolerances(snes_, nullptr, nullptr, nullptr, &max_its, nullptr));
+  PetscCall(limit_iterations(std::max<PetscInt>(1, max_its - *its_before)));
+  PetscCall(full_steps(false));
+  PetscCall(SNESSolve(snes_, nullptr, X_));
+  PetscCall(full_steps(true));
+  PetscCall(limit_iterations(max_its));
+  PetscCall(SNESGetConvergedReason(snes_, reason));
+  first_fnorm_ = first;
   PetscFunctionReturn(0);
 }
 
@@ -442,6 +501,21 @@ void BorderedSystem::damp(double coefficient, Vec weights, Vec anchor) {
   damping_ = coefficient;
   damping_weights_ = weights;
   anchor_ = anchor;
+}
+
+// A corrector that starts near the path and needs the backtracking line search has left its
+// branch, and is repeated shorter whatever the line search does; backtracking costs residual
+// evaluations at every iteration even where it takes the full step (about a third more
+// residuals on the sphere scene: bench/results/path_control.md). A solve from a guess far from
+// equilibrium (the start, the experiment's static steps and relaxations) needs it.
+PetscErrorCode BorderedSystem::full_steps(bool on) {
+  SNESLineSearch line_search;
+  PetscFunctionBeginUser;
+  if (user_line_search_ || on == full_steps_) PetscFunctionReturn(0);
+  PetscCall(SNESGetLineSearch(snes_, &line_search));
+  PetscCall(SNESLineSearchSetType(line_search, on ? SNESLINESEARCHBASIC : SNESLINESEARCHBT));
+  full_steps_ = on;
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode BorderedSystem::limit_iterations(PetscInt max_its) {

@@ -238,7 +238,9 @@ PetscErrorCode TraceStrategy::parametrised_step(double ds, Candidate* c, const c
   // A corrector that needs many iterations has usually left the branch it started on: it is
   // not let run past them.
   PetscCall(b_.limit_iterations(opt_.max_iterations));
+  PetscCall(b_.full_steps(true));
   PetscCall(b_.solve(&c->its, ok));
+  PetscCall(b_.full_steps(false));
   c->first_residual = b_.first_residual();
   PetscCall(b_.limit_iterations(b_.max_iterations()));
   if (!*ok || c->its > opt_.max_iterations) {

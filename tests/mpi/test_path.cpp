@@ -12,6 +12,7 @@
 #include "cgc/core/interrupt.hpp"
 #include "cgc/core/owned.hpp"
 #include "cgc/model/law.hpp"
+#include "cgc/path/bordered.hpp"
 #include "cgc/path/follower.hpp"
 #include "cgc/path/predictor.hpp"
 
@@ -247,6 +248,59 @@ private:
   double floor_;
 };
 }  // namespace
+
+namespace {
+// The springs with states they cannot represent (as an inverted cell) once `good` more residuals
+// have been evaluated, found on rank 0 alone: its part of the mesh holds the cell.
+class TurnsBad : public SpringsOnWall {
+public:
+  using SpringsOnWall::SpringsOnWall;
+  void arm(int good) { good_ = good; }
+  PetscErrorCode residual(Vec x, double u, Vec r, bool* dom) override {
+    PetscMPIInt rank;
+    PetscFunctionBeginUser;
+    PetscCall(SpringsOnWall::residual(x, u, r, dom));
+    PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+    const bool bad = good_ == 0;
+    if (good_ > 0) --good_;
+    if (rank == 0 && bad) *dom = true;
+    PetscFunctionReturn(0);
+  }
+
+private:
+  int good_ = -1;  // (-1: never bad)
+};
+}  // namespace
+
+TEST_CASE("a state one rank cannot represent fails every rank's solve alike") {
+  // SNES's domain errors are collective: reported on rank 0 alone at a line search's trial
+  // state, the ranks' line searches part ways (the full step fails on one rank and is taken on
+  // the other) and their collective calls no longer match: the coarse finite-strain sphere
+  // scene deadlocked on 2 ranks in the trace's full-step correctors. Every rank must end the
+  // solve the same way, in as many iterations, with either line search.
+  TurnsBad sys(3);
+  cgc::path::BorderedSystem b(sys, 0);
+  REQUIRE(b.setup() == 0);
+  cgc::OwnedVec guess;
+  REQUIRE(b.duplicate(&guess) == 0);
+  for (bool full : {false, true}) {
+    CAPTURE(full);
+    REQUIRE(b.full_steps(full) == 0);
+    REQUIRE(b.initial_state(1.0, guess) == 0);
+    sys.arm(1);  // the first residual (at the guess) is good, the trial states after it not
+    int its = -1;
+    bool ok = true;
+    REQUIRE(b.solve_at_u(1.0, guess, &its, &ok) == 0);
+    sys.arm(-1);
+    CHECK_FALSE(ok);
+    int mine[2] = {its, ok ? 1 : 0}, least[2], most[2];
+    MPI_Allreduce(mine, least, 2, MPI_INT, MPI_MIN, PETSC_COMM_WORLD);
+    MPI_Allreduce(mine, most, 2, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
+    CHECK(least[0] == most[0]);
+    CHECK(least[1] == most[1]);
+  }
+  REQUIRE(b.full_steps(false) == 0);
+}
 
 TEST_CASE("a residual floor above -snes_atol is met from the first state on, with the floor on") {
   // The first solve has no floor learned yet: Newton stalls at the rough term and its line

@@ -23,7 +23,8 @@ public:
   // An initial guess at u, e.g. the driven body translated rigidly by u.
   virtual PetscErrorCode initial_guess(double u, Vec x) = 0;
   // r = R(x, u). Returns a nonzero `*domain_error` for a state the model cannot represent
-  // (inverted element, penetration beyond the law's range): SNES then cuts the step.
+  // (inverted element, penetration beyond the law's range) on this rank's part: the caller
+  // tells every rank (cgc/path/bordered.hpp), and SNES cuts the step.
   virtual PetscErrorCode residual(Vec x, double u, Vec r, bool* domain_error) = 0;
   // Adds dR/dx into J (rows and columns in the x numbering) and dR/du into column `col_u`.
   virtual PetscErrorCode jacobian(Vec x, double u, Mat J, PetscInt col_u, bool* domain_error) = 0;

@@ -67,6 +67,10 @@ public:
   void damp(double coefficient, Vec weights, Vec anchor);
   // A Newton that stalls gives up (converged()).
   void give_up_stalled(bool on) { give_up_stalled_ = on; }
+  // Full Newton steps (PETSc's basic line search) where the iterate starts near the path (the
+  // trace's correctors), else the backtracking line search; a -snes_linesearch_type given
+  // holds for every solve.
+  PetscErrorCode full_steps(bool on);
   // Newton converges at the residual's roundoff floor, as earlier solves met it (converged());
   // the floor so far (0: not met), for a checkpoint, and set back from one.
   void converge_at_floor(bool on) { use_floor_ = on; }
@@ -84,6 +88,7 @@ private:
   static PetscErrorCode form_function(SNES, Vec X, Vec F, void* ctx);
   static PetscErrorCode form_jacobian(SNES, Vec X, Mat J, Mat P, void* ctx);
   PetscErrorCode accept_at_floor(SNESConvergedReason* reason);
+  PetscErrorCode backtrack_from_stall(SNESConvergedReason* reason, PetscInt* its_before);
   static PetscErrorCode converged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal step, PetscReal fnorm,
                                   SNESConvergedReason* reason, void* ctx);
   PetscErrorCode create_solver();
@@ -118,6 +123,8 @@ private:
   double damping_ = 0;
   Vec damping_weights_ = nullptr, anchor_ = nullptr;  // (not owned)
   bool give_up_stalled_ = false;
+  bool full_steps_ = false, user_line_search_ = false;
+  bool full_step_stalled_ = false;  // the last solve's full step met the floor (converged())
   PetscReal last_fnorm_ = 0, first_fnorm_ = 0;
   PetscInt snes_max_its_ = 30;  // SNES's own limits (as set up and by -snes_*)
   PetscReal snes_rtol_ = 1e-8, snes_atol_ = 1e-8;
