@@ -21,18 +21,26 @@ PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::ve
                                         const std::vector<int>& bodies, bool with_cells) {
   IS numbering;
   const PetscInt* gnum;
+  PetscInt pStart, pEnd;
+  mesh::NodeNumbering nn;
   PetscFunctionBeginUser;
   dm_ = dm;
   dofs_ = &dofs;
-  PetscCall(DMPlexGetVertexNumbering(dm, &numbering));
+  // Nodes are keyed by the global number of the point that carries them (a vertex; at order 2
+  // also an edge or a cell), which orders the vertices as the vertex numbering does.
+  PetscCall(mesh::node_numbering(dm, &nn));
+  PetscCall(DMPlexGetChart(dm, &pStart, &pEnd));
+  PetscCall(DMPlexCreatePointNumbering(dm, &numbering));
   PetscCall(ISGetIndices(numbering, &gnum));
-  vertex_global_.resize(dofs.num_vertices());
-  vertex_owned_.resize(dofs.num_vertices());
-  for (PetscInt v = 0; v < dofs.num_vertices(); ++v) {
-    vertex_global_[v] = gnum[v] < 0 ? -(gnum[v] + 1) : gnum[v];
-    vertex_owned_[v] = gnum[v] >= 0;
+  node_global_.resize(dofs.num_nodes());
+  node_owned_.resize(dofs.num_nodes());
+  for (PetscInt n = 0; n < dofs.num_nodes(); ++n) {
+    const PetscInt g = gnum[nn.point(n) - pStart];
+    node_global_[n] = g < 0 ? -(g + 1) : g;
+    node_owned_[n] = g >= 0;
   }
   PetscCall(ISRestoreIndices(numbering, &gnum));
+  PetscCall(ISDestroy(&numbering));
   const int dim = dofs.dim();
   for (int body : bodies) {
     if (surfaces_.count(body)) continue;
@@ -42,14 +50,14 @@ PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::ve
     PetscCall(gather_faces(cells, with_cells, s.get(), &elements));
     PetscCall(gather_owners(s.get()));
     PetscCall(s->layout.setup(PetscObjectComm((PetscObject)dm), dim * static_cast<int>(s->owned_local.size())));
-    s->coords.assign(s->vertex_global.size() * dim, 0.0);
+    s->coords.assign(s->node_keys.size() * dim, 0.0);
     PetscCall(gather_positions(*s, nullptr));
-    std::vector<int> ids(s->vertex_global.size());
+    std::vector<int> ids(s->node_keys.size());
     for (size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
     PetscCall(guard(PetscObjectComm((PetscObject)dm), [&] {
       s->mesh = std::make_unique<element::NeighbourSurface>(
           dim == 2 ? element::SurfaceKind::axisymmetric : element::SurfaceKind::quad3d, s->coords, elements.faces, ids);
-      if (with_cells) s->mesh->set_cells(elements.cells, elements.volumes);
+      if (with_cells) s->mesh->set_cells(elements.cells, elements.volumes, nodes_per_cell());
     }));
     surfaces_[body] = std::move(s);
   }
@@ -57,7 +65,8 @@ PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::ve
 }
 
 // Every rank's contact faces of the body (and the cells under them) in surface nodes, the
-// surface's nodes the sorted global vertices on them.
+// surface's nodes the sorted global keys of the nodes on them. A 3-node edge (order 2) enters as
+// its two chords, end 0 to middle and middle to end 1, each over the edge's cell.
 PetscErrorCode NeighbourExchange::gather_faces(const std::vector<mesh::PlexCell>& cells, bool with_cells,
                                                GatheredSurface* s, Elements* elements) {
   std::vector<std::array<PetscInt, 4>> faces;
@@ -67,34 +76,45 @@ PetscErrorCode NeighbourExchange::gather_faces(const std::vector<mesh::PlexCell>
   PetscFunctionBeginUser;
   MPI_Comm comm = PetscObjectComm((PetscObject)dm_);
   PetscCall(mesh::contact_faces(dm_, s->body, cells, &faces, &face_cells));
-  const int npf = mesh::nodes_per_face(dofs_->dim()), npc = dofs_->dim() == 2 ? 4 : 8;
+  const int npf = mesh::nodes_per_face(dofs_->dim()), npc = nodes_per_cell();
   for (size_t f = 0; f < faces.size(); ++f) {
-    for (int k = 0; k < npf; ++k) faces_mine.push_back(vertex_global_[faces[f][k]]);
-    if (!with_cells) continue;
-    const mesh::PlexCell& cell = cells[face_cells[f]];
-    for (int k = 0; k < npc; ++k) cells_mine.push_back(vertex_global_[cell.nodes[k]]);
-    volumes_mine.push_back(reference_volume(cell));
+    std::vector<std::array<PetscInt, 4>> elements_of_face{faces[f]};
+    if (dofs_->order() == 2) elements_of_face = {{faces[f][0], faces[f][2]}, {faces[f][2], faces[f][1]}};
+    for (const auto& el : elements_of_face) {
+      for (int k = 0; k < npf; ++k) faces_mine.push_back(node_global_[el[k]]);
+      if (!with_cells) continue;
+      const mesh::PlexCell& cell = cells[face_cells[f]];
+      for (int k = 0; k < npc; ++k) cells_mine.push_back(node_global_[cell.nodes[k]]);
+      volumes_mine.push_back(reference_volume(cell));
+    }
   }
   PetscCall(allgather(comm, faces_mine, &faces_all));
   PetscCall(allgather(comm, cells_mine, &cells_all));
   PetscCall(allgather(comm, volumes_mine, &elements->volumes));
-  s->vertex_global = faces_all;
-  s->vertex_global.insert(s->vertex_global.end(), cells_all.begin(), cells_all.end());
-  std::sort(s->vertex_global.begin(), s->vertex_global.end());
-  s->vertex_global.erase(std::unique(s->vertex_global.begin(), s->vertex_global.end()), s->vertex_global.end());
+  s->node_keys = faces_all;
+  s->node_keys.insert(s->node_keys.end(), cells_all.begin(), cells_all.end());
+  std::sort(s->node_keys.begin(), s->node_keys.end());
+  s->node_keys.erase(std::unique(s->node_keys.begin(), s->node_keys.end()), s->node_keys.end());
   auto slots = [&](const std::vector<PetscInt>& global, std::vector<int>* out) {
     out->resize(global.size());
-    for (size_t i = 0; i < global.size(); ++i) (*out)[i] = slot(s->vertex_global, global[i]);
+    for (size_t i = 0; i < global.size(); ++i) (*out)[i] = slot(s->node_keys, global[i]);
   };
   slots(faces_all, &elements->faces);
   slots(cells_all, &elements->cells);
   PetscFunctionReturn(0);
 }
 
-// The volume of a local cell in the reference configuration (that of the Q1P0 element).
+int NeighbourExchange::nodes_per_cell() const { return dofs_->dim() == 3 ? 8 : dofs_->order() == 2 ? 9 : 4; }
+
+// The volume of a local cell in the reference configuration (that of its bulk element).
 double NeighbourExchange::reference_volume(const mesh::PlexCell& cell) const {
   const int dim = dofs_->dim();
   auto X = [&](int c, int a) { return dofs_->reference(dofs_->offset(cell.nodes[a]) + c); };
+  if (dim == 2 && dofs_->order() == 2) {
+    element::AxisymQ2Coords x;
+    for (int a = 0; a < 9; ++a) x.col(a) << X(0, a), X(1, a);
+    return element::cell_volume(x).v;
+  }
   if (dim == 2) {
     element::AxisymCoords x;
     for (int a = 0; a < 4; ++a) x.col(a) << X(0, a), X(1, a);
@@ -111,11 +131,11 @@ PetscErrorCode NeighbourExchange::gather_owners(GatheredSurface* s) {
   MPI_Comm comm = PetscObjectComm((PetscObject)dm_);
   std::vector<PetscInt> slots_mine, slots, dofs_mine, dofs, drive_mine, drive;
   PetscFunctionBeginUser;
-  for (PetscInt v = 0; v < dofs_->num_vertices(); ++v) {
-    if (!vertex_owned_[v] || !std::binary_search(s->vertex_global.begin(), s->vertex_global.end(), vertex_global_[v]))
+  for (PetscInt v = 0; v < dofs_->num_nodes(); ++v) {
+    if (!node_owned_[v] || !std::binary_search(s->node_keys.begin(), s->node_keys.end(), node_global_[v]))
       continue;
     s->owned_local.push_back(v);
-    slots_mine.push_back(slot(s->vertex_global, vertex_global_[v]));
+    slots_mine.push_back(slot(s->node_keys, node_global_[v]));
     for (int c = 0; c < dim; ++c) {
       dofs_mine.push_back(dofs_->global(dofs_->offset(v) + c));
       drive_mine.push_back(static_cast<PetscInt>(dofs_->drive(dofs_->offset(v) + c)));
@@ -124,7 +144,7 @@ PetscErrorCode NeighbourExchange::gather_owners(GatheredSurface* s) {
   PetscCall(allgather(comm, slots_mine, &slots));
   PetscCall(allgather(comm, dofs_mine, &dofs));
   PetscCall(allgather(comm, drive_mine, &drive));
-  const size_t nn = s->vertex_global.size();
+  const size_t nn = s->node_keys.size();
   PetscCheck(slots.size() == nn, comm, PETSC_ERR_PLIB, "surface of body %d: %d nodes owned, %d expected", s->body,
              (int)slots.size(), (int)nn);
   s->slot_of_received.assign(slots.begin(), slots.end());

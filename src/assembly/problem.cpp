@@ -21,19 +21,18 @@ double face_area(const typename FaceT::Nodes& x) {
   else return 0.5 * (x.col(2) - x.col(0)).cross(x.col(3) - x.col(1)).norm();
 }
 
-// Order 2 with the current densities: J_k the cell's projected dilatation theta (Q2P1's, in P1)
-// at each of the face's quadrature points. The cell mean would be O(h) off wherever J varies
-// across the cell and hold the pull-off to first order (docs/validation.md, "Q2P1 in the
-// scenes"). False where the cell is inverted (a domain error).
-template <class FaceDofs, class CellDofs>
-bool pointwise_density_contact(const ProblemSpec& spec, const model::RigidObstacle& obstacle, const FaceDofs& e,
-                               const CellDofs& cell, element::Linearise lin, element::PointSink* points,
-                               element::FaceContact<element::AxisymEdge3>* res) {
-  element::ProjectedDilatation theta;
-  if (element::axisym_q2p1_dilatation(element::Kinematics::finite, cell.X, cell.x, &theta) != element::ElementStatus::ok)
-    return false;
-  *res = element::face_contact(e.X, e.x, theta, spec.law, obstacle, spec.contact_gauss, lin, points);
-  return true;
+// The finite-strain contact kernel of a face (against an obstacle or a neighbour: args) with its
+// own density 1/J_k: J_k one value for the face, its cell's mean dilatation ...
+template <class FaceT, class Dofs, class... Args>
+element::FaceContact<FaceT> finite_contact(const Dofs& e, const element::FaceCellDilatation<FaceT>& own, Args&&... args) {
+  return element::face_contact<FaceT>(e.x, own, std::forward<Args>(args)...);
+}
+// ... or, at order 2, the cell's projected dilatation theta (Q2P1's, in P1) at each of the face's
+// quadrature points: the cell mean would be O(h) off wherever J varies across the cell and hold
+// the pull-off to first order (docs/validation.md, "Q2P1 in the scenes").
+template <class FaceT, class Dofs, class... Args>
+element::FaceContact<FaceT> finite_contact(const Dofs& e, const element::ProjectedDilatation& own, Args&&... args) {
+  return element::face_contact(e.X, e.x, own, std::forward<Args>(args)...);
 }
 
 }  // namespace
@@ -59,8 +58,10 @@ PetscErrorCode Problem::setup() {
   std::vector<int> neighbours;
   for (const ContactSpec& cs : spec_.contacts)
     if (cs.neighbour > 0) neighbours.push_back(cs.neighbour);
-  PetscCheck(dofs_.order() == 1 || (neighbours.empty() && spec_.formulation == Formulation::SF), comm(), PETSC_ERR_SUP,
-             "meshes of order 2 carry the surface force (-formulation SF) against a rigid obstacle only");
+  PetscCheck(dofs_.order() == 1 || spec_.formulation == Formulation::SF, comm(), PETSC_ERR_SUP,
+             "meshes of order 2 carry the surface force (-formulation SF) only");
+  PetscCheck(dofs_.order() == 1 || neighbours.empty() || spec_.kinematics == element::Kinematics::finite, comm(),
+             PETSC_ERR_SUP, "meshes of order 2 meet a deformable neighbour with finite kinematics only");
   PetscCall(neighbours_.setup(dm_, dofs_, cells_, neighbours, current_densities()));
   if (spec_.kinematics == element::Kinematics::finite)
     for (int b : neighbours)
@@ -204,20 +205,23 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
     ElementDofs<D, FaceT::nodes> e;
     dofs_.element<D, FaceT::nodes>(first<FaceT::nodes>(face.nodes), xl, &e);
     ElementDofs<D, npc> cell;  // the face's cell, whose J_k the traction divides by
-    element::FaceCellDilatation<FaceT> own;
-    constexpr bool pointwise = std::is_same_v<FaceT, element::AxisymEdge3>;  // (order 2: obstacles only)
     if (current) dofs_.element<D, npc>(first<npc>(cells_[face.cell].nodes), xl, &cell);
-    if (current && !pointwise) own = element::mean_dilatation(cell.X, cell.x);
     SampleSink sink(D, q.samples);
     element::PointSink* points = q.samples && face.body == q.sample_body ? &sink : nullptr;
     element::FaceContact<FaceT> res;
-    if constexpr (pointwise) {
-      if (current && !pointwise_density_contact(spec_, *face.contact->obstacle, e, cell, lin, points, &res)) {
-        *q.domain_error = true;
+    if constexpr (std::is_same_v<FaceT, element::AxisymEdge3>) {  // J_k pointwise (finite_contact)
+      element::ProjectedDilatation theta;
+      if (current && element::axisym_q2p1_dilatation(element::Kinematics::finite, cell.X, cell.x, &theta) !=
+                         element::ElementStatus::ok) {
+        *q.domain_error = true;  // an inverted cell
         continue;
       }
+      PetscCall(face_force(i, e, theta, q, lin, points, &res));
+    } else {
+      element::FaceCellDilatation<FaceT> own;
+      if (current) own = element::mean_dilatation(cell.X, cell.x);
+      PetscCall(face_force(i, e, own, q, lin, points, &res));
     }
-    if (!(pointwise && current)) PetscCall(face_force(i, e, own, q, lin, points, &res));
     if (bf) continue;
     bool added;
     PetscCall(add_interaction<nf>(q, e, res, face.body, rl, &added));
@@ -228,46 +232,42 @@ PetscErrorCode Problem::assemble_contact(const Request& q, const PetscScalar* xl
   PetscFunctionReturn(0);
 }
 
-template <class FaceT, class Dofs>
-PetscErrorCode Problem::face_force(std::size_t i, const Dofs& e, const element::FaceCellDilatation<FaceT>& own,
-                                   const Request& q, element::Linearise lin,
-                                   element::PointSink* points, element::FaceContact<FaceT>* res) {
+template <class FaceT, class Dofs, class Own>
+PetscErrorCode Problem::face_force(std::size_t i, const Dofs& e, const Own& own, const Request& q,
+                                   element::Linearise lin, element::PointSink* points,
+                                   element::FaceContact<FaceT>* res) {
   const Face& face = faces_[i];
   const bool small = spec_.kinematics == element::Kinematics::small;
   PetscFunctionBeginUser;
-  if (face.contact->obstacle) {
-    const model::RigidObstacle& obstacle = *face.contact->obstacle;
-    *res = small ? element::linear_face_contact<FaceT>(e.X, e.x, spec_.law, obstacle, spec_.load_direction,
-                                                       spec_.contact_gauss, lin, points)
-                 : element::face_contact<FaceT>(e.x, own, spec_.law, obstacle, spec_.contact_gauss, lin, points);
-    PetscFunctionReturn(0);
-  }
-  if constexpr (FaceT::nodes == 3) {  // refused in setup(): order 2 meets rigid obstacles only
-    SETERRQ(comm(), PETSC_ERR_SUP, "3-node contact faces against a deformable neighbour");
-  } else {
-    PetscCall(neighbour_face_force(i, e, own, q, lin, points, res));
-  }
+  if (!face.contact->obstacle) PetscCall(neighbour_face_force(i, e, own, q, lin, points, res));
+  else if (small)
+    *res = element::linear_face_contact<FaceT>(e.X, e.x, spec_.law, *face.contact->obstacle, spec_.load_direction,
+                                               spec_.contact_gauss, lin, points);
+  else
+    *res = finite_contact<FaceT>(e, own, spec_.law, *face.contact->obstacle, spec_.contact_gauss, lin, points);
   PetscFunctionReturn(0);
 }
 
-template <class FaceT, class Dofs>
-PetscErrorCode Problem::neighbour_face_force(std::size_t i, const Dofs& e, const element::FaceCellDilatation<FaceT>& own,
-                                             const Request& q, element::Linearise lin, element::PointSink* points,
+template <class FaceT, class Dofs, class Own>
+PetscErrorCode Problem::neighbour_face_force(std::size_t i, const Dofs& e, const Own& own, const Request& q,
+                                             element::Linearise lin, element::PointSink* points,
                                              element::FaceContact<FaceT>* res) {
   constexpr int nf = FaceT::ndof;
   const Face& face = faces_[i];
-  const bool small = spec_.kinematics == element::Kinematics::small;
   const bool linearise = lin == element::Linearise::yes;
   PetscFunctionBeginUser;
   const GatheredSurface& s = neighbours_.surface(face.contact->neighbour);
   CouplingToMatrix<nf, FaceT> coupling(q.J, e.gidx, s, q.col_u);
   element::FaceCouplingSink<FaceT>* sink = linearise ? &coupling : nullptr;
-  if (small)
+  if constexpr (FaceT::nodes == 3) {  // finite kinematics only (setup)
+    *res = finite_contact<FaceT>(e, own, spec_.law, *s.mesh, spec_.contact_gauss, lin, sink, points);
+  } else if (spec_.kinematics == element::Kinematics::small) {
     *res = element::linear_face_contact<FaceT>(e.X, e.x, spec_.law, face_pairs_[i],
                                                *reference_surfaces_.at(face.contact->neighbour), *s.mesh,
                                                spec_.contact_gauss, lin, sink, points);
-  else
-    *res = element::face_contact<FaceT>(e.x, own, spec_.law, *s.mesh, spec_.contact_gauss, lin, sink, points);
+  } else {
+    *res = finite_contact<FaceT>(e, own, spec_.law, *s.mesh, spec_.contact_gauss, lin, sink, points);
+  }
   PetscCall(coupling.error);
   PetscFunctionReturn(0);
 }

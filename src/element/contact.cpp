@@ -1,6 +1,7 @@
 #include "cgc/element/contact.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "cgc/element/face_point.hpp"
@@ -108,37 +109,79 @@ FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDila
   return out;
 }
 
+namespace {
+
+void require_kind(const NeighbourSurface& neighbour, SurfaceKind kind) {
+  if (neighbour.kind() != kind)
+    throw std::invalid_argument("face_contact: the neighbour surface kind must match the face "
+                                "(quad3d for QuadFace, axisymmetric for AxisymEdge and AxisymEdge3)");
+}
+
+// One quadrature point against the neighbour, the face's own density factor 1/J_k there given:
+// its share of f_c with the tangent through r, n_p and J_l and the coupling blocks (into buffer,
+// if given); nothing beyond the cut-off. hint: the element of the last projection (neighbouring
+// points mostly project onto the same one).
+template <class Face>
+std::optional<typename FaceContact<Face>::Vector> neighbour_point(
+    const FacePoint<Face>& p, double w, double own_density, const model::InteractionLaw& law,
+    const NeighbourSurface& neighbour, Linearise linearise, CouplingBuffer<Face::ndof, Face>* buffer, int& hint,
+    FaceContact<Face>& out, PointSink* points) {
+  // With a cut-off the search stops at it: points beyond cost one near-empty grid look-up.
+  const std::optional<SurfaceProjection> s = std::isfinite(law.cutoff)
+                                                 ? neighbour.project_within(p.x, law.cutoff, hint)
+                                                 : neighbour.project(p.x, hint);
+  if (!s || s->closest.r >= law.cutoff) return std::nullopt;
+  hint = s->element;
+  const NeighbourDensity J_l = neighbour.density_at(*s);
+  const double density = own_density * density_factor(J_l.J);
+  const model::LawValue T = with_densities(model::surface_traction(law, s->closest.r), density);
+  const auto share = add_force(p, w, s->closest, T, out, points);
+  if (linearise == Linearise::no) return share;
+  add_tangent(p, w, s->closest, T, out);
+  // J_l along the normal field varies with the projection point: d share / dx through it.
+  if (!J_l.dJ_dx.isZero()) out.tangent.noalias() -= (share / J_l.J) * (J_l.dJ_dx.transpose() * p.dx);
+  if (!buffer) return share;
+  add_coupling(p, w, *s, T, buffer->block(*s));
+  buffer->add_density(*s, J_l, share);
+  return share;
+}
+
+}  // namespace
+
 template <class Face>
 FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDilatation<Face>& own,
                                const model::InteractionLaw& law, const NeighbourSurface& neighbour, int n_gauss,
                                Linearise linearise, FaceCouplingSink<Face>* coupling, PointSink* points) {
-  if (neighbour.kind() != Face::neighbour_kind)
-    throw std::invalid_argument("face_contact: the neighbour surface kind must match the face "
-                                "(quad3d for QuadFace, axisymmetric for AxisymEdge)");
+  require_kind(neighbour, Face::neighbour_kind);
   FaceContact<Face> out;
   CouplingBuffer<Face::ndof, Face> buffer(coupling, neighbour);
-  const bool cut = std::isfinite(law.cutoff);
   const double own_density = density_factor(own.J);
-  int hint = -1;  // neighbouring quadrature points mostly project onto the same element
+  int hint = -1;
   for_each_point<Face>(x, n_gauss, [&](const FacePoint<Face>& p, double w) {
-    // With a cut-off the search stops at it: points beyond cost one near-empty grid look-up.
-    const std::optional<SurfaceProjection> s =
-        cut ? neighbour.project_within(p.x, law.cutoff, hint) : neighbour.project(p.x, hint);
-    if (!s || s->closest.r >= law.cutoff) return;
-    hint = s->element;
-    const NeighbourDensity J_l = neighbour.density_at(*s);
-    const double density = own_density * density_factor(J_l.J);
-    const model::LawValue T = with_densities(model::surface_traction(law, s->closest.r), density);
-    const auto share = add_force(p, w, s->closest, T, out, points);
-    if (linearise == Linearise::no) return;
-    add_tangent(p, w, s->closest, T, out);
-    // J_l along the normal field varies with the projection point: d share / dx through it.
-    if (!J_l.dJ_dx.isZero()) out.tangent.noalias() -= (share / J_l.J) * (J_l.dJ_dx.transpose() * p.dx);
-    if (!coupling) return;
-    add_coupling(p, w, *s, T, buffer.block(*s));
-    buffer.add_density(*s, J_l, share);
+    neighbour_point(p, w, own_density, law, neighbour, linearise, coupling ? &buffer : nullptr, hint, out, points);
   });
   if (linearise == Linearise::yes) add_own_density_tangent(own, out);
+  if (coupling) buffer.flush();
+  return out;
+}
+
+FaceContact<AxisymEdge3> face_contact(const AxisymEdge3::Nodes& X, const AxisymEdge3::Nodes& x,
+                                      const ProjectedDilatation& own, const model::InteractionLaw& law,
+                                      const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
+                                      FaceCouplingSink<AxisymEdge3>* coupling, PointSink* points) {
+  require_kind(neighbour, AxisymEdge3::neighbour_kind);
+  FaceContact<AxisymEdge3> out;
+  CouplingBuffer<AxisymEdge3::ndof, AxisymEdge3> buffer(coupling, neighbour);
+  const GaussRule& g = gauss_legendre(n_gauss, max_contact_gauss, "face_contact");
+  int hint = -1;
+  for (int i = 0; i < n_gauss; ++i) {
+    const FacePoint<AxisymEdge3> p = face_point(x, g.x[i]);
+    const Eigen::Vector2d X_point = X * QuadraticEdge::values(QuadraticEdge::Point(g.x[i]));
+    const double J = own.at(X_point);
+    const auto share = neighbour_point(p, g.w[i], density_factor(J), law, neighbour, linearise,
+                                       coupling ? &buffer : nullptr, hint, out, points);
+    if (share && linearise == Linearise::yes) add_own_density_tangent(*share, J, own.gradient_at(X_point), out);
+  }
   if (coupling) buffer.flush();
   return out;
 }
@@ -159,5 +202,9 @@ template FaceContact<QuadFace> face_contact<QuadFace>(const QuadFace::Nodes&, co
 template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdge::Nodes&, const FaceCellDilatation<AxisymEdge>&,
                                                           const model::InteractionLaw&, const NeighbourSurface&, int,
                                                           Linearise, FaceCouplingSink<AxisymEdge>*, PointSink*);
+template FaceContact<AxisymEdge3> face_contact<AxisymEdge3>(const AxisymEdge3::Nodes&,
+                                                            const FaceCellDilatation<AxisymEdge3>&,
+                                                            const model::InteractionLaw&, const NeighbourSurface&, int,
+                                                            Linearise, FaceCouplingSink<AxisymEdge3>*, PointSink*);
 
 }  // namespace cgc::element

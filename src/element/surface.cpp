@@ -97,8 +97,12 @@ void NeighbourSurface::update(const std::vector<double>& coords) {
   measure_cells();
 }
 
-void NeighbourSurface::set_cells(std::vector<int> cells, std::vector<double> reference_volumes) {
-  const std::size_t npc = nodes_per_cell();
+void NeighbourSurface::set_cells(std::vector<int> cells, std::vector<double> reference_volumes, int nodes_per_cell) {
+  const bool known = kind_ == SurfaceKind::axisymmetric ? nodes_per_cell == 4 || nodes_per_cell == 9 : nodes_per_cell == 8;
+  if (!known)
+    throw std::invalid_argument("NeighbourSurface::set_cells: cells of " + std::to_string(nodes_per_cell) +
+                                " nodes do not fit this surface's kind (axisymmetric: 4 or 9, quad3d: 8)");
+  const std::size_t npc = nodes_per_cell;
   if (cells.size() != npc * elements_.size() || reference_volumes.size() != elements_.size())
     throw std::invalid_argument("NeighbourSurface::set_cells: one cell of " + std::to_string(npc) +
                                 " nodes and one volume per element (" + std::to_string(elements_.size()) + ")");
@@ -108,6 +112,7 @@ void NeighbourSurface::set_cells(std::vector<int> cells, std::vector<double> ref
                                   std::to_string(n_nodes()) + "), got " + std::to_string(v));
   for (double V : reference_volumes)
     if (!(V > 0)) throw std::invalid_argument("NeighbourSurface::set_cells: reference volumes must be > 0");
+  nodes_per_cell_ = nodes_per_cell;
   cell_nodes_ = std::move(cells);
   cell_volumes_ = std::move(reference_volumes);
   cells_.resize(elements_.size());
@@ -120,7 +125,13 @@ void NeighbourSurface::measure_cells() {
     const int* node = &cell_nodes_[npc * e];
     NeighbourCell& c = cells_[e];
     for (int a = 0; a < npc; ++a) c.node_ids[a] = global_ids_[node[a]];
-    if (kind_ == SurfaceKind::axisymmetric) {
+    if (npc == 9) {
+      AxisymQ2Coords x;
+      for (int a = 0; a < npc; ++a) x.col(a) << coords_[dpn * node[a]], coords_[dpn * node[a] + 1];
+      const Dilatation<18> d = mean_dilatation(cell_volumes_[e], x);
+      c.J = d.J;
+      c.gradient.head<18>() = d.gradient;
+    } else if (kind_ == SurfaceKind::axisymmetric) {
       AxisymCoords x;
       for (int a = 0; a < npc; ++a) x.col(a) << coords_[dpn * node[a]], coords_[dpn * node[a] + 1];
       const Dilatation<8> d = mean_dilatation(cell_volumes_[e], x);

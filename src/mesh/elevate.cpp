@@ -74,7 +74,7 @@ private:
     const int a = q1_.contact_faces[2 * f], b = q1_.contact_faces[2 * f + 1];
     const int m = middles_.at(std::minmax(a, b));
     if (surface) {
-      const Point x = surface(at(out_, m));
+      const Point x = surface(q1_.face_body[f], at(out_, m));
       out_.coords[2 * m] = x[0];
       out_.coords[2 * m + 1] = x[1];
     }

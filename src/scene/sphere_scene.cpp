@@ -23,8 +23,9 @@ void SphereSceneOptions::validate() const {
   need(mesh.h / quadrature <= 0.5, "-h / -quadrature (contact point spacing) must be <= 0.5 r0 to resolve the law",
        mesh.h / quadrature);
   need(order == 1 || order == 2, "-order (of the elements) must be 1 (Q1P0) or 2 (Q2P1)", order);
-  need(order == 1 || (rigid_flat && formulation == assembly::Formulation::SF),
-       "-order 2 (Q2P1) is built for the rigid flat (-rigid_flat) with -formulation SF only");
+  need(order == 1 || formulation == assembly::Formulation::SF, "-order 2 (Q2P1) is built for -formulation SF only");
+  need(order == 1 || rigid_flat || kinematics == element::Kinematics::finite,
+       "-order 2 (Q2P1) meets the deformable block with -kinematics finite only (the linear theory's pairing is of order 1)");
   need(lambda > 0, "-lambda (Maugis parameter of the comparison) must be > 0", lambda);
   need(cutoff > 2.0, "-cutoff (law cut-off, in r0) must be > 2", cutoff);
   need(formulation == assembly::Formulation::SF || cutoff <= 100,
@@ -57,7 +58,7 @@ PetscErrorCode read_geometry(PetscOptionItems* PetscOptionsObject, SphereSceneOp
   PetscCall(PetscOptionsBool("-rigid_flat", "rigid flat instead of the block (same E*)", "", rigid, &rigid, nullptr));
   o->rigid_flat = rigid;
   PetscCall(PetscOptionsReal("-h", "element size at the contact, r0, (0, 2]", "", m.h, &m.h, nullptr));
-  PetscCall(PetscOptionsInt("-order", "of the elements: 1 (Q1P0) or 2 (Q2P1, -rigid_flat only)", "", o->order, &o->order, nullptr));
+  PetscCall(PetscOptionsInt("-order", "of the elements: 1 (Q1P0) or 2 (Q2P1)", "", o->order, &o->order, nullptr));
   PetscCall(PetscOptionsReal("-fine_extent", "radius of the zone of size h, R0, (0, 0.75]", "", m.fine_extent, &m.fine_extent, nullptr));
   PetscCall(PetscOptionsReal("-growth", "element size ratio outside it, [1, 2]", "", m.growth, &m.growth, nullptr));
   PetscCall(PetscOptionsReal("-fine_depth", "depth of the layer of size h, r0, (0, R0/4] (3, 6, .. cells; levels 3x coarser below), or 0 (the graded mesh)", "", m.fine_depth, &m.fine_depth, nullptr));
@@ -131,8 +132,10 @@ mesh::CellMesh sphere_mesh(const SphereSceneOptions& o) {
   m.rigid_flat = o.rigid_flat;
   mesh::CellMesh q1 = sphere_scene_mesh(m);
   if (o.order == 1) return q1;
-  const double R = m.R;  // the sphere's centre is (0, R): its contact faces' middles go onto it
-  return mesh::elevate_to_q2(q1, [R](const std::array<double, 2>& x) {
+  // The sphere's centre is (0, R): its contact faces' middles go onto it; the block's top is flat.
+  const double R = m.R;
+  return mesh::elevate_to_q2(q1, [R](int body, const std::array<double, 2>& x) {
+    if (body != sphere_body) return x;
     const double dr = x[0], dz = x[1] - R, d = std::hypot(dr, dz);
     return std::array<double, 2>{R * dr / d, R + R * dz / d};
   });

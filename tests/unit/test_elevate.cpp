@@ -77,7 +77,7 @@ TEST_CASE("elevate_to_q2: straight sides give every new node the bilinear map's 
 
 TEST_CASE("elevate_to_q2: a contact face's middle goes onto the surface, its cell's centre follows", "[elevate]") {
   const double bulge = 0.2;  // the surface z = -bulge sin(pi (r - 1) / 3), below the chords z = 0
-  const auto surface = [&](const std::array<double, 2>& p) {
+  const auto surface = [&](int, const std::array<double, 2>& p) {
     return std::array<double, 2>{p[0], -bulge * std::sin(M_PI * (p[0] - 1) / 3)};
   };
   const CellMesh q2 = cgc::mesh::elevate_to_q2(block(3, 2, 1.0), surface);

@@ -489,7 +489,7 @@ TEST_CASE("surface: the cells under the elements follow update(); inconsistent c
   s.set_cells({2, 3, 0, 1}, {V});
   REQUIRE(s.has_cells());
   CHECK(s.dilatation(0) == Approx(1).epsilon(1e-14));
-  CHECK(s.cell(0).node_ids == std::array<int, 8>{12, 13, 10, 11, 0, 0, 0, 0});
+  CHECK(s.cell(0).node_ids == std::array<int, 9>{12, 13, 10, 11, 0, 0, 0, 0, 0});
   const double lambda = 1.1;
   std::vector<double> moved = coords;
   for (double& c : moved) c *= lambda;

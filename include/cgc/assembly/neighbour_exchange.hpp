@@ -5,7 +5,9 @@
 // every evaluation the owners of the surface nodes send their current positions to all ranks
 // and each rank rebuilds its search structure. With the current densities (MODEL.md §1) the
 // surface also carries the cell under each face, whose mean dilatation J_l the traction divides
-// by: those cells' other nodes are then gathered too, as nodes of the surface.
+// by: those cells' other nodes are then gathered too, as nodes of the surface. At order 2 (the
+// axisymmetric Q2P1 mesh) the nodes include the edges' middles and the cells' centres, and each
+// 3-node contact edge enters the surface as its two chords (element/contact.hpp, AxisymEdge3).
 #include <petscdmplex.h>
 
 #include <map>
@@ -21,15 +23,15 @@ namespace cgc::assembly {
 
 struct GatheredSurface {
   int body = 0;
-  // surface node -> global vertex number (sorted): the faces' vertices and, with cells, the
-  // vertices of the cells under them
-  std::vector<PetscInt> vertex_global;
+  // surface node -> global key of its node, the global number of the DMPlex point carrying it
+  // (sorted): the faces' nodes and, with cells, the nodes of the cells under them
+  std::vector<PetscInt> node_keys;
   std::vector<PetscInt> dof_global;  // surface node dof -> global dof index, -1 if constrained
   std::vector<double> dof_drive;     // surface node dof -> d(value)/du
   std::unique_ptr<element::NeighbourSurface> mesh;
 
   // Who sends which node positions, fixed at setup.
-  std::vector<PetscInt> owned_local;  // the local vertices this rank contributes ...
+  std::vector<PetscInt> owned_local;  // the local nodes this rank contributes ...
   std::vector<int> slot_of_received;  // ... and the surface node of each gathered one, in order
   GatherLayout layout;                // of the coordinates (dim doubles per node)
   std::vector<double> coords;         // current positions, dim per surface node
@@ -55,13 +57,14 @@ private:
   PetscErrorCode gather_faces(const std::vector<mesh::PlexCell>& cells, bool with_cells, GatheredSurface* s,
                               Elements* elements);
   double reference_volume(const mesh::PlexCell& cell) const;
+  int nodes_per_cell() const;  // of the cells under the faces: 4, 9 (order 2) or 8
   PetscErrorCode gather_owners(GatheredSurface* s);
   PetscErrorCode gather_positions(GatheredSurface& s, const PetscScalar* displacement);
 
   DM dm_ = nullptr;  // borrowed from the Problem, as is dofs_
   const DofMap* dofs_ = nullptr;
-  std::vector<PetscInt> vertex_global_;  // local vertex -> global vertex number
-  std::vector<char> vertex_owned_;       // local vertex -> owned by this rank
+  std::vector<PetscInt> node_global_;  // local node -> global key (its point's global number)
+  std::vector<char> node_owned_;       // local node -> owned by this rank
   std::map<int, std::unique_ptr<GatheredSurface>> surfaces_;  // by body id
 };
 

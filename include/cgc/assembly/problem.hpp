@@ -132,16 +132,16 @@ private:
   template <class K>
   PetscErrorCode assemble_contact(const Request& q, const PetscScalar* xl, PetscScalar* rl);
   // Face i's contact force by the kinematics' kernel (finite: E6 on the current surfaces;
-  // small: the linear theory, linear_contact.hpp).
-  // `own`: the dilatation of the face's cell (finite kinematics with the current densities).
-  template <class FaceT, class Dofs>
-  PetscErrorCode face_force(std::size_t i, const Dofs& e, const element::FaceCellDilatation<FaceT>& own,
-                            const Request& q, element::Linearise lin,
+  // small: the linear theory, linear_contact.hpp). `own`: the face's own density with finite
+  // kinematics and the current densities, its cell's mean dilatation (FaceCellDilatation) or, at
+  // order 2, its projected dilatation (element::ProjectedDilatation), taken pointwise.
+  template <class FaceT, class Dofs, class Own>
+  PetscErrorCode face_force(std::size_t i, const Dofs& e, const Own& own, const Request& q, element::Linearise lin,
                             element::PointSink* points, element::FaceContact<FaceT>* res);
-  // The same against the face's deformable neighbour (Q1 faces).
-  template <class FaceT, class Dofs>
-  PetscErrorCode neighbour_face_force(std::size_t i, const Dofs& e, const element::FaceCellDilatation<FaceT>& own,
-                                      const Request& q, element::Linearise lin, element::PointSink* points,
+  // The same against the face's deformable neighbour.
+  template <class FaceT, class Dofs, class Own>
+  PetscErrorCode neighbour_face_force(std::size_t i, const Dofs& e, const Own& own, const Request& q,
+                                      element::Linearise lin, element::PointSink* points,
                                       element::FaceContact<FaceT>* res);
   // -kinematics small: each contact face's quadrature points paired along the load axis with
   // the neighbour's reference surface, once (the pairing of the linear theory never changes).

@@ -54,14 +54,16 @@ struct AxisymEdge {
 // nodes (end 0, end 1, middle), body on the left walking from end 0 to end 1 as AxisymEdge's;
 // xi in [-1, 1] with end 0 at -1, end 1 at +1 and the middle at 0 (shape_q2.hpp's QuadraticEdge).
 // Position, tangent t = dx/dxi and area vector A = 2 pi r(xi) (t_z, -t_r) vary along the curved
-// edge; 2 dofs (r, z) per node. Its cell is the 9-node ring (18 dofs). Only the rigid-obstacle
-// kernels are instantiated for it (face_contact, linear_face_contact): contact with a deformable
-// neighbour is not supported yet (NeighbourSurface holds 2-node segments), so the neighbour
-// overloads must not be called with it (they would not link).
+// edge; 2 dofs (r, z) per node. Its cell is the 9-node ring (18 dofs). A deformable neighbour of
+// order 2 is seen through the chords of its 3-node edges (end 0 to middle, middle to end 1:
+// NeighbourSurface's straight segments over the neighbour's nodes, surface.hpp), so a projection
+// depends on a chord's stencil (a, b, p, q) as AxisymEdge's does, and the cells under the chords
+// are the neighbour's 9-node rings.
 struct AxisymEdge3 {
   static constexpr int nodes = 3, dim = 2, ndof = 6;
   static constexpr int cell_nodes = 9, cell_ndof = 18;
   static constexpr SurfaceKind neighbour_kind = SurfaceKind::axisymmetric;
+  static constexpr int neighbour_nodes = 4, neighbour_ndof = 8;
   using Nodes = Eigen::Matrix<double, 2, 3>;  // column a: (r, z) of node a
 };
 
@@ -142,6 +144,13 @@ FaceContact<AxisymEdge3> face_contact(const AxisymEdge3::Nodes& X, const AxisymE
                                       const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise,
                                       PointSink* points = nullptr);
 
+// The same against a deformable neighbour surface (its cells 9-node rings, its elements the
+// chords of their edges: AxisymEdge3 above); J_l is the neighbour's (NeighbourSurface::density_at).
+FaceContact<AxisymEdge3> face_contact(const AxisymEdge3::Nodes& X, const AxisymEdge3::Nodes& x,
+                                      const ProjectedDilatation& own, const model::InteractionLaw& law,
+                                      const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
+                                      FaceCouplingSink<AxisymEdge3>* coupling = nullptr, PointSink* points = nullptr);
+
 // The same for a face of a body at its reference density (J_k = 1).
 template <class Face>
 FaceContact<Face> face_contact(const typename Face::Nodes& x, const model::InteractionLaw& law,
@@ -176,5 +185,10 @@ extern template FaceContact<AxisymEdge> face_contact<AxisymEdge>(const AxisymEdg
                                                                  const model::InteractionLaw&, const NeighbourSurface&,
                                                                  int, Linearise, FaceCouplingSink<AxisymEdge>*,
                                                                  PointSink*);
+extern template FaceContact<AxisymEdge3> face_contact<AxisymEdge3>(const AxisymEdge3::Nodes&,
+                                                                   const FaceCellDilatation<AxisymEdge3>&,
+                                                                   const model::InteractionLaw&,
+                                                                   const NeighbourSurface&, int, Linearise,
+                                                                   FaceCouplingSink<AxisymEdge3>*, PointSink*);
 
 }  // namespace cgc::element

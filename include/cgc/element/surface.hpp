@@ -19,7 +19,7 @@
 //
 // The surface may also know the body's cells under its elements (set_cells): then each element
 // carries the neighbour's density beta_l = beta_0l / J_l (MODEL.md §1), J_l the mean dilatation
-// of its cell (dilatation.hpp), kept current by update(); density_at gives J_l at a projection. The cells' other nodes are nodes of
+// of its cell (dilatation.hpp; of a 9-node ring, its mean dilatation too), kept current by update(); density_at gives J_l at a projection. The cells' other nodes are nodes of
 // the surface too (they belong to no element), so that coordinates() and update() cover them.
 #include <array>
 #include <optional>
@@ -41,12 +41,12 @@ enum class SurfaceKind { axisymmetric, quad3d };
 enum class NeighbourProjection { closest_point, normal_field };
 
 // The cell under a surface element: its dilatation J and dJ/dy over its nodes' coordinates
-// (node-major in kernel order; 8 of the 24 entries used for an axisymmetric quadrilateral), and
-// the global ids of those nodes.
+// (node-major in kernel order; 8 of the 24 entries used for an axisymmetric quadrilateral, 18 for
+// a 9-node ring), and the global ids of those nodes (the first nodes_per_cell()).
 struct NeighbourCell {
   double J = 1;
   Eigen::Matrix<double, 24, 1> gradient = Eigen::Matrix<double, 24, 1>::Zero();
-  std::array<int, 8> node_ids{};
+  std::array<int, 9> node_ids{};
 };
 
 // The neighbour's dilatation J_l at a projection point (the density beta_l = beta_0l / J_l): the
@@ -84,11 +84,15 @@ public:
   // the search grid and the cells' dilatations, O(number of elements).
   void update(const std::vector<double>& coords);
 
-  // The cell under each element: cells_per_element() local node indices per element (kernel
-  // order: the axisymmetric quadrilateral, the hexahedron) and its reference volume. Throws
-  // std::invalid_argument on inconsistent input.
-  void set_cells(std::vector<int> cells, std::vector<double> reference_volumes);
-  int nodes_per_cell() const { return kind_ == SurfaceKind::axisymmetric ? 4 : 8; }
+  // The cell under each element: nodes_per_cell local node indices per element (kernel order:
+  // the axisymmetric quadrilateral (4) or the 9-node ring of Q2P1 (9, under each chord of its
+  // 3-node edge), the hexahedron (8)) and its reference volume. Throws std::invalid_argument on
+  // inconsistent input.
+  void set_cells(std::vector<int> cells, std::vector<double> reference_volumes, int nodes_per_cell);
+  void set_cells(std::vector<int> cells, std::vector<double> reference_volumes) {
+    set_cells(std::move(cells), std::move(reference_volumes), kind_ == SurfaceKind::axisymmetric ? 4 : 8);
+  }
+  int nodes_per_cell() const { return nodes_per_cell_; }
   bool has_cells() const { return !cells_.empty(); }
   const NeighbourCell& cell(int e) const { return cells_[e]; }  // has_cells() only
   // J_l of element e's cell; 1 (the reference density) without cells.
@@ -148,6 +152,7 @@ private:
   std::vector<int> global_ids_;
   std::vector<Box> boxes_;
   Grid grid_;
+  int nodes_per_cell_ = 0;
   std::vector<int> cell_nodes_;  // nodes_per_cell() local node indices per element
   std::vector<double> cell_volumes_;
   std::vector<NeighbourCell> cells_;

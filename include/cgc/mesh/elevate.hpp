@@ -17,8 +17,8 @@
 
 namespace cgc::mesh {
 
-// Maps a point on a contact face's chord, (r, z), to the body's surface.
-using SurfaceMap = std::function<std::array<double, 2>(const std::array<double, 2>&)>;
+// Maps a point on a chord of a contact face of `body`, (r, z), to that body's surface.
+using SurfaceMap = std::function<std::array<double, 2>(int body, const std::array<double, 2>&)>;
 
 // Throws std::invalid_argument unless q1 is a 2D mesh of order 1.
 CellMesh elevate_to_q2(const CellMesh& q1, const SurfaceMap& surface = nullptr);
