@@ -136,6 +136,7 @@ cgc_refusal_test(sphere nan_in_a_list "-record_a must be a finite number, got na
 cgc_refusal_test(sphere third_order "-order (of the elements) must be 1 (Q1P0) or 2 (Q2P1)" "-order|3")
 cgc_refusal_test(sphere second_order_body_force "-order 2 (Q2P1) is built for -formulation SF only" "-order|2|-formulation|BF")
 cgc_refusal_test(sphere second_order_linear_two_bodies "-order 2 (Q2P1) meets the deformable block with -kinematics finite only (the linear theory's pairing is of order 1)" "-order|2|-kinematics|small")
+cgc_refusal_test(sphere second_order_closest_point "-order 2 (Q2P1) meets the deformable block along the normal field only (-projection normal_field): the closest point on curved segments is not built" "-order|2|-projection|closest")
 cgc_refusal_test(indent second_order_pyramid "-order 2 (Q2P1) is axisymmetric: it needs -indenter cone" "-order|2")
 cgc_refusal_test(maugis nan_gamma_w "-gamma_w must be a finite number, got nan" "-gamma_w|nan")
 cgc_refusal_test(maugis unwritable_output_dir "cannot create the output directory /etc/passwd/x: Not a directory" "" OUTPUT /etc/passwd/x)

@@ -56,7 +56,8 @@ PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::ve
     for (size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
     PetscCall(guard(PetscObjectComm((PetscObject)dm), [&] {
       s->mesh = std::make_unique<element::NeighbourSurface>(
-          dim == 2 ? element::SurfaceKind::axisymmetric : element::SurfaceKind::quad3d, s->coords, elements.faces, ids);
+          dim == 2 ? element::SurfaceKind::axisymmetric : element::SurfaceKind::quad3d, s->coords, elements.faces, ids,
+          dofs.order());
       if (with_cells) s->mesh->set_cells(elements.cells, elements.volumes, nodes_per_cell());
     }));
     surfaces_[body] = std::move(s);
@@ -65,8 +66,8 @@ PetscErrorCode NeighbourExchange::setup(DM dm, const DofMap& dofs, const std::ve
 }
 
 // Every rank's contact faces of the body (and the cells under them) in surface nodes, the
-// surface's nodes the sorted global keys of the nodes on them. A 3-node edge (order 2) enters as
-// its two chords, end 0 to middle and middle to end 1, each over the edge's cell.
+// surface's nodes the sorted global keys of the nodes on them (order 2: the faces' 3 nodes, ends
+// and middle, and the cells' 9).
 PetscErrorCode NeighbourExchange::gather_faces(const std::vector<mesh::PlexCell>& cells, bool with_cells,
                                                GatheredSurface* s, Elements* elements) {
   std::vector<std::array<PetscInt, 4>> faces;
@@ -76,17 +77,13 @@ PetscErrorCode NeighbourExchange::gather_faces(const std::vector<mesh::PlexCell>
   PetscFunctionBeginUser;
   MPI_Comm comm = PetscObjectComm((PetscObject)dm_);
   PetscCall(mesh::contact_faces(dm_, s->body, cells, &faces, &face_cells));
-  const int npf = mesh::nodes_per_face(dofs_->dim()), npc = nodes_per_cell();
+  const int npf = mesh::nodes_per_face(dofs_->dim()) + (dofs_->order() == 2 ? 1 : 0), npc = nodes_per_cell();
   for (size_t f = 0; f < faces.size(); ++f) {
-    std::vector<std::array<PetscInt, 4>> elements_of_face{faces[f]};
-    if (dofs_->order() == 2) elements_of_face = {{faces[f][0], faces[f][2]}, {faces[f][2], faces[f][1]}};
-    for (const auto& el : elements_of_face) {
-      for (int k = 0; k < npf; ++k) faces_mine.push_back(node_global_[el[k]]);
-      if (!with_cells) continue;
-      const mesh::PlexCell& cell = cells[face_cells[f]];
-      for (int k = 0; k < npc; ++k) cells_mine.push_back(node_global_[cell.nodes[k]]);
-      volumes_mine.push_back(reference_volume(cell));
-    }
+    for (int k = 0; k < npf; ++k) faces_mine.push_back(node_global_[faces[f][k]]);
+    if (!with_cells) continue;
+    const mesh::PlexCell& cell = cells[face_cells[f]];
+    for (int k = 0; k < npc; ++k) cells_mine.push_back(node_global_[cell.nodes[k]]);
+    volumes_mine.push_back(reference_volume(cell));
   }
   PetscCall(allgather(comm, faces_mine, &faces_all));
   PetscCall(allgather(comm, cells_mine, &cells_all));

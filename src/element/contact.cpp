@@ -153,6 +153,8 @@ FaceContact<Face> face_contact(const typename Face::Nodes& x, const FaceCellDila
                                const model::InteractionLaw& law, const NeighbourSurface& neighbour, int n_gauss,
                                Linearise linearise, FaceCouplingSink<Face>* coupling, PointSink* points) {
   require_kind(neighbour, Face::neighbour_kind);
+  if (neighbour.order() != (Face::nodes == 3 ? 2 : 1))
+    throw std::invalid_argument("face_contact: the neighbour surface's order must match the face's");
   FaceContact<Face> out;
   CouplingBuffer<Face::ndof, Face> buffer(coupling, neighbour);
   const double own_density = density_factor(own.J);
@@ -170,6 +172,8 @@ FaceContact<AxisymEdge3> face_contact(const AxisymEdge3::Nodes& X, const AxisymE
                                       const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,
                                       FaceCouplingSink<AxisymEdge3>* coupling, PointSink* points) {
   require_kind(neighbour, AxisymEdge3::neighbour_kind);
+  if (neighbour.order() != 2)
+    throw std::invalid_argument("face_contact: a 3-node face meets a neighbour surface of order 2");
   FaceContact<AxisymEdge3> out;
   CouplingBuffer<AxisymEdge3::ndof, AxisymEdge3> buffer(coupling, neighbour);
   const GaussRule& g = gauss_legendre(n_gauss, max_contact_gauss, "face_contact");

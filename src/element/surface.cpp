@@ -21,8 +21,12 @@ double box_distance2(const Vec3& x, const Vec3& lo, const Vec3& hi) {
 }  // namespace
 
 NeighbourSurface::NeighbourSurface(SurfaceKind kind, std::vector<double> coords,
-                                   std::vector<int> connectivity, std::vector<int> global_ids)
-    : kind_(kind), global_ids_(std::move(global_ids)) {
+                                   std::vector<int> connectivity, std::vector<int> global_ids, int order)
+    : kind_(kind), order_(order), global_ids_(std::move(global_ids)) {
+  if (order != 1 && !(order == 2 && kind == SurfaceKind::axisymmetric))
+    throw std::invalid_argument("NeighbourSurface: order must be 1, or 2 for an axisymmetric surface, got " +
+                                std::to_string(order));
+  if (order == 2) projection_ = NeighbourProjection::normal_field;
   const int npe = nodes_per_element();
   const std::size_t dpn = dofs_per_node();
   if (coords.size() % dpn != 0 || coords.empty())
@@ -68,18 +72,62 @@ void NeighbourSurface::link_segments() {
 void NeighbourSurface::set_projection(NeighbourProjection projection) {
   if (projection == NeighbourProjection::normal_field && kind_ != SurfaceKind::axisymmetric)
     throw std::invalid_argument("NeighbourSurface: the normal-field projection is for axisymmetric surfaces only");
+  if (projection == NeighbourProjection::closest_point && order_ == 2)
+    throw std::invalid_argument("NeighbourSurface: a surface of order 2 projects along the normal field only "
+                                "(the closest point on curved segments is not built)");
   projection_ = projection;
 }
 
-std::array<int, 4> NeighbourSurface::stencil(int e) const {
+// The nodes next to a and b along the chain of nodes: a straight segment's neighbours' far ends,
+// a curved one's neighbours' middles (normal_field.hpp); at an end of the surface a (b) itself.
+std::array<int, 5> NeighbourSurface::stencil(int e) const {
   const auto& el = elements_[e];
   const auto& [before, after] = adjacent_[e];
-  return {el[0], el[1], before >= 0 ? elements_[before][0] : el[0], after >= 0 ? elements_[after][1] : el[1]};
+  const int next_to = order_ == 2 ? 2 : 0, next_from = order_ == 2 ? 2 : 1;
+  const int p = before >= 0 ? elements_[before][next_to] : el[0], q = after >= 0 ? elements_[after][next_from] : el[1];
+  if (order_ == 2) return {el[0], el[1], el[2], p, q};
+  return {el[0], el[1], p, q, -1};
 }
 
 NormalFieldSegment NeighbourSurface::field_segment(int e) const {
-  const std::array<int, 4> k = stencil(e);
+  const std::array<int, 5> k = stencil(e);
   return {nodes_[k[0]], nodes_[k[1]], nodes_[k[2]], nodes_[k[3]], on_axis_[e][0], on_axis_[e][1]};
+}
+
+CurvedFieldSegment NeighbourSurface::curved_segment(int e) const {
+  const std::array<int, 5> k = stencil(e);
+  return {nodes_[k[0]], nodes_[k[1]], nodes_[k[2]], nodes_[k[3]], nodes_[k[4]], on_axis_[e][0], on_axis_[e][1]};
+}
+
+// Off the normal field (beyond a surface's end) a curved segment offers the closest point on its
+// chords a-m and m-b: only where no element's field reaches, so never in the law's range of a
+// contact (the surfaces' ends lie far from it).
+NeighbourSurface::Candidate NeighbourSurface::chord_candidate(const Vec3& x, int e) const {
+  const auto& el = elements_[e];
+  Candidate c = segment_candidate(x, nodes_[el[0]], nodes_[el[2]]);
+  c.chord = 0;
+  Candidate d = segment_candidate(x, nodes_[el[2]], nodes_[el[1]]);
+  d.chord = 1;
+  if (better(d, c)) c = d;
+  c.off_field = true;
+  return c;
+}
+
+// The chord's derivatives (its nodes y0, y1 in columns 0-3) moved to the stencil's columns
+// (a 0-1, b 2-3, m 4-5).
+void NeighbourSurface::chord_derivatives(const Vec3& x, const Candidate& c, SurfaceProjection& p) const {
+  const auto& el = elements_[c.element];
+  const int from = c.chord == 0 ? el[0] : el[2], to = c.chord == 0 ? el[2] : el[1];
+  segment_derivatives(x, nodes_[from], nodes_[to], c, p);
+  const int col0 = c.chord == 0 ? 0 : 4, col1 = c.chord == 0 ? 4 : 2;
+  const Eigen::Matrix<double, 1, 4> dr = p.dr_dy.head<4>();
+  const Eigen::Matrix<double, 3, 4> dn = p.dn_dy.leftCols<4>();
+  p.dr_dy.setZero();
+  p.dn_dy.setZero();
+  p.dr_dy.segment<2>(col0) = dr.head<2>();
+  p.dr_dy.segment<2>(col1) = dr.tail<2>();
+  p.dn_dy.middleCols<2>(col0) = dn.leftCols<2>();
+  p.dn_dy.middleCols<2>(col1) = dn.rightCols<2>();
 }
 
 void NeighbourSurface::update(const std::vector<double>& coords) {
@@ -163,6 +211,12 @@ void NeighbourSurface::build_grid() {
       b.lo = b.lo.cwiseMin(nodes_[elements_[e][a]]);
       b.hi = b.hi.cwiseMax(nodes_[elements_[e][a]]);
     }
+    if (order_ == 2) {  // the curve lies in the hull of its ends and its Bezier control point
+      const auto& el = elements_[e];
+      const Vec3 control = 2 * nodes_[el[2]] - 0.5 * (nodes_[el[0]] + nodes_[el[1]]);
+      b.lo = b.lo.cwiseMin(control);
+      b.hi = b.hi.cwiseMax(control);
+    }
     if (!((b.hi - b.lo).maxCoeff() > 0))
       throw std::invalid_argument("NeighbourSurface: element " + std::to_string(e) + " has all its nodes at one point");
     lo = lo.cwiseMin(b.lo);
@@ -208,7 +262,9 @@ int NeighbourSurface::Grid::cell(const Vec3& x) const {
 NeighbourSurface::Candidate NeighbourSurface::candidate(const Vec3& x, int e) const {
   const auto& el = elements_[e];
   Candidate c;
-  if (kind_ == SurfaceKind::axisymmetric) {
+  if (kind_ == SurfaceKind::axisymmetric && order_ == 2) {  // along the field (set_projection)
+    if (!normal_field_candidate(x, curved_segment(e), c)) c = chord_candidate(x, e);
+  } else if (kind_ == SurfaceKind::axisymmetric) {
     if (projection_ == NeighbourProjection::normal_field && normal_field_candidate(x, field_segment(e), c)) {
       c.element = e;
       return c;
@@ -304,10 +360,19 @@ SurfaceProjection NeighbourSurface::finish(const Vec3& x, const Candidate& c) co
     quad_derivatives(x, QuadNodes{nodes_[el[0]], nodes_[el[1]], nodes_[el[2]], nodes_[el[3]]}, c, p);
     return p;
   }
-  const std::array<int, 4> k = stencil(c.element);
+  const std::array<int, 5> k = stencil(c.element);
+  p.along_field = projection_ == NeighbourProjection::normal_field && !c.off_field;
+  if (order_ == 2) {
+    p.n_dofs = 10;
+    for (int a = 0; a < 5; ++a) p.node_ids[a] = global_ids_[k[a]];
+    if (p.along_field)
+      normal_field_derivatives(x, curved_segment(c.element), c, p);
+    else
+      chord_derivatives(x, c, p);
+    return p;
+  }
   p.n_dofs = 8;
   for (int a = 0; a < 4; ++a) p.node_ids[a] = global_ids_[k[a]];
-  p.along_field = projection_ == NeighbourProjection::normal_field && !c.off_field;
   if (p.along_field)
     normal_field_derivatives(x, field_segment(c.element), c, p);
   else

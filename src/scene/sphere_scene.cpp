@@ -26,6 +26,9 @@ void SphereSceneOptions::validate() const {
   need(order == 1 || formulation == assembly::Formulation::SF, "-order 2 (Q2P1) is built for -formulation SF only");
   need(order == 1 || rigid_flat || kinematics == element::Kinematics::finite,
        "-order 2 (Q2P1) meets the deformable block with -kinematics finite only (the linear theory's pairing is of order 1)");
+  need(order == 1 || rigid_flat || projection == element::NeighbourProjection::normal_field,
+       "-order 2 (Q2P1) meets the deformable block along the normal field only (-projection normal_field): "
+       "the closest point on curved segments is not built");
   need(lambda > 0, "-lambda (Maugis parameter of the comparison) must be > 0", lambda);
   need(cutoff > 2.0, "-cutoff (law cut-off, in r0) must be > 2", cutoff);
   need(formulation == assembly::Formulation::SF || cutoff <= 100,

@@ -3,7 +3,7 @@
 // residual at the interior nodes of curved, distorted cells), the Jacobian of the reduced sphere
 // scene against central differences of its residual (finite and small kinematics), and 2 ranks
 // against 1; the same two for the two-body sphere at order 2 (each body's 3-node faces against
-// the chords of the other's).
+// the other's curved segments).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -163,9 +163,9 @@ TEST_CASE("order 2: 2 ranks assemble what 1 rank does") {
 
 namespace {
 
-// The two-body sphere at order 2: both bodies of Q2P1 rings, each face against the chords of the
-// other's 3-node edges (element/contact.hpp, AxisymEdge3), with the current densities (J_k
-// pointwise, J_l the neighbour cells' means).
+// The two-body sphere at order 2: both bodies of Q2P1 rings, each 3-node face against the other's
+// curved 3-node segments along their normal field (element/contact.hpp, AxisymEdge3), with the
+// current densities (J_k pointwise, J_l the neighbour cells' means).
 cgc::scene::SphereSceneOptions two_q2_bodies(cgc::element::NeighbourProjection projection) {
   cgc::scene::SphereSceneOptions o;
   o.order = 2;
@@ -184,7 +184,8 @@ cgc::scene::SphereSceneOptions two_q2_bodies(cgc::element::NeighbourProjection p
 
 TEST_CASE("order 2 with two deformable bodies: the Jacobian is the residual's derivative") {
   using cgc::element::NeighbourProjection;
-  for (NeighbourProjection pr : {NeighbourProjection::closest_point, NeighbourProjection::normal_field}) {
+  {
+    const NeighbourProjection pr = NeighbourProjection::normal_field;  // (order 2 projects so only)
     std::unique_ptr<cgc::assembly::Problem> p;
     REQUIRE(cgc::scene::make_sphere_problem(PETSC_COMM_WORLD, two_q2_bodies(pr), &p) == 0);
     // At u = -0.8 r0 the poles are 0.8 r0 apart, in the law's tensile range; the field moves
@@ -192,9 +193,9 @@ TEST_CASE("order 2 with two deformable bodies: the Jacobian is the residual's de
     const auto [err, err_u] = cgc_test::jacobian_error(PETSC_COMM_WORLD, p.get(), -0.8, sphere_field);
     CAPTURE(static_cast<int>(pr), err, err_u);
     // Central differences with h = 1e-5 (jacobian_fd.hpp): truncation and roundoff ~1e-9 of |J v|
-    // (measured 6.7e-9). Dropping the coupling to the neighbour's nodes leaves 3.2e-5, dropping
-    // the neighbour cells' J_l terms 4.4e-6, the face's own pointwise J_k terms 5.3e-6: each
-    // term this checks is well above the bound.
+    // (measured 6.7e-9). Dropping the coupling to the neighbour's nodes leaves 3.2e-5, the
+    // neighbour cells' J_l terms 4.7e-6, the face's own pointwise J_k terms 5.3e-6, the middle
+    // node's normal in the curved segments' field 5.2e-6: each term checked is well above it.
     CHECK(err < 1e-7);
     CHECK(err_u < 1e-7);
   }

@@ -91,7 +91,7 @@ struct FdResult {
 };
 
 // FD of r and n_p in x and in the nodes of the holding element (by moving the global node).
-FdResult fd_check(NeighbourSurface& s, const Vec3& x, const SurfaceProjection& p) {
+FdResult fd_check(NeighbourSurface& s, const Vec3& x, const SurfaceProjection& p, double fd_h = ::fd_h) {
   FdResult out;
   const int dpn = s.dofs_per_node();
   const int comps[3] = {0, dpn == 2 ? 2 : 1, 2};  // x components to vary (axisymmetric: r and z)
@@ -499,4 +499,158 @@ TEST_CASE("surface: the cells under the elements follow update(); inconsistent c
   CHECK_THROWS_AS(s.set_cells({2, 3, 0, 4}, {V}), std::invalid_argument);     // no node 4
   CHECK_THROWS_AS(s.set_cells({2, 3, 0, 1}, {0.0}), std::invalid_argument);   // no volume
   CHECK_THROWS_AS(s.set_cells({2, 3, 0, 1}, {V, V}), std::invalid_argument);  // one cell per element
+}
+
+namespace {
+
+// A surface of order 2: curved 3-node segments through the points (r[i], z[i]) with middles at
+// mid_r[i], mid_z[i], walked from the last point to the first (as polyline's); ids 500 + 3 i.
+NeighbourSurface quadratic_line(const std::vector<double>& r, const std::vector<double>& z,
+                                const std::vector<double>& mid_r, const std::vector<double>& mid_z) {
+  std::vector<double> coords;
+  std::vector<int> conn, ids;
+  const int n = static_cast<int>(r.size());
+  for (int i = n; i-- > 0;) coords.insert(coords.end(), {r[i], z[i]});  // node k = point n - 1 - k
+  for (int i = 0; i + 1 < n; ++i) coords.insert(coords.end(), {mid_r[i], mid_z[i]});
+  for (int k = 0; k < static_cast<int>(coords.size()) / 2; ++k) ids.push_back(500 + 3 * k);
+  for (int i = 0; i + 1 < n; ++i)  // from point i + 1 (node n - 2 - i) to point i (node n - 1 - i)
+    conn.insert(conn.end(), {n - 2 - i, n - 1 - i, n + i});
+  return NeighbourSurface(SurfaceKind::axisymmetric, coords, conn, ids, 2);
+}
+
+// Six curved segments of 0.5 in r from r_first, ends and middles at random heights.
+NeighbourSurface bent_curve(std::mt19937& rng, double r_first) {
+  std::uniform_real_distribution<double> bend(-0.25, 0.25), off(-0.06, 0.06);
+  std::vector<double> r, z, mr, mz;
+  for (int i = 0; i <= 6; ++i) {
+    r.push_back(r_first + 0.5 * i);
+    z.push_back(bend(rng));
+  }
+  for (int i = 0; i < 6; ++i) {
+    mr.push_back(0.5 * (r[i] + r[i + 1]) + 0.5 * off(rng));
+    mz.push_back(0.5 * (z[i] + z[i + 1]) + off(rng));
+  }
+  return quadratic_line(r, z, mr, mz);
+}
+
+// The arc of the circle of radius rho about (c_r, c_z) from angle phi0 to phi1, in n curved
+// segments (nodes on the circle), or in 2 n straight ones through the same nodes; the body inside.
+NeighbourSurface arc(double c_r, double c_z, double rho, double phi0, double phi1, int n, int order) {
+  std::vector<double> r, z, mr, mz;
+  const int points = order == 2 ? n : 2 * n;
+  auto on_circle = [&](double t, std::vector<double>& rr, std::vector<double>& zz) {
+    const double phi = phi1 + (phi0 - phi1) * t;  // polyline order: walked from the last point back
+    rr.push_back(c_r + rho * std::cos(phi));
+    zz.push_back(c_z + rho * std::sin(phi));
+  };
+  for (int i = 0; i <= points; ++i) on_circle(static_cast<double>(i) / points, r, z);
+  if (order == 1) return polyline(r, z);
+  for (int i = 0; i < n; ++i) on_circle((i + 0.5) / n, mr, mz);
+  return quadratic_line(r, z, mr, mz);
+}
+
+}  // namespace
+
+TEST_CASE("curved normal field: projection derivatives match central FD on bent 3-node segments",
+          "[surface][normal_field]") {
+  // The quadratics' higher derivatives make the FD truncation larger than on straight segments:
+  // measured 1.1e-5 at a step of 1e-5 and 1.1e-7 at 1e-6 (h^2), so a step of 2e-7 (truncation
+  // ~5e-9, roundoff eps |f| / h ~5e-9) and the same bound.
+  constexpr double step = 2e-7;
+  const unsigned seed = GENERATE(4u, 5u, 6u);
+  CAPTURE(seed);
+  std::mt19937 rng(seed);
+  NeighbourSurface s = bent_curve(rng, 0.0);  // from the axis, as the straight test's
+  REQUIRE(s.order() == 2);
+  REQUIRE(s.projection() == NeighbourProjection::normal_field);
+  std::uniform_real_distribution<double> ur(0.0, 3.4), uz(-0.6, 0.6);
+  int along = 0, unstable = 0, negative = 0;
+  for (int q = 0; q < 150; ++q) {
+    const Vec3 x(ur(rng), 0.0, uz(rng));
+    const SurfaceProjection p = s.project(x);
+    if (!p.along_field || std::abs(p.closest.r) < 0.05) continue;
+    REQUIRE(p.n_dofs == 10);
+    const FdResult fd = fd_check(s, x, p, step);
+    if (!fd.stable) {
+      ++unstable;
+      continue;
+    }
+    Eigen::Vector2d ds_num;
+    for (int k = 0; k < 2; ++k) {
+      Vec3 xp = x, xm = x;
+      xp(2 * k) += step;
+      xm(2 * k) -= step;
+      ds_num(k) = (s.project(xp).s - s.project(xm).s) / (2 * step);
+    }
+    const double err_ds = (Eigen::Vector2d(p.ds_dx(0), p.ds_dx(2)) - ds_num).cwiseAbs().maxCoeff() /
+                          std::max(1.0, ds_num.cwiseAbs().maxCoeff());
+    CAPTURE(x.transpose(), p.element, p.s, p.closest.r);
+    CHECK(fd.err_dx < fd_tol);
+    CHECK(fd.err_dy < fd_tol);
+    CHECK(err_ds < fd_tol);
+    CHECK(std::abs(p.closest.n_p.norm() - 1) < 1e-14);
+    // x - x_p lies along n_p: the defining condition, to the root finder's roundoff.
+    const Vec3 v = x - p.x_p;
+    CHECK(std::abs(v(0) * p.closest.n_p(2) - v(2) * p.closest.n_p(0)) < 1e-13);
+    ++along;
+    negative += p.closest.r < 0;
+  }
+  CHECK(along >= 60);
+  CHECK(negative >= 20);
+  CHECK(unstable <= 3);  // x within ~1e-6 of a node's normal ray
+}
+
+TEST_CASE("curved normal field: the distance to a circle from its 3-node segments, against its chords",
+          "[surface][normal_field]") {
+  // Points at distance d outside an arc of radius 20 (about the curvature of a deformed contact
+  // edge over a few r0), the arc in segments of angle theta: the chords through the same nodes lie
+  // up to their sagitta rho (theta/2)^2 / 8 inside the circle; the quadratics interpolate it to
+  // O(rho theta^3) in general, O(rho theta^4) here (the middle node halfway along a circle: the
+  // error's odd terms cancel).
+  const double rho = 20, c_z = -rho;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uphi(1.2, 1.5), ud(0.2, 2.0);
+  auto worst = [&](int n, int order) {
+    const NeighbourSurface s = arc(0, c_z, rho, 1.0, 1.5707963267948966, n, order);
+    double e = 0;
+    for (int q = 0; q < 200; ++q) {
+      const double phi = uphi(rng), d = ud(rng);
+      const Vec3 x((rho + d) * std::cos(phi), 0, c_z + (rho + d) * std::sin(phi));
+      e = std::max(e, std::abs(s.project(x).closest.r - d));
+    }
+    return e;
+  };
+  const double chords_8 = worst(8, 1), curved_8 = worst(8, 2), curved_16 = worst(16, 2);
+  CAPTURE(chords_8, curved_8, curved_16);
+  const double theta = (1.5707963267948966 - 1.0) / 8, sagitta = rho * (theta / 2) * (theta / 2) / 8;
+  CHECK(chords_8 == Approx(sagitta).epsilon(0.1));  // the chords' error is their sagitta
+  CHECK(curved_8 < 1e-3 * chords_8);  // measured 1.0e-6 against 3.2e-3
+  CHECK(curved_8 / curved_16 > 12);   // measured 16.0: theta^4
+}
+
+TEST_CASE("curved normal field: r and n_p are continuous across the node of two curved segments; closest point refused",
+          "[surface][normal_field]") {
+  std::mt19937 rng(11);
+  NeighbourSurface s = bent_curve(rng, 1.0);
+  // Points just either side of the normal ray of the shared end node of segments 2 and 3
+  // (counted from the far end): both sides project onto their own segment at the same point.
+  const std::vector<double> c = s.coordinates();
+  const int node = s.element_nodes(3)[1];  // (segment 3 runs into it, segment 2 out of it)
+  REQUIRE(node == s.element_nodes(2)[0]);
+  const Vec3 y(c[2 * node], 0, c[2 * node + 1]);
+  // The node's normal: the chord from the middle before it to the middle after it, rotated outward.
+  const int from = s.element_nodes(3)[2], to = s.element_nodes(2)[2];
+  const Vec3 chord(c[2 * to] - c[2 * from], 0, c[2 * to + 1] - c[2 * from + 1]);
+  const Vec3 ray = Vec3(chord(2), 0, -chord(0)).normalized(), side(ray(2), 0, -ray(0));
+  const SurfaceProjection left = s.project(y + 0.4 * ray + 1e-9 * side), right = s.project(y + 0.4 * ray - 1e-9 * side);
+  REQUIRE(left.along_field);
+  REQUIRE(right.along_field);
+  CHECK(left.element != right.element);
+  CHECK((left.closest.n_p - right.closest.n_p).norm() < 1e-7);  // O(1e-9) times O(1) derivatives
+  CHECK(std::abs(left.closest.r - right.closest.r) < 1e-7);
+  CHECK((left.x_p - right.x_p).norm() < 1e-7);
+  CHECK_THROWS_AS(s.set_projection(NeighbourProjection::closest_point), std::invalid_argument);
+  CHECK_THROWS_AS(NeighbourSurface(SurfaceKind::quad3d, {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, {0, 1, 2, 3},
+                                   {0, 1, 2, 3}, 2),
+                  std::invalid_argument);
 }

@@ -6,8 +6,8 @@
 // and each rank rebuilds its search structure. With the current densities (MODEL.md §1) the
 // surface also carries the cell under each face, whose mean dilatation J_l the traction divides
 // by: those cells' other nodes are then gathered too, as nodes of the surface. At order 2 (the
-// axisymmetric Q2P1 mesh) the nodes include the edges' middles and the cells' centres, and each
-// 3-node contact edge enters the surface as its two chords (element/contact.hpp, AxisymEdge3).
+// axisymmetric Q2P1 mesh) the nodes include the edges' middles and the cells' centres, and the
+// surface is of curved 3-node segments (element/surface.hpp).
 #include <petscdmplex.h>
 
 #include <map>

@@ -54,16 +54,15 @@ struct AxisymEdge {
 // nodes (end 0, end 1, middle), body on the left walking from end 0 to end 1 as AxisymEdge's;
 // xi in [-1, 1] with end 0 at -1, end 1 at +1 and the middle at 0 (shape_q2.hpp's QuadraticEdge).
 // Position, tangent t = dx/dxi and area vector A = 2 pi r(xi) (t_z, -t_r) vary along the curved
-// edge; 2 dofs (r, z) per node. Its cell is the 9-node ring (18 dofs). A deformable neighbour of
-// order 2 is seen through the chords of its 3-node edges (end 0 to middle, middle to end 1:
-// NeighbourSurface's straight segments over the neighbour's nodes, surface.hpp), so a projection
-// depends on a chord's stencil (a, b, p, q) as AxisymEdge's does, and the cells under the chords
-// are the neighbour's 9-node rings.
+// edge; 2 dofs (r, z) per node. Its cell is the 9-node ring (18 dofs). A deformable neighbour is
+// of order 2 too: its curved 3-node segments (surface.hpp), onto which a point projects along
+// the normal field; the projection depends on the segment's stencil (a, b, m, p, q:
+// normal_field.hpp's CurvedFieldSegment), and the cells under the segments are 9-node rings.
 struct AxisymEdge3 {
   static constexpr int nodes = 3, dim = 2, ndof = 6;
   static constexpr int cell_nodes = 9, cell_ndof = 18;
   static constexpr SurfaceKind neighbour_kind = SurfaceKind::axisymmetric;
-  static constexpr int neighbour_nodes = 4, neighbour_ndof = 8;
+  static constexpr int neighbour_nodes = 5, neighbour_ndof = 10;
   using Nodes = Eigen::Matrix<double, 2, 3>;  // column a: (r, z) of node a
 };
 
@@ -144,8 +143,9 @@ FaceContact<AxisymEdge3> face_contact(const AxisymEdge3::Nodes& X, const AxisymE
                                       const model::RigidObstacle& obstacle, int n_gauss, Linearise linearise,
                                       PointSink* points = nullptr);
 
-// The same against a deformable neighbour surface (its cells 9-node rings, its elements the
-// chords of their edges: AxisymEdge3 above); J_l is the neighbour's (NeighbourSurface::density_at).
+// The same against a deformable neighbour surface of order 2 (AxisymEdge3 above); J_l is the
+// neighbour's (NeighbourSurface::density_at). Throws std::invalid_argument unless the surface is
+// an axisymmetric one of order 2.
 FaceContact<AxisymEdge3> face_contact(const AxisymEdge3::Nodes& X, const AxisymEdge3::Nodes& x,
                                       const ProjectedDilatation& own, const model::InteractionLaw& law,
                                       const NeighbourSurface& neighbour, int n_gauss, Linearise linearise,

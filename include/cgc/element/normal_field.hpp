@@ -40,4 +40,26 @@ bool normal_field_candidate(const Vec3& x, const NormalFieldSegment& seg, Projec
 void normal_field_derivatives(const Vec3& x, const NormalFieldSegment& seg, const ProjectionCandidate& c,
                               SurfaceProjection& p);
 
+// The same on a curved 3-node segment (the quadratic edge of a second-order surface, nodes a, b
+// at its ends and m in its middle, shape_q2.hpp's QuadraticEdge in s = (xi + 1)/2):
+//   y(s) = L_a(s) a + L_b(s) b + L_m(s) m,  n~(s) = L_a(s) n_a + L_b(s) n_b + L_m(s) n_m,
+// the node normals those of the chain of nodes ... p, a, m, b, q ... (each the chord through its
+// two neighbours rotated outward: n_a from p to m, n_m from a to b, n_b from m to q), so that
+// neighbouring segments again share their end normals and r, n_p stay continuous at the nodes.
+// n_m is the quadratic's own normal at its middle; the projection sees the curved surface, not
+// its chords, which is what a second-order surface's gap needs (its chords are O(h^2) off).
+// (x - y(s)) x n~(s) = 0 is a quartic in s: its roots in [0, 1] are found by sign changes on a
+// fine sampling, then Newton with bisection. The stencil is (a, b, m, p, q): p is the middle
+// of the segment before (a at an end), q that of the segment after (b at an end).
+struct CurvedFieldSegment {
+  Vec3 a, b, m, p, q;
+  bool a_on_axis = false, b_on_axis = false;
+};
+
+bool normal_field_candidate(const Vec3& x, const CurvedFieldSegment& seg, ProjectionCandidate& c);
+
+// Columns 2k, 2k + 1 of p.dr_dy, p.dn_dy and p.ds_dy: stencil node k in the order a, b, m, p, q.
+void normal_field_derivatives(const Vec3& x, const CurvedFieldSegment& seg, const ProjectionCandidate& c,
+                              SurfaceProjection& p);
+
 }  // namespace cgc::element

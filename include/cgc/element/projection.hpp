@@ -28,9 +28,10 @@ struct SurfaceProjection {
   Feature feature = Feature::face;
   Eigen::Vector2d xi = Eigen::Vector2d::Zero();  // local coordinates of x_p (segments: xi(0))
   // Global ids of the nodes r and n_p depend on: a quad's 4; a segment's stencil (a, b, p, q),
-  // its 2 nodes and those before and after it (normal_field.hpp; the closest point uses a, b).
-  std::array<int, 4> node_ids{};
-  int n_dofs = 0;                 // columns used below: 8 (axisymmetric) or 12 (quad3d)
+  // its 2 nodes and those before and after it (normal_field.hpp; the closest point uses a, b);
+  // a curved 3-node segment's (a, b, m, p, q).
+  std::array<int, 5> node_ids{};
+  int n_dofs = 0;                 // columns used below: 8 (segment), 10 (curved segment) or 12 (quad3d)
   // Derivatives in the element's node coordinates, node-major: column d*a + c is component c of
   // node a, with d = 2 components (r, z) per node (axisymmetric) or 3 (x, y, z) (quad3d).
   Eigen::Matrix<double, 1, 12> dr_dy = Eigen::Matrix<double, 1, 12>::Zero();
@@ -56,6 +57,7 @@ struct ProjectionCandidate {
   // Along the normal field (normal_field.hpp): the closest point taken where x lies outside
   // every segment's wedge of normals (beyond a surface's end); any candidate on the field wins.
   bool off_field = false;
+  int chord = -1;  // a curved segment's closest point off the field: on its chord a-m (0) or m-b (1)
 };
 
 // A quad's nodes, counterclockwise seen from outside.

@@ -7,7 +7,9 @@
 //
 // Element kinds and orientation:
 //  - axisymmetric: straight 2-node segments in the (r, z) half-plane, nodes ordered so that the body
-//    lies to the left walking from node 0 to node 1; outward normal n = (t_z, -t_r)/|t|.
+//    lies to the left walking from node 0 to node 1; outward normal n = (t_z, -t_r)/|t|. At order
+//    2 curved 3-node segments (node 0, node 1, the middle: the quadratic edges of Q2P1 rings),
+//    which project along the normal field only (normal_field.hpp's CurvedFieldSegment).
 //    Points and vectors are embedded in 3D as (r, 0, z): the meridian plane y = 0 of a frame whose
 //    z axis is the symmetry axis, so obstacles written for 3D scenes serve unchanged.
 //  - quad3d: bilinear 4-node quadrilaterals, nodes counterclockwise seen from outside (local
@@ -67,13 +69,15 @@ class NeighbourSurface {
 public:
   // coords: dofs_per_node() values per node ((r, z) or (x, y, z)) in the same layout as the
   // derivative columns; connectivity: nodes_per_element() local node indices per element, oriented
-  // as above; global_ids: one per node. Throws std::invalid_argument on inconsistent input.
+  // as above; global_ids: one per node; order 2: curved 3-node segments (axisymmetric only).
+  // Throws std::invalid_argument on inconsistent input.
   NeighbourSurface(SurfaceKind kind, std::vector<double> coords, std::vector<int> connectivity,
-                   std::vector<int> global_ids);
+                   std::vector<int> global_ids, int order = 1);
 
   SurfaceKind kind() const { return kind_; }
   int dofs_per_node() const { return kind_ == SurfaceKind::axisymmetric ? 2 : 3; }
-  int nodes_per_element() const { return kind_ == SurfaceKind::axisymmetric ? 2 : 4; }
+  int nodes_per_element() const { return kind_ == SurfaceKind::axisymmetric ? (order_ == 2 ? 3 : 2) : 4; }
+  int order() const { return order_; }
   int n_nodes() const { return static_cast<int>(nodes_.size()); }
   int n_elements() const { return static_cast<int>(elements_.size()); }
   const std::vector<double>& coordinates() const { return coords_; }
@@ -100,8 +104,9 @@ public:
   // J_l at the projection s (see NeighbourDensity); J = 1 and no cells without cells.
   NeighbourDensity density_at(const SurfaceProjection& s) const;
 
-  // How points project (closest_point unless set). Throws std::invalid_argument for
-  // normal_field on a quad3d surface.
+  // How points project (closest_point unless set; order 2: normal_field). Throws
+  // std::invalid_argument for normal_field on a quad3d surface and for closest_point at order 2
+  // (the closest point on curved segments is not built).
   void set_projection(NeighbourProjection projection);
   NeighbourProjection projection() const { return projection_; }
 
@@ -133,7 +138,11 @@ private:
   Candidate candidate(const Vec3& x, int e) const;
   void link_segments();
   NormalFieldSegment field_segment(int e) const;
-  std::array<int, 4> stencil(int e) const;  // local nodes a, b, p, q of segment e
+  CurvedFieldSegment curved_segment(int e) const;
+  // Local nodes of segment e's stencil: a, b, p, q (-1 after); order 2: a, b, m, p, q.
+  std::array<int, 5> stencil(int e) const;
+  Candidate chord_candidate(const Vec3& x, int e) const;
+  void chord_derivatives(const Vec3& x, const Candidate& c, SurfaceProjection& p) const;
   void consider(const Vec3& x, int e, double limit2, std::optional<Candidate>& best) const;
   void visit_cell(const Vec3& x, const std::array<int, 3>& ijk, double limit2, int skip,
                   std::optional<Candidate>& best) const;
@@ -143,6 +152,7 @@ private:
   void measure_cells();
 
   SurfaceKind kind_;
+  int order_ = 1;
   std::vector<double> coords_;
   std::vector<Vec3> nodes_;  // embedded current positions
   std::vector<std::array<int, 4>> elements_;
