@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Element order against cost on the sphere at a rigid flat: Q1P0 and Q2P1 over mesh sizes.
+"""Element order against cost on the sphere: Q1P0 and Q2P1 over mesh sizes.
 
-Runs apps/sphere (data/sphere.yaml with -rigid_flat) at order 1 and 2 on a sequence of mesh
+Runs apps/sphere (data/sphere.yaml, at the rigid flat or two bodies) at order 1 and 2 on a sequence of mesh
 sizes h for each model, reads summary.json and writes bench/results/sphere_order.{csv,md} and
 the speed-versus-error plot bench/results/sphere_order.png. The error of each run is taken
 against the finest order-2 run of the same model (named in the table): discretisation only.
@@ -11,8 +11,10 @@ Models: "reduced" (-E2 1e12 -nu1 0: an E = 1, nu = 0 hemisphere on a rigid flat,
 issue 19's table, on the graded tensor mesh), "reduced_refined" (the same on the refined mesh,
 -fine_depth 3: its errors against the graded mesh's finest order-2 run), "reduced_refdens" (the same with the reference densities, J_k = 1: what the
 cell-mean density factor costs each order) and "rubber" (nu = 0.499 on the rigid flat of the
-same E*).
-Usage: bench/sphere_order.py [--build build] [--ranks 1] [--models reduced,reduced_refined,reduced_refdens,rubber] [--quick] [--from-csv]
+same E*); "two_bodies" (the default scene: two deformable bodies, nu = 0.499, the refined mesh,
+the normal field; at order 2 each body's 3-node faces against the other's curved segments) and
+"two_bodies_nu0" (the same at nu = 0).
+Usage: bench/sphere_order.py [--build build] [--ranks 1] [--models reduced,reduced_refined,reduced_refdens,rubber,two_bodies,two_bodies_nu0] [--quick] [--from-csv]
 """
 import argparse
 import csv
@@ -32,11 +34,16 @@ GRADED = ["-fine_depth", "0"]
 MODELS = [("reduced", ["-rigid_flat", "-E2", "1e12", "-nu1", "0"] + GRADED),
           ("reduced_refined", ["-rigid_flat", "-E2", "1e12", "-nu1", "0", "-fine_depth", "3"]),
           ("reduced_refdens", ["-rigid_flat", "-E2", "1e12", "-nu1", "0", "-densities", "reference"] + GRADED),
-          ("rubber", ["-rigid_flat"] + GRADED)]
+          ("rubber", ["-rigid_flat"] + GRADED),
+          ("two_bodies", []),
+          ("two_bodies_nu0", ["-nu1", "0", "-nu2", "0"])]
 # A model whose errors are taken against another's finest order-2 run: the refined mesh against
 # the graded one's, an independent mesh family.
 REFERENCE = {"reduced_refined": "reduced"}
 SIZES = {1: [1.0, 0.5, 0.25, 0.125], 2: [2.0, 1.0, 0.5, 0.25]}
+# The two-body scenes have twice the dofs of the rigid flat's at each h: one level less.
+MODEL_SIZES = {"two_bodies": {1: [1.0, 0.5, 0.25], 2: [2.0, 1.0, 0.5]},
+               "two_bodies_nu0": {1: [1.0, 0.5, 0.25], 2: [2.0, 1.0, 0.5]}}
 # The least load located between states (to 1e-3 r0 in u), not the least sampled state: the
 # states lie ~0.004 R0 apart at the pull-off, where the sampled least load scatters by ~1 %.
 LOCATE = ["-minimum_du", "1e-3"]
@@ -48,7 +55,7 @@ def measure(build, ranks, quick, models):
     for model, opts in MODELS:
         if model not in models:
             continue
-        for order, hs in SIZES.items():
+        for order, hs in MODEL_SIZES.get(model, SIZES).items():
             for h in (hs[:2] if quick else hs):
                 out = os.path.join("/tmp", "cgc_order", f"{model}_q{order}_h{h}")
                 s = run_app(build, "sphere", out, opts + LOCATE + ["-order", str(order), "-h", str(h)], ranks=ranks,

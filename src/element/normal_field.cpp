@@ -10,7 +10,6 @@ namespace {
 
 using Vec2 = Eigen::Vector2d;
 using Mat2 = Eigen::Matrix2d;
-using Row10 = Eigen::Matrix<double, 1, 10>;
 using Mat2x10 = Eigen::Matrix<double, 2, 10>;
 
 Vec2 in_plane(const Vec3& v) { return {v(0), v(2)}; }
@@ -76,6 +75,21 @@ int unit_roots(double c0, double c1, double c2, std::array<double, 2>& s) {
   return n;
 }
 
+// The field's point y(s) of x (v = x - y, n~(s) = nt) as the face candidate c, if c holds none
+// yet (found false) or a farther one and n~ does not vanish; whether c holds one now.
+bool offer(double s, const Vec2& v, const Vec2& nt, const Vec2& y, bool found, ProjectionCandidate& c) {
+  if (!(nt.squaredNorm() > 0) || (found && v.squaredNorm() >= c.dist2)) return found;
+  c.feature = Feature::face;
+  c.a = 0;
+  c.b = 1;
+  c.s = s;
+  c.xi = Eigen::Vector2d(2 * s - 1, 0);
+  c.x_p = embed(y);
+  c.dist2 = v.squaredNorm();
+  c.cos = v.dot(nt) >= 0 ? 1.0 : -1.0;
+  return true;
+}
+
 }  // namespace
 
 bool normal_field_candidate(const Vec3& x3, const NormalFieldSegment& seg, ProjectionCandidate& c) {
@@ -86,18 +100,8 @@ bool normal_field_candidate(const Vec3& x3, const NormalFieldSegment& seg, Proje
   bool found = false;
   for (int i = 0; i < n; ++i) {
     const double s = roots[i];
-    const Vec2 y = g.a + s * d, v = x - y, nt = g.na.n + s * m;
-    if (!(nt.squaredNorm() > 0)) continue;
-    if (found && v.squaredNorm() >= c.dist2) continue;
-    found = true;
-    c.feature = Feature::face;
-    c.a = 0;
-    c.b = 1;
-    c.s = s;
-    c.xi = Eigen::Vector2d(2 * s - 1, 0);
-    c.x_p = embed(y);
-    c.dist2 = v.squaredNorm();
-    c.cos = v.dot(nt) >= 0 ? 1.0 : -1.0;
+    const Vec2 y = g.a + s * d;
+    found = offer(s, x - y, g.na.n + s * m, y, found, c);
   }
   return found;
 }
@@ -235,17 +239,7 @@ bool normal_field_candidate(const Vec3& x3, const CurvedFieldSegment& seg, Proje
   auto take = [&](double s) {
     s = std::clamp(s, 0.0, 1.0);
     const CurvedPoint q = curved_point(g, x, s);
-    if (!(q.nt.squaredNorm() > 0)) return;
-    if (found && q.v.squaredNorm() >= c.dist2) return;
-    found = true;
-    c.feature = Feature::face;
-    c.a = 0;
-    c.b = 1;
-    c.s = s;
-    c.xi = Eigen::Vector2d(2 * s - 1, 0);
-    c.x_p = embed(x - q.v);
-    c.dist2 = q.v.squaredNorm();
-    c.cos = q.v.dot(q.nt) >= 0 ? 1.0 : -1.0;
+    found = offer(s, q.v, q.nt, x - q.v, found, c);
   };
   double s0 = at(0), f0 = field_residual(curved_point(g, x, s0));
   if (f0 == 0) take(s0);

@@ -107,6 +107,22 @@ cgc::scene::SphereSceneOptions reduced_sphere(cgc::element::Kinematics kin) {
   return o;
 }
 
+// The two-body sphere at order 2: both bodies of Q2P1 rings, each 3-node face against the other's
+// curved 3-node segments along their normal field (element/contact.hpp, AxisymEdge3), with the
+// current densities (J_k pointwise, J_l the neighbour cells' means).
+cgc::scene::SphereSceneOptions two_q2_bodies() {
+  cgc::scene::SphereSceneOptions o;
+  o.order = 2;
+  o.mesh.h = 2.0;
+  o.mesh.fine_extent = 0.3;
+  o.mesh.growth = 1.4;
+  o.quadrature = 4;
+  o.cutoff = 6.0;
+  o.mesh.R = o.R();
+  o.validate();
+  return o;
+}
+
 // Moves the sphere's surface through the law's range (a few r0 over the contact zone) and
 // stretches it by a few per cent, so that J_k != 1.
 const cgc_test::SmoothField sphere_field{0.4, {0.09, 0, 0.05}, {0.13, 0, -0.07}};
@@ -149,71 +165,32 @@ TEST_CASE("order 2: 2 ranks assemble what 1 rank does") {
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
   if (size == 1) return;  // run under mpirun -n 2: rank 0 alone is the 1-rank reference
-  const auto o = reduced_sphere(cgc::element::Kinematics::finite);
-  double serial[2] = {0, 0};
-  if (rank == 0) std::tie(serial[0], serial[1]) = residual_and_load(PETSC_COMM_SELF, o, -0.8);
-  MPI_Bcast(serial, 2, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
-  const auto [norm, P] = residual_and_load(PETSC_COMM_WORLD, o, -0.8);
-  CAPTURE(norm, P, serial[0], serial[1]);
-  // The same sums in another order: roundoff, ~1e-15 relative.
-  CHECK(norm == Approx(serial[0]).epsilon(1e-12));
-  CHECK(P == Approx(serial[1]).epsilon(1e-12));
-  CHECK(P != 0.0);
-}
-
-namespace {
-
-// The two-body sphere at order 2: both bodies of Q2P1 rings, each 3-node face against the other's
-// curved 3-node segments along their normal field (element/contact.hpp, AxisymEdge3), with the
-// current densities (J_k pointwise, J_l the neighbour cells' means).
-cgc::scene::SphereSceneOptions two_q2_bodies(cgc::element::NeighbourProjection projection) {
-  cgc::scene::SphereSceneOptions o;
-  o.order = 2;
-  o.mesh.h = 2.0;
-  o.mesh.fine_extent = 0.3;
-  o.mesh.growth = 1.4;
-  o.quadrature = 4;
-  o.projection = projection;
-  o.cutoff = 6.0;
-  o.mesh.R = o.R();
-  o.validate();
-  return o;
-}
-
-}  // namespace
-
-TEST_CASE("order 2 with two deformable bodies: the Jacobian is the residual's derivative") {
-  using cgc::element::NeighbourProjection;
-  {
-    const NeighbourProjection pr = NeighbourProjection::normal_field;  // (order 2 projects so only)
-    std::unique_ptr<cgc::assembly::Problem> p;
-    REQUIRE(cgc::scene::make_sphere_problem(PETSC_COMM_WORLD, two_q2_bodies(pr), &p) == 0);
-    // At u = -0.8 r0 the poles are 0.8 r0 apart, in the law's tensile range; the field moves
-    // both surfaces by a few 0.1 r0 and stretches them (J_k, J_l != 1).
-    const auto [err, err_u] = cgc_test::jacobian_error(PETSC_COMM_WORLD, p.get(), -0.8, sphere_field);
-    CAPTURE(static_cast<int>(pr), err, err_u);
-    // Central differences with h = 1e-5 (jacobian_fd.hpp): truncation and roundoff ~1e-9 of |J v|
-    // (measured 6.7e-9). Dropping the coupling to the neighbour's nodes leaves 3.2e-5, the
-    // neighbour cells' J_l terms 4.7e-6, the face's own pointwise J_k terms 5.3e-6, the middle
-    // node's normal in the curved segments' field 5.2e-6: each term checked is well above it.
-    CHECK(err < 1e-7);
-    CHECK(err_u < 1e-7);
+  for (const auto& o : {reduced_sphere(cgc::element::Kinematics::finite),
+                        two_q2_bodies()}) {
+    double serial[2] = {0, 0};
+    if (rank == 0) std::tie(serial[0], serial[1]) = residual_and_load(PETSC_COMM_SELF, o, -0.8);
+    MPI_Bcast(serial, 2, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+    const auto [norm, P] = residual_and_load(PETSC_COMM_WORLD, o, -0.8);
+    CAPTURE(o.rigid_flat, norm, P, serial[0], serial[1]);
+    // The same sums in another order (two bodies: the neighbour's surface gathered from both
+    // ranks): roundoff, ~1e-15 relative.
+    CHECK(norm == Approx(serial[0]).epsilon(1e-12));
+    CHECK(P == Approx(serial[1]).epsilon(1e-12));
+    CHECK(P != 0.0);
   }
 }
 
-TEST_CASE("order 2 with two deformable bodies: 2 ranks assemble what 1 rank does") {
-  PetscMPIInt rank, size;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  MPI_Comm_size(PETSC_COMM_WORLD, &size);
-  if (size == 1) return;  // run under mpirun -n 2: rank 0 alone is the 1-rank reference
-  const auto o = two_q2_bodies(cgc::element::NeighbourProjection::normal_field);
-  double serial[2] = {0, 0};
-  if (rank == 0) std::tie(serial[0], serial[1]) = residual_and_load(PETSC_COMM_SELF, o, -0.8);
-  MPI_Bcast(serial, 2, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
-  const auto [norm, P] = residual_and_load(PETSC_COMM_WORLD, o, -0.8);
-  CAPTURE(norm, P, serial[0], serial[1]);
-  // The same sums in another order (the neighbour's surface gathered from both ranks): roundoff.
-  CHECK(norm == Approx(serial[0]).epsilon(1e-12));
-  CHECK(P == Approx(serial[1]).epsilon(1e-12));
-  CHECK(P != 0.0);
+TEST_CASE("order 2 with two deformable bodies: the Jacobian is the residual's derivative") {
+  std::unique_ptr<cgc::assembly::Problem> p;
+  REQUIRE(cgc::scene::make_sphere_problem(PETSC_COMM_WORLD, two_q2_bodies(), &p) == 0);
+  // At u = -0.8 r0 the poles are 0.8 r0 apart, in the law's tensile range; the field moves
+  // both surfaces by a few 0.1 r0 and stretches them (J_k, J_l != 1).
+  const auto [err, err_u] = cgc_test::jacobian_error(PETSC_COMM_WORLD, p.get(), -0.8, sphere_field);
+  CAPTURE(err, err_u);
+  // Central differences with h = 1e-5 (jacobian_fd.hpp): truncation and roundoff ~1e-9 of |J v|
+  // (measured 6.7e-9). Dropping the coupling to the neighbour's nodes leaves 3.2e-5, the
+  // neighbour cells' J_l terms 4.7e-6, the face's own pointwise J_k terms 5.3e-6, the middle
+  // node's normal in the curved segments' field 5.2e-6: each term checked is well above it.
+  CHECK(err < 1e-7);
+  CHECK(err_u < 1e-7);
 }

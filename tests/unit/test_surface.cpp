@@ -309,31 +309,34 @@ TEST_CASE("surface: at a concave kink n_p jumps by the kink angle on the bisecto
   CHECK(left.closest.r == Approx(right.closest.r).margin(1e-8));  // r itself stays continuous
 }
 
-TEST_CASE("normal field: projection derivatives match central FD on a bent polyline", "[surface][normal_field]") {
-  const unsigned seed = GENERATE(4u, 5u, 6u);
-  CAPTURE(seed);
-  std::mt19937 rng(seed);
-  NeighbourSurface s = bent_line(rng, 0.0);  // from the axis: its node's normal is the mirrored surface's
-  s.set_projection(NeighbourProjection::normal_field);
-  std::uniform_real_distribution<double> ur(0.0, 3.4), uz(-0.6, 0.6);
+namespace {
+
+struct FieldSweep {
   int along = 0, unstable = 0, negative = 0;
-  double worst_dx = 0, worst_dy = 0, worst_ds = 0;
+};
+
+// 150 random points over the surface (r in [0, 3.4], z in [-0.6, 0.6]): each that projects along
+// the field, not within 0.05 of it, has its r, n_p and s derivatives checked against central
+// differences of the given step, and x - x_p along n_p (the defining condition).
+FieldSweep check_field_derivatives(NeighbourSurface& s, std::mt19937& rng, double step) {
+  std::uniform_real_distribution<double> ur(0.0, 3.4), uz(-0.6, 0.6);
+  FieldSweep out;
   for (int q = 0; q < 150; ++q) {
     const Vec3 x(ur(rng), 0.0, uz(rng));
     const SurfaceProjection p = s.project(x);
     if (!p.along_field || std::abs(p.closest.r) < 0.05) continue;
-    const FdResult fd = fd_check(s, x, p);
+    const FdResult fd = fd_check(s, x, p, step);
     if (!fd.stable) {
-      ++unstable;
+      ++out.unstable;
       continue;
     }
     // ds/dx by FD (s is what J_l is interpolated with).
     Eigen::Vector2d ds_num;
     for (int k = 0; k < 2; ++k) {
       Vec3 xp = x, xm = x;
-      xp(2 * k) += fd_h;
-      xm(2 * k) -= fd_h;
-      ds_num(k) = (s.project(xp).s - s.project(xm).s) / (2 * fd_h);
+      xp(2 * k) += step;
+      xm(2 * k) -= step;
+      ds_num(k) = (s.project(xp).s - s.project(xm).s) / (2 * step);
     }
     const double err_ds = (Eigen::Vector2d(p.ds_dx(0), p.ds_dx(2)) - ds_num).cwiseAbs().maxCoeff() /
                           std::max(1.0, ds_num.cwiseAbs().maxCoeff());
@@ -343,16 +346,26 @@ TEST_CASE("normal field: projection derivatives match central FD on a bent polyl
     CHECK(err_ds < fd_tol);
     CHECK(p.closest.n_p(1) == 0.0);
     CHECK(std::abs(p.closest.n_p.norm() - 1) < 1e-14);
-    worst_dx = std::max(worst_dx, fd.err_dx);
-    worst_dy = std::max(worst_dy, fd.err_dy);
-    worst_ds = std::max(worst_ds, err_ds);
-    ++along;
-    negative += p.closest.r < 0;
+    const Vec3 v = x - p.x_p;  // to the root finder's roundoff
+    CHECK(std::abs(v(0) * p.closest.n_p(2) - v(2) * p.closest.n_p(0)) < 1e-13);
+    ++out.along;
+    out.negative += p.closest.r < 0;
   }
-  CAPTURE(worst_dx, worst_dy, worst_ds);
-  CHECK(along >= 60);
-  CHECK(negative >= 20);
-  CHECK(unstable <= 3);  // x within ~1e-6 of a node's normal ray
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("normal field: projection derivatives match central FD on a bent polyline", "[surface][normal_field]") {
+  const unsigned seed = GENERATE(4u, 5u, 6u);
+  CAPTURE(seed);
+  std::mt19937 rng(seed);
+  NeighbourSurface s = bent_line(rng, 0.0);  // from the axis: its node's normal is the mirrored surface's
+  s.set_projection(NeighbourProjection::normal_field);
+  const FieldSweep sweep = check_field_derivatives(s, rng, fd_h);
+  CHECK(sweep.along >= 60);
+  CHECK(sweep.negative >= 20);
+  CHECK(sweep.unstable <= 3);  // x within ~1e-6 of a node's normal ray
 }
 
 TEST_CASE("normal field: r, n_p and J_l are continuous across a concave node, where the closest point's n_p jumps",
@@ -553,51 +566,19 @@ NeighbourSurface arc(double c_r, double c_z, double rho, double phi0, double phi
 
 TEST_CASE("curved normal field: projection derivatives match central FD on bent 3-node segments",
           "[surface][normal_field]") {
-  // The quadratics' higher derivatives make the FD truncation larger than on straight segments:
-  // measured 1.1e-5 at a step of 1e-5 and 1.1e-7 at 1e-6 (h^2), so a step of 2e-7 (truncation
-  // ~5e-9, roundoff eps |f| / h ~5e-9) and the same bound.
-  constexpr double step = 2e-7;
   const unsigned seed = GENERATE(4u, 5u, 6u);
   CAPTURE(seed);
   std::mt19937 rng(seed);
   NeighbourSurface s = bent_curve(rng, 0.0);  // from the axis, as the straight test's
   REQUIRE(s.order() == 2);
   REQUIRE(s.projection() == NeighbourProjection::normal_field);
-  std::uniform_real_distribution<double> ur(0.0, 3.4), uz(-0.6, 0.6);
-  int along = 0, unstable = 0, negative = 0;
-  for (int q = 0; q < 150; ++q) {
-    const Vec3 x(ur(rng), 0.0, uz(rng));
-    const SurfaceProjection p = s.project(x);
-    if (!p.along_field || std::abs(p.closest.r) < 0.05) continue;
-    REQUIRE(p.n_dofs == 10);
-    const FdResult fd = fd_check(s, x, p, step);
-    if (!fd.stable) {
-      ++unstable;
-      continue;
-    }
-    Eigen::Vector2d ds_num;
-    for (int k = 0; k < 2; ++k) {
-      Vec3 xp = x, xm = x;
-      xp(2 * k) += step;
-      xm(2 * k) -= step;
-      ds_num(k) = (s.project(xp).s - s.project(xm).s) / (2 * step);
-    }
-    const double err_ds = (Eigen::Vector2d(p.ds_dx(0), p.ds_dx(2)) - ds_num).cwiseAbs().maxCoeff() /
-                          std::max(1.0, ds_num.cwiseAbs().maxCoeff());
-    CAPTURE(x.transpose(), p.element, p.s, p.closest.r);
-    CHECK(fd.err_dx < fd_tol);
-    CHECK(fd.err_dy < fd_tol);
-    CHECK(err_ds < fd_tol);
-    CHECK(std::abs(p.closest.n_p.norm() - 1) < 1e-14);
-    // x - x_p lies along n_p: the defining condition, to the root finder's roundoff.
-    const Vec3 v = x - p.x_p;
-    CHECK(std::abs(v(0) * p.closest.n_p(2) - v(2) * p.closest.n_p(0)) < 1e-13);
-    ++along;
-    negative += p.closest.r < 0;
-  }
-  CHECK(along >= 60);
-  CHECK(negative >= 20);
-  CHECK(unstable <= 3);  // x within ~1e-6 of a node's normal ray
+  // The quadratics' higher derivatives make the FD truncation larger than on straight segments:
+  // measured 1.1e-5 at a step of 1e-5 and 1.1e-7 at 1e-6 (h^2), so a step of 2e-7 (truncation
+  // ~5e-9, roundoff eps |f| / h ~5e-9) and the same bound.
+  const FieldSweep sweep = check_field_derivatives(s, rng, 2e-7);
+  CHECK(sweep.along >= 60);
+  CHECK(sweep.negative >= 20);
+  CHECK(sweep.unstable <= 3);
 }
 
 TEST_CASE("curved normal field: the distance to a circle from its 3-node segments, against its chords",
