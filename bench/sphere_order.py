@@ -74,6 +74,17 @@ def relative(x, ref):
     return abs(x - ref) / abs(ref) if x is not None and ref is not None else None
 
 
+# The load-control pull-off's limit where a study has one, an independent reference (the finest
+# run of an order is not: it sits inside the sequence it judges): docs/validation.md, "The
+# refined sphere meshes" (the refined Q2P1 sequence's extrapolation), "The projection onto the
+# neighbour" (the graded Q1P0 meshes' Richardson limit); at nu = 0 with two bodies this study's
+# own Q1P0 sequence h = 1, 0.5, 0.25 extrapolated at its observed order 1.19 (Q2P1's h = 2, 1,
+# 0.5 gives -6.911e-3, order 1.13: that limit is uncertain by 0.2 %).
+LIMITS = {"reduced_refined": (-7.5427e-3, "refined Q2P1 limit"),
+          "two_bodies": (-7.7543e-3, "graded Q1P0 limit"),
+          "two_bodies_nu0": (-6.9268e-3, "Q1P0 Richardson, +-0.2 %")}
+
+
 def add_errors(rows):
     for model, _ in MODELS:
         mine = [r for r in rows if r["model"] == model]
@@ -81,9 +92,10 @@ def add_errors(rows):
             continue
         of = REFERENCE.get(model, model)
         ref = min((r for r in rows if r["model"] == of and r["order"] == 2), key=lambda r: r["h"])
+        limit, named = LIMITS.get(model, (ref["P_lc"], f"{of} order 2 h={ref['h']}"))
         for r in mine:
-            r["reference"] = f"{of} order 2 h={ref['h']}"
-            r["err_lc"] = relative(r["P_lc"], ref["P_lc"])
+            r["reference"] = f"load ctrl: {named}; displ. ctrl: {of} order 2 h={ref['h']}"
+            r["err_lc"] = relative(r["P_lc"], limit)
             r["err_dc"] = relative(r["P_dc"], ref["P_dc"])
 
 
@@ -94,31 +106,43 @@ def fmt(x, spec):
 def write_table(rows, ranks):
     with open(os.path.join(HERE, "results", "sphere_order.md"), "w") as f:
         f.write(f"`bench/sphere_order.py --ranks {ranks}`. Pull-off forces (load control, and displacement control "
-                "located between states) and their differences from the finest order-2 mesh of the same model "
+                "located between states) and their differences from the model's limit where one is known "
+                "(load control: the reference column), else from the finest order-2 mesh of the same model "
                 "(errors only where that has converged: docs/validation.md, 'Q2P1 in the scenes'); "
-                "walls on this machine, beside nothing else only if it was quiet.\n\n")
+                "walls on this machine, beside nothing else only if it was quiet (the two-body rows: beside "
+                "two 1-rank matrix jobs, indicative).\n\n")
         f.write("| model | order | h [r0] | dofs | states | Newton | wall [s] | P_c load ctrl [E R0^2] | err | "
-                "P_c displ. ctrl | err |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+                "P_c displ. ctrl | err | reference |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
             f.write(f"| {r['model']} | {int(r['order'])} | {r['h']} | {int(r['dofs'])} | {int(r['steps'])} | "
                     f"{int(r['newton'])} | {float(r['wall']):.1f} | {fmt(r['P_lc'], '.6e')} | {fmt(r['err_lc'], '.1e')} | "
-                    f"{fmt(r['P_dc'], '.6e')} | {fmt(r['err_dc'], '.1e')} |\n")
+                    f"{fmt(r['P_dc'], '.6e')} | {fmt(r['err_dc'], '.1e')} | {r['reference']} |\n")
+
+
+# The models on the refined meshes (the default since issue 19) go into the plot.
+PLOTTED = ["reduced_refined", "two_bodies", "two_bodies_nu0"]
 
 
 def plot(rows, ranks):
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    for model, _ in MODELS:
-        for order in SIZES:
-            pts = [r for r in rows if r["model"] == model and r["order"] == order and r["err_dc"]]
-            if pts:
-                ax.loglog([r["wall"] for r in pts], [r["err_dc"] for r in pts], "o-" if order == 1 else "s--",
-                          label=f"{model}, {'Q1P0' if order == 1 else 'Q2P1'}")
+    """The load-control pull-off's error against the wall (left) and the dofs (right, the count
+    that does not depend on the machine), each plotted model with both orders."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    for model in PLOTTED:
+        for order in (1, 2):
+            pts = [r for r in rows if r["model"] == model and r["order"] == order and r["err_lc"]]
+            if not pts:
+                continue
+            style, label = ("o-" if order == 1 else "s--"), f"{model}, {'Q1P0' if order == 1 else 'Q2P1'}"
+            for ax, key in zip(axes, ("wall", "dofs")):
+                line, = ax.loglog([r[key] for r in pts], [r["err_lc"] for r in pts], style, label=label)
                 for r in pts:
-                    ax.annotate(f"h={r['h']}", (r["wall"], r["err_dc"]), fontsize=7)
-    ax.set_xlabel(f"wall time [s] ({ranks} rank{'s' if ranks > 1 else ''})")
-    ax.set_ylabel("pull-off (displacement control): error vs finest Q2P1")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+                    ax.annotate(f"h={r['h']}", (r[key], r["err_lc"]), fontsize=6, color=line.get_color())
+    axes[0].set_xlabel(f"wall time [s] ({ranks} rank{'s' if ranks > 1 else ''})")
+    axes[1].set_xlabel("dofs")
+    axes[0].set_ylabel("pull-off (load control): error vs the model's limit")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    axes[1].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(HERE, "results", "sphere_order.png"), dpi=120)
 
@@ -142,11 +166,11 @@ def main():
         models = a.models.split(",")
         rows = [r for r in rows if r["model"] not in models] + measure(a.build, a.ranks, a.quick, models)
         rows.sort(key=lambda r: ([m for m, _ in MODELS].index(r["model"]), r["order"], -r["h"]))
-        add_errors(rows)
-        with open(path, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=KEYS, extrasaction="ignore")
-            w.writeheader()
-            w.writerows(rows)
+    add_errors(rows)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=KEYS, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
     write_table(rows, a.ranks)
     plot(rows, a.ranks)
     print("wrote bench/results/sphere_order.{csv,md,png}")
