@@ -270,12 +270,16 @@ def main():
     ap.add_argument("--only", default="", help="the cases whose name holds this")
     ap.add_argument("--skip", default="", help="not the cases whose name holds this (parts side by side)")
     ap.add_argument("--ranks", type=int, default=2)
-    ap.add_argument("--timeout", type=float, default=0, help="seconds per case before SIGUSR1 (0: tiny 120, matrix 1800)")
+    ap.add_argument("--timeout", type=float, default=0, help="seconds per case before SIGUSR1 (0: tiny 600, matrix 1800)")
     ap.add_argument("--work", default="")
     ap.add_argument("--rerun", action="store_true", help="run cases already in hard_cases.json again")
     a = ap.parse_args()
     tiny = a.set == "tiny"
-    timeout = a.timeout or (120 if tiny else 1800)
+    # A tiny case takes seconds to a minute on an idle machine; its limit only catches a run that
+    # never ends (a loop at a record target did once), so it is set for a loaded, slow machine of
+    # the kind (2 cores shared with other jobs, 3-4x slower ones exist): the two-body case took
+    # 121 s beside two other jobs and a 2-rank suite, and hit the 120 s it had.
+    timeout = a.timeout or (600 if tiny else 1800)
     work = a.work or (os.path.join("/tmp", "cgc_hard") if not tiny else os.path.join(os.getcwd(), "hard_cases"))
     cases = tiny_set() if tiny else matrix_set()
     judged = {} if tiny else read_judged()

@@ -177,4 +177,4 @@ add_test(NAME "hard cases: each tiny case completes or stops with a diagnosis, k
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/hard_cases.py --build ${PROJECT_BINARY_DIR}
                  --set tiny --work ${CMAKE_CURRENT_BINARY_DIR}/hard_cases)
 set_tests_properties("hard cases: each tiny case completes or stops with a diagnosis, keeping its curve" PROPERTIES
-                     TIMEOUT 900 ENVIRONMENT "${CGC_MPI_ENVIRONMENT}")
+                     TIMEOUT 2400 ENVIRONMENT "${CGC_MPI_ENVIRONMENT}")
