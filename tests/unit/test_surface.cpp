@@ -635,3 +635,30 @@ TEST_CASE("curved normal field: r and n_p are continuous across the node of two 
                                    {0, 1, 2, 3}, 2),
                   std::invalid_argument);
 }
+
+TEST_CASE("curved normal field: beyond the surface's end the chords' closest point, its derivatives against FD",
+          "[surface][normal_field]") {
+  std::mt19937 rng(13);
+  NeighbourSurface s = bent_curve(rng, 1.0);  // r in [1, 4]
+  // Beyond either end: r > 4 meets the first chord (a-m) of the segment there, r < 1 the second
+  // (m-b) of the other end's, so both chords' columns are checked.
+  std::uniform_real_distribution<double> far(4.3, 5.0), near(0.1, 0.7), uz(-0.6, 0.6);
+  int off = 0, unstable = 0;
+  for (int q = 0; q < 120; ++q) {
+    const Vec3 x(q % 2 ? far(rng) : near(rng), 0.0, uz(rng));
+    const SurfaceProjection p = s.project(x);
+    if (p.along_field) continue;
+    ++off;
+    const FdResult fd = fd_check(s, x, p);  // a straight chord: the straight segments' step and bound
+    if (!fd.stable) {
+      ++unstable;
+      continue;
+    }
+    CAPTURE(x.transpose(), p.element, static_cast<int>(p.feature), p.closest.r);
+    CHECK(fd.err_dx < fd_tol);
+    CHECK(fd.err_dy < fd_tol);
+    CHECK(std::abs(p.closest.r) == Approx((x - p.x_p).norm()).epsilon(1e-12));
+  }
+  CHECK(off >= 60);
+  CHECK(unstable <= 3);
+}
