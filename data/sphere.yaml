@@ -24,5 +24,6 @@ u_start: -5.0        # first approach, r0 (apart, before the jump-in)
 ds_max: 0.25
 predictor: quadratic  # or tangent, the path control before issue 19
 residual_floor: true # Newton converged at the roundoff floor (false: at -snes_atol only)
+corrector_atol: 1e-5 # the trace's correctors converge at this residual, E r0^2 (other solves at -snes_atol, 1e-8): the pull-off as at 1e-8 to 1e-8 (bench/results/path_control.md)
 partitioner: metis
 output_dir: results/sphere

@@ -97,6 +97,7 @@ cgc_refusal_test(indent mesh_over_memory_limit "over -memory_limit 0.1 GB" "-ind
 cgc_refusal_test(indent non_numeric_gamma_w "-gamma_w: Input string ten has no numeric value" "-gamma_w|ten")
 cgc_refusal_test(indent unreadable_options_file "Unable to open YAML option file" "-options_file|missing.yaml")
 cgc_refusal_test(indent resume_without_checkpoint "cannot read the checkpoint" "-resume")
+cgc_refusal_test(indent negative_corrector_atol "-corrector_atol must be > 0 and finite" "-corrector_atol|-1e-5")
 cgc_refusal_test(sphere negative_gamma_w "-gamma_w (E/w0) must be > 0" "-gamma_w|-1")
 cgc_refusal_test(sphere incompressible_nu1 "-nu1" "-nu1|0.5")
 cgc_refusal_test(sphere unknown_option "unknown option -bogus" "-bogus|1")

@@ -70,8 +70,8 @@ PetscErrorCode given(SNES snes, const char* option, bool* has) {
 }
 }  // namespace
 
-BorderedSystem::BorderedSystem(assembly::EquilibriumSystem& system, int reuse_its)
-    : sys_(system), reuse_its_(reuse_its) {
+BorderedSystem::BorderedSystem(assembly::EquilibriumSystem& system, int reuse_its, double corrector_atol)
+    : sys_(system), reuse_its_(reuse_its), corrector_atol_(corrector_atol) {
   layout_.comm = system.comm();
 }
 
@@ -108,6 +108,7 @@ PetscErrorCode BorderedSystem::create_solver() {
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(PCSetType(pc, PCLU));
   PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  PetscCall(skip_mumps_scaling());
   // Forces are in E r0^2; the roundoff floor of the assembled residual is about 1e-9 on the
   // scene meshes, so the absolute tolerance sits above it (all overridable with -snes_*).
   PetscCall(SNESSetTolerances(snes_, 1e-8, 1e-10, 1e-12, 30, 100000));
@@ -116,11 +117,30 @@ PetscErrorCode BorderedSystem::create_solver() {
   PetscCall(SNESLineSearchSetType(line_search, SNESLINESEARCHBT));  // (full_steps switches it)
   PetscCall(SNESSetFromOptions(snes_));
   PetscCall(given(snes_, "-snes_linesearch_type", &user_line_search_));
+  PetscCall(given(snes_, "-snes_atol", &user_atol_));
   PetscCall(set_convergence_test());
   PetscCall(SNESGetTolerances(snes_, &snes_atol_, &snes_rtol_, nullptr, &snes_max_its_, nullptr));
   PetscBool split;
   PetscCall(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split));
   if (split) PetscCall(split_border(pc));
+  PetscFunctionReturn(0);
+}
+
+// MUMPS' scaling of rows and columns (ICNTL(8), automatic by default) took a sixth of each
+// numeric factorisation on the sphere scene, where without it the run took the same Newton
+// iterations to the same forces (docs/performance.md): the bordered matrix is assembled in one
+// set of units (stiffnesses in E r0, the constraint row's entries 1) and MUMPS' threshold
+// pivoting stays on. So it is off unless -mat_mumps_icntl_8 is given, set in the options
+// database, where PETSc's MUMPS interface reads the controls at each symbolic factorisation.
+PetscErrorCode BorderedSystem::skip_mumps_scaling() {
+  const char* prefix;
+  bool user_scaling = false;
+  PetscFunctionBeginUser;
+  PetscCall(given(snes_, "-mat_mumps_icntl_8", &user_scaling));
+  if (user_scaling) PetscFunctionReturn(0);
+  PetscCall(SNESGetOptionsPrefix(snes_, &prefix));
+  const std::string name = std::string("-") + (prefix ? prefix : "") + "mat_mumps_icntl_8";
+  PetscCall(PetscOptionsSetValue(nullptr, name.c_str(), "0"));
   PetscFunctionReturn(0);
 }
 
@@ -515,6 +535,13 @@ PetscErrorCode BorderedSystem::full_steps(bool on) {
   PetscCall(SNESGetLineSearch(snes_, &line_search));
   PetscCall(SNESLineSearchSetType(line_search, on ? SNESLINESEARCHBASIC : SNESLINESEARCHBT));
   full_steps_ = on;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::corrector_tolerance(bool on) {
+  PetscFunctionBeginUser;
+  const double atol = on && !user_atol_ ? corrector_atol_ : snes_atol_;
+  PetscCall(SNESSetTolerances(snes_, atol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT));
   PetscFunctionReturn(0);
 }
 

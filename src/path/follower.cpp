@@ -14,7 +14,7 @@ const PathOptions& validated(const PathOptions& options) {
 }  // namespace
 
 PathFollower::PathFollower(assembly::EquilibriumSystem& system, const PathOptions& options)
-    : opt_(validated(options)), bordered_(std::make_unique<BorderedSystem>(system, opt_.reuse_its)) {
+    : opt_(validated(options)), bordered_(std::make_unique<BorderedSystem>(system, opt_.reuse_its, opt_.corrector_atol)) {
   bordered_->converge_at_floor(opt_.residual_floor);
   if (opt_.following == PathOptions::Following::jump) strategy_ = std::make_unique<JumpStrategy>(*bordered_, opt_);
   else strategy_ = std::make_unique<TraceStrategy>(*bordered_, opt_);

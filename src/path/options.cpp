@@ -46,6 +46,7 @@ void PathOptions::validate() const {
   need(du_first != 0 && std::isfinite(du_first), "path: the first step du_first must be finite and nonzero");
   need(ds_max > 0 && ds_min > 0 && ds_min < ds_max, "-ds_min and -ds_max: need 0 < ds_min < ds_max");
   need(growth >= 1, "path: the step growth must be >= 1");
+  need(corrector_atol > 0 && std::isfinite(corrector_atol), "-corrector_atol must be > 0 and finite");
   need(easy_iterations >= 1 && max_steps >= 2, "-max_steps must be >= 2 (and easy_iterations >= 1)");
   need(max_iterations > easy_iterations, "path: max_iterations must exceed easy_iterations");
   need(limit_ds >= ds_min && limit_ds <= ds_max, "path: limit_ds must lie in [ds_min, ds_max] (-ds_min, -ds_max)");
@@ -77,6 +78,7 @@ PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm,
   PetscBool floor = p->residual_floor ? PETSC_TRUE : PETSC_FALSE;
   PetscCall(PetscOptionsBool("-residual_floor", "Newton converged where the residual meets the roundoff floor earlier solves stalled at (false: at -snes_atol only)", "", floor, &floor, nullptr));
   p->residual_floor = floor;
+  PetscCall(PetscOptionsReal("-corrector_atol", "path trace: the correctors' Newton converges at this residual norm, E r0^2 (other solves: at -snes_atol; a -snes_atol given holds for all)", "", p->corrector_atol, &p->corrector_atol, nullptr));
   PetscCall(read_choice_index(PetscOptionsObject, "-predictor", "path trace: the next state along the tangent, or on the parabola through the state before too", {std::begin(prediction_names), std::end(prediction_names)}, &prediction));
   p->following = static_cast<PathOptions::Following>(following);
   p->prediction = static_cast<PathOptions::Prediction>(prediction);

@@ -239,7 +239,9 @@ PetscErrorCode TraceStrategy::parametrised_step(double ds, Candidate* c, const c
   // not let run past them.
   PetscCall(b_.limit_iterations(opt_.max_iterations));
   PetscCall(b_.full_steps(true));
+  PetscCall(b_.corrector_tolerance(true));
   PetscCall(b_.solve(&c->its, ok));
+  PetscCall(b_.corrector_tolerance(false));
   PetscCall(b_.full_steps(false));
   c->first_residual = b_.first_residual();
   PetscCall(b_.limit_iterations(b_.max_iterations()));

@@ -110,8 +110,8 @@ TEST_CASE("coarse cone: the far side holds as chosen and the supports carry the 
   const Reactions s = reactions(*problem, path.state(), last.u, o.mesh.width * R0, R0);
   CAPTURE(last.u, last.P, s.substrate_z, s.rim_z, s.rim_r, s.free_residual, s.rim_u_r, s.rim_slip, s.rim_rise);
   REQUIRE(s.rim_nodes == o.mesh.elements_per_R0);  // the rim above the substrate, up to the surface
-  // Equilibrium at the free dofs to the path's Newton tolerance (absolute 1e-8 on the residual
-  // norm, against P ~ 40 E r0^2 here).
+  // Equilibrium at the free dofs to the path's Newton tolerance (the scene's correctors' absolute
+  // 1e-5 on the residual norm, PathOptions::corrector_atol, against P ~ 40 E r0^2 here).
   CHECK(s.free_residual < 1e-6 * last.P);
   // The film's balance in z: the internal forces of every element sum to zero along the axis (a
   // rigid translation stores no energy), so the supports' z forces equal the indenter's push

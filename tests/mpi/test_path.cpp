@@ -279,7 +279,7 @@ TEST_CASE("a state one rank cannot represent fails every rank's solve alike") {
   // scene deadlocked on 2 ranks in the trace's full-step correctors. Every rank must end the
   // solve the same way, in as many iterations, with either line search.
   TurnsBad sys(3);
-  cgc::path::BorderedSystem b(sys, 0);
+  cgc::path::BorderedSystem b(sys, 0, 1e-8);
   REQUIRE(b.setup() == 0);
   cgc::OwnedVec guess;
   REQUIRE(b.duplicate(&guess) == 0);

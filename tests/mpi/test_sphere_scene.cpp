@@ -90,6 +90,18 @@ const Traced& coarse_traced() {
   return t;
 }
 
+// Two traces' least loads, each located between states to minimum_du = 1e-3 r0 (within 2e-3 in
+// u): P'' there is about 0.4 |P_c| per r0^2 (the states' sampling error of the first test), so
+// each is within 0.4 (2e-3)^2 / 2 = 1e-6 |P_c| of the minimum.
+void check_same_least_load(const cgc::scene::SphereSceneOptions& o, const Traced& t, const Traced& old) {
+  const auto model = cgc::scene::sphere_maugis(o);
+  const double Pc = std::abs(model.load_control_pulloff().P);
+  const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, model, o.R(), t.minima);
+  const auto c_old = cgc::scene::compare_with_maugis(old.path, old.jumps, model, o.R(), old.minima);
+  REQUIRE(!t.minima.empty());
+  CHECK(c.pulloff_load == Approx(c_old.pulloff_load).margin(5e-6 * Pc));
+}
+
 }  // namespace
 
 TEST_CASE("coarse sphere scene: S-shaped path through jump-in and pull-off, in equilibrium") {
@@ -207,15 +219,43 @@ TEST_CASE("coarse sphere scene: the quadratic predictor and the residual floor t
     CHECK(t.jumps[i].u == Approx(old.jumps[i].u).margin(3 * o.path.limit_ds));
     CHECK(t.jumps[i].landed == old.jumps[i].landed);
   }
-  // The least load, located between states to minimum_du = 1e-3 r0 (within 2e-3 in u) in both:
-  // P'' there is about 0.4 |P_c| per r0^2 (the states' sampling error of the first test), so
-  // each is within 0.4 (2e-3)^2 / 2 = 1e-6 |P_c| of the minimum.
-  const auto model = cgc::scene::sphere_maugis(o);
-  const double Pc = std::abs(model.load_control_pulloff().P);
-  const auto c = cgc::scene::compare_with_maugis(t.path, t.jumps, model, o.R(), t.minima);
-  const auto c_old = cgc::scene::compare_with_maugis(old.path, old.jumps, model, o.R(), old.minima);
-  REQUIRE(!t.minima.empty());
-  CHECK(c.pulloff_load == Approx(c_old.pulloff_load).margin(5e-6 * Pc));
+  check_same_least_load(o, t, old);
+}
+
+TEST_CASE("coarse sphere scene: correctors converged at a residual of 1e-5 trace the same path") {
+  // PathOptions::corrector_atol (1e-5 in both apps' defaults) against SNES's 1e-8 everywhere
+  // (coarse_traced): the same path in fewer Newton iterations.
+  cgc::scene::SphereSceneOptions o = coarse_scene();
+  o.path.corrector_atol = 1e-5;
+  const Traced t = trace(PETSC_COMM_WORLD, o);
+  const Traced& old = coarse_traced();
+  REQUIRE(t.completed);
+  REQUIRE(old.completed);
+  // Every state as close to equilibrium as its solve claims, re-evaluated by the scene's own
+  // residual; and the looser test took effect (a corrector stopped where 1e-8 would have gone on).
+  double largest = 0;
+  for (size_t i = 0; i < t.residual.size(); ++i) {
+    CAPTURE(i, t.path[i].u);
+    CHECK(t.residual[i] < o.path.corrector_atol);
+    largest = std::max(largest, t.residual[i]);
+  }
+  CHECK(largest > 1e-8);
+  auto newton_its = [](const Traced& x) {
+    int n = 0;
+    for (const auto& p : x.path) n += p.newton_its;
+    return n;
+  };
+  CHECK(newton_its(t) < newton_its(old));
+  // The same jumps at the same u, within the 3 limit_ds of the limit point each jump state lies
+  // in (the quadratic predictor's test above says why).
+  REQUIRE(t.jumps.size() == old.jumps.size());
+  for (size_t i = 0; i < t.jumps.size(); ++i) {
+    CAPTURE(i, t.jumps[i].u, old.jumps[i].u);
+    CHECK(t.jumps[i].kind == old.jumps[i].kind);
+    CHECK(t.jumps[i].u == Approx(old.jumps[i].u).margin(3 * o.path.limit_ds));
+  }
+  // The least load is located by solves at fixed u, which converge at 1e-8 as before.
+  check_same_least_load(o, t, old);
 }
 
 TEST_CASE("coarse sphere scene: each state is paired on Maugis' part of the path, or not at all") {

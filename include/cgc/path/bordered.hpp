@@ -20,7 +20,8 @@ namespace cgc::path {
 
 class BorderedSystem {
 public:
-  BorderedSystem(assembly::EquilibriumSystem& system, int reuse_its);
+  // corrector_atol: the absolute tolerance of the trace's correctors (PathOptions).
+  BorderedSystem(assembly::EquilibriumSystem& system, int reuse_its, double corrector_atol);
   BorderedSystem(const BorderedSystem&) = delete;
   BorderedSystem& operator=(const BorderedSystem&) = delete;
 
@@ -71,6 +72,9 @@ public:
   // trace's correctors), else the backtracking line search; a -snes_linesearch_type given
   // holds for every solve.
   PetscErrorCode full_steps(bool on);
+  // The corrector's absolute tolerance (PathOptions::corrector_atol) for the solves to come,
+  // or SNES's own (-snes_atol, 1e-8 unless given) again.
+  PetscErrorCode corrector_tolerance(bool on);
   // Newton converges at the residual's roundoff floor, as earlier solves met it (converged());
   // the floor so far (0: not met), for a checkpoint, and set back from one.
   void converge_at_floor(bool on) { use_floor_ = on; }
@@ -93,6 +97,7 @@ private:
                                   SNESConvergedReason* reason, void* ctx);
   PetscErrorCode create_solver();
   PetscErrorCode set_convergence_test();
+  PetscErrorCode skip_mumps_scaling();
   PetscErrorCode split_border(PC pc);
   PetscErrorCode function(Vec X, Vec F);
   PetscErrorCode constraint(Vec X, double u, double* c);
@@ -102,6 +107,8 @@ private:
 
   assembly::EquilibriumSystem& sys_;
   const int reuse_its_;
+  const double corrector_atol_;
+  bool user_atol_ = false;  // -snes_atol given: it holds for every solve
   BorderedLayout layout_;
   Metric metric_;
   LogStages stages_;

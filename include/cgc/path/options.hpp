@@ -75,6 +75,12 @@ struct PathOptions {
   // long as GMRES on the current Jacobian needs at most K iterations, and rebuilds it at the
   // next Jacobian otherwise, or at once when a linear solve fails.
   int reuse_its = 0;
+  // trace: the absolute tolerance of the correctors' Newton on the residual norm, E r0^2 (every
+  // other solve: -snes_atol's, 1e-8 unless given; a -snes_atol given holds for the correctors
+  // too). A state's residual r moves its forces by about r: 1e-5 leaves the located pull-off of
+  // the sphere scene as at 1e-8 to 1e-8 relative and saves the last iteration of most states
+  // (bench/results/path_control.md); 1e-8 lies just above the roundoff of small meshes.
+  double corrector_atol = 1e-8;
   // Newton converges where the residual meets the roundoff floor that earlier solves stalled at
   // above -snes_atol (cgc/path/bordered.hpp), not only below -snes_atol. false: as SNES alone.
   bool residual_floor = false;
@@ -89,7 +95,7 @@ struct PathOptions {
 };
 
 // Reads the path options every app offers (-ds_max, -ds_min, -max_steps, -reuse_its, -path,
-// -jump_du, -minimum_du) into p, inside the caller's PetscOptionsBegin/End block; p's values
+// -jump_du, -minimum_du, -path_monitor, -residual_floor, -corrector_atol, -predictor) into p, inside the caller's PetscOptionsBegin/End block; p's values
 // are the defaults. (PETSc itself refuses a -path outside its list; comm is the block's.)
 PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, PathOptions* p);
 

@@ -50,12 +50,15 @@ struct IndentSceneOptions {
   // roundoff floor (on the cone at 60 el/R0, gamma_W = 2.17, -path jump, 3310 Newton iterations
   // against 5544, the same pull-off to 2e-7, and no spurious jump where a Newton stalled at
   // roundoff was taken for a limit point) and the quadratic predictor (the coarse cone at
-  // gamma_W = 1000: 399 Newton iterations against 451, the same states).
+  // gamma_W = 1000: 399 Newton iterations against 451, the same states). The trace's correctors
+  // converge at a residual of 1e-5 E r0^2 (the coarse film at gamma_W = 1000: 324 Newton
+  // iterations against 387, P(0.5 R0) equal to 10 digits, the pull-off to 2e-8).
   path::PathOptions path = [] {
     path::PathOptions p;
     p.reuse_its = 10;
     p.minimum_du = 1e-3;
     p.residual_floor = true;
+    p.corrector_atol = 1e-5;
     p.prediction = path::PathOptions::Prediction::quadratic;
     p.following = path::PathOptions::Following::automatic;  // (scene_options.hpp)
     return p;
