@@ -195,14 +195,16 @@ void NeighbourSurface::measure_cells() {
   }
 }
 
-// A uniform grid of cells about one element across; each element is listed once, in the cell of
-// its bounding-box centre (the box holds the bilinear patch: its shape functions are
-// non-negative), and reaches at most `pad` beyond that cell.
+// A uniform grid of cells about one element across; each element is listed in every cell its
+// bounding box overlaps (the box holds the bilinear patch: its shape functions are
+// non-negative), so a cell farther from x than the best distance so far holds nothing nearer.
+// (Listed once, in the cell of its centre, an element could reach half the largest element
+// beyond its cell, and every search had to visit cells that far: on a graded surface, whose
+// outer elements are tens of times the contact's, most of the grid.)
 void NeighbourSurface::build_grid() {
   const int ne = n_elements(), npe = nodes_per_element();
   boxes_.resize(ne);
   Vec3 lo = Vec3::Constant(inf), hi = Vec3::Constant(-inf);
-  grid_.pad.setZero();
   double mean_size = 0;
   for (int e = 0; e < ne; ++e) {
     Box& b = boxes_[e];
@@ -221,7 +223,6 @@ void NeighbourSurface::build_grid() {
       throw std::invalid_argument("NeighbourSurface: element " + std::to_string(e) + " has all its nodes at one point");
     lo = lo.cwiseMin(b.lo);
     hi = hi.cwiseMax(b.hi);
-    grid_.pad = grid_.pad.cwiseMax(0.5 * (b.hi - b.lo));
     mean_size += (b.hi - b.lo).maxCoeff() / ne;
   }
   const Vec3 ext = hi - lo;
@@ -236,16 +237,18 @@ void NeighbourSurface::build_grid() {
     grid_.h(a) = grid_.n[a] > 1 ? ext(a) / grid_.n[a] : std::max(ext(a), 1.0);
   }
   const int ncell = grid_.n[0] * grid_.n[1] * grid_.n[2];
-  std::vector<int> cell_of(ne);
+  auto for_each_cell_of = [&](int e, auto&& f) {
+    const std::array<int, 3> from = grid_.index(boxes_[e].lo), to = grid_.index(boxes_[e].hi);
+    for (int i = from[0]; i <= to[0]; ++i)
+      for (int j = from[1]; j <= to[1]; ++j)
+        for (int l = from[2]; l <= to[2]; ++l) f((i * grid_.n[1] + j) * grid_.n[2] + l);
+  };
   grid_.start.assign(ncell + 1, 0);
-  for (int e = 0; e < ne; ++e) {
-    cell_of[e] = grid_.cell(0.5 * (boxes_[e].lo + boxes_[e].hi));
-    ++grid_.start[cell_of[e] + 1];
-  }
+  for (int e = 0; e < ne; ++e) for_each_cell_of(e, [&](int c) { ++grid_.start[c + 1]; });
   for (int c = 0; c < ncell; ++c) grid_.start[c + 1] += grid_.start[c];
   std::vector<int> fill(grid_.start.begin(), grid_.start.end() - 1);
-  grid_.items.resize(ne);
-  for (int e = 0; e < ne; ++e) grid_.items[fill[cell_of[e]]++] = e;
+  grid_.items.resize(grid_.start[ncell]);
+  for (int e = 0; e < ne; ++e) for_each_cell_of(e, [&](int c) { grid_.items[fill[c]++] = e; });
 }
 
 std::array<int, 3> NeighbourSurface::Grid::index(const Vec3& x) const {
@@ -290,9 +293,9 @@ void NeighbourSurface::consider(const Vec3& x, int e, double limit2,
 
 void NeighbourSurface::visit_cell(const Vec3& x, const std::array<int, 3>& ijk, double limit2, int skip,
                                   std::optional<Candidate>& best) const {
-  const Vec3 lo = grid_.lo + grid_.h.cwiseProduct(Vec3(ijk[0], ijk[1], ijk[2])) - grid_.pad;
+  const Vec3 lo = grid_.lo + grid_.h.cwiseProduct(Vec3(ijk[0], ijk[1], ijk[2]));
   const double reach2 = std::min(limit2, best ? best->dist2 : inf) * (1 + 4e-12);
-  if (box_distance2(x, lo, lo + grid_.h + 2 * grid_.pad) > reach2) return;
+  if (box_distance2(x, lo, lo + grid_.h) > reach2) return;
   const int cell = (ijk[0] * grid_.n[1] + ijk[1]) * grid_.n[2] + ijk[2];
   for (int q = grid_.start[cell]; q < grid_.start[cell + 1]; ++q)
     if (grid_.items[q] != skip) consider(x, grid_.items[q], limit2, best);
@@ -300,7 +303,7 @@ void NeighbourSurface::visit_cell(const Vec3& x, const std::array<int, 3>& ijk, 
 
 // Shells of cells at growing Chebyshev index distance k from the cell of x until a first
 // candidate turns up (at once with a hint); then every cell that the ball through that
-// candidate, padded by the element extent, touches.
+// candidate touches.
 std::optional<NeighbourSurface::Candidate> NeighbourSurface::search(const Vec3& x, double limit, int hint) const {
   std::optional<Candidate> best;
   const double limit2 = limit * limit;
@@ -309,11 +312,11 @@ std::optional<NeighbourSurface::Candidate> NeighbourSurface::search(const Vec3& 
   if (hint >= 0 && hint < n_elements()) consider(x, hint, limit2, best);
   const std::array<int, 3> c = grid_.index(x);
   // Shell k reaches along axis a only while the grid extends k cells from c there; its cells
-  // then lie at least (k - 1) h_a - pad_a away. No axis left: the grid is exhausted.
+  // then lie at least (k - 1) h_a away. No axis left: the grid is exhausted.
   auto shell_bound = [&](int k) {
     double bound = inf;
     for (int a = 0; a < 3; ++a)
-      if (c[a] - k >= 0 || c[a] + k < grid_.n[a]) bound = std::min(bound, (k - 1) * grid_.h(a) - grid_.pad(a));
+      if (c[a] - k >= 0 || c[a] + k < grid_.n[a]) bound = std::min(bound, (k - 1) * grid_.h(a));
     return bound;
   };
   auto lo_k = [&](int a, int k) { return std::max(0, c[a] - k); };
@@ -335,7 +338,7 @@ std::optional<NeighbourSurface::Candidate> NeighbourSurface::search(const Vec3& 
   std::array<int, 3> from{}, to{};
   for (int a = 0; a < 3; ++a) {
     Vec3 offset = Vec3::Zero();
-    offset(a) = reach + grid_.pad(a);
+    offset(a) = reach;
     from[a] = grid_.index(x - offset)[a];
     to[a] = grid_.index(x + offset)[a];
   }

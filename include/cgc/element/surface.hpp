@@ -128,7 +128,6 @@ private:
   struct Grid {
     Vec3 lo = Vec3::Zero(), h = Vec3::Ones();
     std::array<int, 3> n{1, 1, 1};
-    Vec3 pad = Vec3::Zero();  // largest half-extent of an element box: how far it leaves its cell
     std::vector<int> start;   // CSR: cell c holds items[start[c] .. start[c+1])
     std::vector<int> items;
     std::array<int, 3> index(const Vec3& x) const;  // cell indices, clamped to the grid
