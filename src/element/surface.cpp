@@ -257,11 +257,6 @@ std::array<int, 3> NeighbourSurface::Grid::index(const Vec3& x) const {
   return c;
 }
 
-int NeighbourSurface::Grid::cell(const Vec3& x) const {
-  const std::array<int, 3> c = index(x);
-  return (c[0] * n[1] + c[1]) * n[2] + c[2];
-}
-
 NeighbourSurface::Candidate NeighbourSurface::candidate(const Vec3& x, int e) const {
   const auto& el = elements_[e];
   Candidate c;

@@ -131,7 +131,6 @@ private:
     std::vector<int> start;   // CSR: cell c holds items[start[c] .. start[c+1])
     std::vector<int> items;
     std::array<int, 3> index(const Vec3& x) const;  // cell indices, clamped to the grid
-    int cell(const Vec3& x) const;
   };
 
   Candidate candidate(const Vec3& x, int e) const;
