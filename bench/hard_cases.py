@@ -7,6 +7,7 @@ keep what it had: curve.csv of whole rows without NaN, summary.json, the checkpo
 A case that ends otherwise (no summary, no reason, NaN, a crash) is a bug and is marked FAIL.
 
 Usage: bench/hard_cases.py [--build build] [--set tiny|matrix] [--only SUBSTRING] [--skip SUBSTRING] [--timeout S]
+                          [--rerun] [--resume]
   --set tiny    a few seconds per case on tiny meshes (ctest runs it: "hard cases: ...")
   --set matrix  the whole matrix (hours on 2 cores); writes bench/results/hard_cases.{md,json}
 The matrix takes longer than a session: each judged case is added to bench/results/hard_cases.json
@@ -15,6 +16,9 @@ again (--rerun runs it anyway), so the matrix is run in parts (e.g. --only spher
 one after the other or side by side (each merges its results into the file under a lock).
 A case still running at --timeout is stopped by SIGUSR1, saves what it has, and is marked stopped
 at the matrix's time limit: a cost, not a diagnosis, which the table shows as such.
+--resume goes on with such a case from the checkpoint in its work directory (the indent scene's
+-resume, the same states as a run never stopped: tests/kill_resume.py), so a case longer than a
+session is run in pieces; its wall is then the whole run's over its pieces (summary.json).
 Exit status 1 if any case FAILs.
 """
 import argparse
@@ -115,12 +119,25 @@ def curve_ok(path):
     return len(rows) - 1, ""
 
 
-def run_case(build, case, ranks, out, timeout):
+def resumable(case, out):
+    """An unfinished indent run left a checkpoint in out (a time limit, a kill, a crashed machine)."""
+    if case["app"] != "indent" or not os.path.exists(os.path.join(out, "checkpoint.bin")):
+        return False
+    try:
+        with open(os.path.join(out, "summary.json")) as f:
+            return json.load(f).get("completed") != "yes"
+    except (OSError, ValueError):
+        return True  # (killed before it wrote one: the checkpoint is what it kept)
+
+
+def run_case(build, case, ranks, out, timeout, resume):
     os.makedirs(out, exist_ok=True)
     cmd = MPI + [str(ranks), os.path.join(build, "apps", case["app"])] + case["opts"] + ["-output_dir", out]
+    if resume:
+        cmd.append("-resume")
     t0 = time.time()
     timed_out = False
-    with open(os.path.join(out, "log.txt"), "w") as log:
+    with open(os.path.join(out, "log.txt"), "a" if resume else "w") as log:
         proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         try:
             status = proc.wait(timeout=timeout)
@@ -151,6 +168,8 @@ def judge(case, out, status, wall, timed_out, timeout):
     if s is not None:
         done = str(s.get("completed", ""))
         r.update(states=s.get("steps"), its=s.get("newton_iterations"), dofs=s.get("dofs"))
+        if s.get("runs", 1) > 1:  # resumed: the whole run's wall over its pieces
+            r.update(wall=s["wall_seconds"], pieces=s["runs"])
         if done == "yes":
             r["verdict"], r["why"] = "completed", ""
         elif done.startswith("no: ") and len(done) > 4:
@@ -164,7 +183,8 @@ def judge(case, out, status, wall, timed_out, timeout):
     if r["verdict"] == "completed" and status != 0:
         r["verdict"], r["why"] = "FAIL", f"completed but exit status {status}"
     if timed_out and r["verdict"] == "stopped":
-        r["verdict"], r["why"] = "time limit", f"{r['why']} (SIGUSR1 at the matrix's {timeout:.0f} s limit)"
+        piece = " of its last run" if r.get("pieces", 1) > 1 else ""
+        r["verdict"], r["why"] = "time limit", f"{r['why']} (SIGUSR1 at the matrix's {timeout:.0f} s limit{piece})"
     return r
 
 
@@ -172,8 +192,9 @@ def table(results):
     lines = ["| case | verdict | why stopped | states | Newton its | dofs | ranks | wall s |",
              "|---|---|---|---|---|---|---|---|"]
     for r in results:
+        pieces = f" ({r['pieces']} runs)" if r.get("pieces", 1) > 1 else ""
         lines.append(f"| {r['name']} | {r['verdict']} | {r['why']} | {r.get('states', '-')} | {r.get('its', '-')} | "
-                     f"{r.get('dofs', '-')} | {r.get('ranks', '-')} | {r['wall']:.1f} |")
+                     f"{r.get('dofs', '-')} | {r.get('ranks', '-')} | {r['wall']:.1f}{pieces} |")
     return "\n".join(lines)
 
 
@@ -273,6 +294,8 @@ def main():
     ap.add_argument("--timeout", type=float, default=0, help="seconds per case before SIGUSR1 (0: tiny 600, matrix 1800)")
     ap.add_argument("--work", default="")
     ap.add_argument("--rerun", action="store_true", help="run cases already in hard_cases.json again")
+    ap.add_argument("--resume", action="store_true",
+                    help="go on with a case stopped at its time limit (or killed) from its checkpoint in --work")
     a = ap.parse_args()
     tiny = a.set == "tiny"
     # A tiny case takes seconds to a minute on an idle machine; its limit only catches a run that
@@ -288,16 +311,17 @@ def main():
     for case in cases:
         if a.only not in case["name"] or (a.skip and a.skip in case["name"]):
             continue
-        if not tiny and case["name"] in judged and not a.rerun:
-            continue
         out = os.path.join(work, case["name"].replace(" ", "_").replace("=", ""))
-        status, wall, timed_out = run_case(a.build, case, a.ranks, out, timeout)
+        resume = a.resume and resumable(case, out)
+        if not tiny and case["name"] in judged and not a.rerun and not (resume and judged[case["name"]]["verdict"] == "time limit"):
+            continue
+        status, wall, timed_out = run_case(a.build, case, a.ranks, out, timeout, resume)
         r = judge(case, out, status, wall, timed_out, timeout)
         if tiny and r["verdict"] == "time limit":  # (a tiny case takes seconds: at its limit it runs away)
             r["verdict"] = "FAIL"
         r["ranks"] = a.ranks
         results.append(r)
-        print(f"{r['verdict']:9s} {r['name']}: {r['why'] or 'ok'} ({r.get('states')} states, {wall:.1f} s)", flush=True)
+        print(f"{r['verdict']:9s} {r['name']}: {r['why'] or 'ok'} ({r.get('states')} states, {r['wall']:.1f} s)", flush=True)
         if not tiny:
             fresh[r["name"]] = r
             save_matrix(cases, fresh)

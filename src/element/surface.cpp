@@ -14,8 +14,10 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-double box_distance2(const Vec3& x, const Vec3& lo, const Vec3& hi) {
-  return (lo - x).cwiseMax(x - hi).cwiseMax(0.0).squaredNorm();
+// How near a better candidate must lie (squared): the limit, or the best so far, with a margin
+// for the roundoff of the box tests.
+double reach2(double limit2, const std::optional<ProjectionCandidate>& best) {
+  return std::min(limit2, best ? best->dist2 : inf) * (1 + 4e-12);
 }
 
 }  // namespace
@@ -141,7 +143,7 @@ void NeighbourSurface::update(const std::vector<double>& coords) {
   for (std::size_t i = 0; i < nodes_.size(); ++i)
     nodes_[i] = dpn == 2 ? Vec3(coords[2 * i], 0.0, coords[2 * i + 1])
                          : Vec3(coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]);
-  build_grid();
+  fit_boxes();
   measure_cells();
 }
 
@@ -195,17 +197,12 @@ void NeighbourSurface::measure_cells() {
   }
 }
 
-// A uniform grid of cells about one element across; each element is listed in every cell its
-// bounding box overlaps (the box holds the bilinear patch: its shape functions are
-// non-negative), so a cell farther from x than the best distance so far holds nothing nearer.
-// (Listed once, in the cell of its centre, an element could reach half the largest element
-// beyond its cell, and every search had to visit cells that far: on a graded surface, whose
-// outer elements are tens of times the contact's, most of the grid.)
-void NeighbourSurface::build_grid() {
+// Each element's box (it holds the bilinear patch: the shape functions are non-negative; a
+// curved segment: its ends and its Bezier control point), and the tree over them: built at the
+// first call, refitted after.
+void NeighbourSurface::fit_boxes() {
   const int ne = n_elements(), npe = nodes_per_element();
   boxes_.resize(ne);
-  Vec3 lo = Vec3::Constant(inf), hi = Vec3::Constant(-inf);
-  double mean_size = 0;
   for (int e = 0; e < ne; ++e) {
     Box& b = boxes_[e];
     b.lo = b.hi = nodes_[elements_[e][0]];
@@ -213,7 +210,7 @@ void NeighbourSurface::build_grid() {
       b.lo = b.lo.cwiseMin(nodes_[elements_[e][a]]);
       b.hi = b.hi.cwiseMax(nodes_[elements_[e][a]]);
     }
-    if (order_ == 2) {  // the curve lies in the hull of its ends and its Bezier control point
+    if (order_ == 2) {
       const auto& el = elements_[e];
       const Vec3 control = 2 * nodes_[el[2]] - 0.5 * (nodes_[el[0]] + nodes_[el[1]]);
       b.lo = b.lo.cwiseMin(control);
@@ -221,40 +218,11 @@ void NeighbourSurface::build_grid() {
     }
     if (!((b.hi - b.lo).maxCoeff() > 0))
       throw std::invalid_argument("NeighbourSurface: element " + std::to_string(e) + " has all its nodes at one point");
-    lo = lo.cwiseMin(b.lo);
-    hi = hi.cwiseMax(b.hi);
-    mean_size += (b.hi - b.lo).maxCoeff() / ne;
   }
-  const Vec3 ext = hi - lo;
-  double h = std::max(mean_size, 1e-12 * ext.maxCoeff());
-  if (!(h > 0)) h = 1;
-  auto cells = [&](int a) { return ext(a) > 0 ? std::max(1, static_cast<int>(std::ceil(ext(a) / h))) : 1; };
-  // A flat or curved surface fills few cells of its box: cap the cell count at a few per element.
-  while (static_cast<double>(cells(0)) * cells(1) * cells(2) > 4.0 * ne + 64) h *= 1.25;
-  grid_.lo = lo;
-  for (int a = 0; a < 3; ++a) {
-    grid_.n[a] = cells(a);
-    grid_.h(a) = grid_.n[a] > 1 ? ext(a) / grid_.n[a] : std::max(ext(a), 1.0);
-  }
-  const int ncell = grid_.n[0] * grid_.n[1] * grid_.n[2];
-  auto for_each_cell_of = [&](int e, auto&& f) {
-    const std::array<int, 3> from = grid_.index(boxes_[e].lo), to = grid_.index(boxes_[e].hi);
-    for (int i = from[0]; i <= to[0]; ++i)
-      for (int j = from[1]; j <= to[1]; ++j)
-        for (int l = from[2]; l <= to[2]; ++l) f((i * grid_.n[1] + j) * grid_.n[2] + l);
-  };
-  grid_.start.assign(ncell + 1, 0);
-  for (int e = 0; e < ne; ++e) for_each_cell_of(e, [&](int c) { ++grid_.start[c + 1]; });
-  for (int c = 0; c < ncell; ++c) grid_.start[c + 1] += grid_.start[c];
-  std::vector<int> fill(grid_.start.begin(), grid_.start.end() - 1);
-  grid_.items.resize(grid_.start[ncell]);
-  for (int e = 0; e < ne; ++e) for_each_cell_of(e, [&](int c) { grid_.items[fill[c]++] = e; });
-}
-
-std::array<int, 3> NeighbourSurface::Grid::index(const Vec3& x) const {
-  std::array<int, 3> c{};
-  for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<int>(std::floor((x(a) - lo(a)) / h(a))), 0, n[a] - 1);
-  return c;
+  if (tree_.items() == boxes_.size())
+    tree_.refit(boxes_);
+  else
+    tree_.build(boxes_);
 }
 
 NeighbourSurface::Candidate NeighbourSurface::candidate(const Vec3& x, int e) const {
@@ -278,70 +246,23 @@ NeighbourSurface::Candidate NeighbourSurface::candidate(const Vec3& x, int e) co
 
 void NeighbourSurface::consider(const Vec3& x, int e, double limit2,
                                 std::optional<Candidate>& best) const {
-  const double reach2 = std::min(limit2, best ? best->dist2 : inf) * (1 + 4e-12);
-  if (box_distance2(x, boxes_[e].lo, boxes_[e].hi) > reach2) return;
+  if (box_distance2(x, boxes_[e]) > reach2(limit2, best)) return;
   const Candidate c = candidate(x, e);
-
   if (c.dist2 > limit2) return;
   if (!best || better(c, *best)) best = c;
 }
 
-void NeighbourSurface::visit_cell(const Vec3& x, const std::array<int, 3>& ijk, double limit2, int skip,
-                                  std::optional<Candidate>& best) const {
-  const Vec3 lo = grid_.lo + grid_.h.cwiseProduct(Vec3(ijk[0], ijk[1], ijk[2]));
-  const double reach2 = std::min(limit2, best ? best->dist2 : inf) * (1 + 4e-12);
-  if (box_distance2(x, lo, lo + grid_.h) > reach2) return;
-  const int cell = (ijk[0] * grid_.n[1] + ijk[1]) * grid_.n[2] + ijk[2];
-  for (int q = grid_.start[cell]; q < grid_.start[cell + 1]; ++q)
-    if (grid_.items[q] != skip) consider(x, grid_.items[q], limit2, best);
-}
-
-// Shells of cells at growing Chebyshev index distance k from the cell of x until a first
-// candidate turns up (at once with a hint); then every cell that the ball through that
-// candidate touches.
+// The hint first (a near element shrinks the reach at once), then the tree's boxes within the
+// reach, nearer first.
 std::optional<NeighbourSurface::Candidate> NeighbourSurface::search(const Vec3& x, double limit, int hint) const {
   std::optional<Candidate> best;
   const double limit2 = limit * limit;
-  const Vec3 hi = grid_.lo + grid_.h.cwiseProduct(Vec3(grid_.n[0], grid_.n[1], grid_.n[2]));
-  if (box_distance2(x, grid_.lo, hi) > limit2) return best;
   if (hint >= 0 && hint < n_elements()) consider(x, hint, limit2, best);
-  const std::array<int, 3> c = grid_.index(x);
-  // Shell k reaches along axis a only while the grid extends k cells from c there; its cells
-  // then lie at least (k - 1) h_a away. No axis left: the grid is exhausted.
-  auto shell_bound = [&](int k) {
-    double bound = inf;
-    for (int a = 0; a < 3; ++a)
-      if (c[a] - k >= 0 || c[a] + k < grid_.n[a]) bound = std::min(bound, (k - 1) * grid_.h(a));
-    return bound;
-  };
-  auto lo_k = [&](int a, int k) { return std::max(0, c[a] - k); };
-  auto hi_k = [&](int a, int k) { return std::min(grid_.n[a] - 1, c[a] + k); };
-  int k = 0;
-  for (; !best; ++k) {
-    if (k > 0 && !(shell_bound(k) <= limit)) return best;
-    for (int i = lo_k(0, k); i <= hi_k(0, k); ++i)
-      for (int j = lo_k(1, k); j <= hi_k(1, k); ++j) {
-        if (std::abs(i - c[0]) == k || std::abs(j - c[1]) == k) {
-          for (int l = lo_k(2, k); l <= hi_k(2, k); ++l) visit_cell(x, {i, j, l}, limit2, hint, best);
-        } else {  // inside the rim only the two caps along z belong to the shell
-          if (c[2] - k >= 0) visit_cell(x, {i, j, c[2] - k}, limit2, hint, best);
-          if (c[2] + k < grid_.n[2]) visit_cell(x, {i, j, c[2] + k}, limit2, hint, best);
-        }
-      }
-  }
-  const double reach = std::sqrt(best->dist2);
-  std::array<int, 3> from{}, to{};
-  for (int a = 0; a < 3; ++a) {
-    Vec3 offset = Vec3::Zero();
-    offset(a) = reach;
-    from[a] = grid_.index(x - offset)[a];
-    to[a] = grid_.index(x + offset)[a];
-  }
-  for (int i = from[0]; i <= to[0]; ++i)
-    for (int j = from[1]; j <= to[1]; ++j)
-      for (int l = from[2]; l <= to[2]; ++l)
-        if (std::max({std::abs(i - c[0]), std::abs(j - c[1]), std::abs(l - c[2])}) >= k)  // not yet seen
-          visit_cell(x, {i, j, l}, limit2, hint, best);
+  tree_.search(
+      x, [&] { return reach2(limit2, best); },
+      [&](int e) {
+        if (e != hint) consider(x, e, limit2, best);
+      });
   return best;
 }
 

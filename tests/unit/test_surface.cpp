@@ -1,5 +1,5 @@
 // Neighbour surface projection (surface.hpp): derivatives against central finite differences,
-// continuity across element boundaries, global minimality, bucket search against brute force.
+// continuity across element boundaries, global minimality, the box tree search against brute force.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -424,7 +424,7 @@ TEST_CASE("normal field: a straight surface gives the closest point and the axis
                   std::invalid_argument);
 }
 
-TEST_CASE("surface: bucket search equals brute force, bounded search honours its limit", "[surface]") {
+TEST_CASE("surface: the box tree search equals brute force, bounded search honours its limit", "[surface]") {
   std::mt19937 rng(31);
   SECTION("wavy quad surface, 40 x 40 elements") {
     const NeighbourSurface s = quad_patch(40, 40, 0, 10, 0, 10, [](double x, double y) {
@@ -445,6 +445,12 @@ TEST_CASE("surface: bucket search equals brute force, bounded search honours its
       CHECK(bounded.has_value() == (std::abs(b.closest.r) <= limit));
       if (bounded) CHECK(bounded->closest.r == Approx(b.closest.r).margin(1e-12));
     }
+    std::uniform_real_distribution<double> far(-30, 40);
+    for (int q = 0; q < 500; ++q) {  // far from the patch, above, below and beside it
+      const Vec3 x(far(rng), far(rng), far(rng));
+      CAPTURE(x.transpose());
+      CHECK(s.project(x).closest.r == Approx(s.project_brute_force(x).closest.r).margin(1e-12));
+    }
   }
   SECTION("axisymmetric arc, 500 segments") {
     std::vector<double> r, z;
@@ -462,6 +468,33 @@ TEST_CASE("surface: bucket search equals brute force, bounded search honours its
       CHECK(p.closest.r == Approx(b.closest.r).margin(1e-12));
       const auto bounded = s.project_within(x, 0.3);
       CHECK(bounded.has_value() == (std::abs(b.closest.r) <= 0.3));
+    }
+  }
+  SECTION("graded arc, points up to 100 away, before and after a deformation") {
+    // The sphere scene's surfaces: segments growing by 1.1 from the axis, queried from the far
+    // side of the scene too; then moved (the tree keeps its shape, only its boxes are refitted).
+    std::vector<double> r{0}, z{0};
+    for (double h = 0.25; r.back() < 60; h *= 1.1) {
+      r.push_back(r.back() + h);
+      z.push_back(0.01 * r.back() * r.back());
+    }
+    NeighbourSurface s = polyline(r, z);
+    std::uniform_real_distribution<double> ur(0, 100), uz(-20, 100), shear(-0.3, 0.3);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int q = 0; q < 2000; ++q) {
+        const Vec3 x(ur(rng), 0, uz(rng));
+        const SurfaceProjection p = s.project(x, static_cast<int>(rng() % s.n_elements())), b = s.project_brute_force(x);
+        CAPTURE(pass, x.transpose());
+        CHECK(p.closest.r == Approx(b.closest.r).margin(1e-12));
+        const auto bounded = s.project_within(x, 5.0);
+        CHECK(bounded.has_value() == (std::abs(b.closest.r) <= 5.0));
+      }
+      std::vector<double> moved = s.coordinates();  // a smooth large motion: a wave and a shift
+      for (std::size_t i = 0; i < moved.size(); i += 2) {
+        moved[i] *= 1.2;
+        moved[i + 1] += 3 * std::sin(0.1 * moved[i]) + shear(rng) * 1e-3;
+      }
+      s.update(moved);
     }
   }
 }

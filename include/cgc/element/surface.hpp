@@ -16,8 +16,8 @@
 //    coordinates (xi, eta) in [-1, 1]^2, node order (-1,-1), (1,-1), (1,1), (-1,1)); outward
 //    normal along a_xi x a_eta.
 // The geometry on one element (r, n_p and their derivatives) is projection.hpp's (closest point)
-// and normal_field.hpp's; this class finds the element, by a bucket search, and knows each
-// segment's neighbours.
+// and normal_field.hpp's; this class finds the element, by a search in a tree of the elements'
+// bounding boxes (box_tree.hpp), and knows each segment's neighbours.
 //
 // The surface may also know the body's cells under its elements (set_cells): then each element
 // carries the neighbour's density beta_l = beta_0l / J_l (MODEL.md §1), J_l the mean dilatation
@@ -30,6 +30,7 @@
 #include <Eigen/Dense>
 
 #include "cgc/core/math.hpp"
+#include "cgc/element/box_tree.hpp"
 #include "cgc/element/normal_field.hpp"
 #include "cgc/element/projection.hpp"
 
@@ -84,8 +85,8 @@ public:
   // Local node indices of element e (the first nodes_per_element() entries are used).
   const std::array<int, 4>& element_nodes(int e) const { return elements_[e]; }
 
-  // Moves the nodes to the current configuration (same layout as the constructor) and rebuilds
-  // the search grid and the cells' dilatations, O(number of elements).
+  // Moves the nodes to the current configuration (same layout as the constructor) and refits
+  // the search tree's boxes and the cells' dilatations, O(number of elements).
   void update(const std::vector<double>& coords);
 
   // The cell under each element: nodes_per_cell local node indices per element (kernel order:
@@ -110,7 +111,7 @@ public:
   void set_projection(NeighbourProjection projection);
   NeighbourProjection projection() const { return projection_; }
 
-  // The closest point over all elements (bucket search; grows with the distance to the surface).
+  // The closest point over all elements (a search of the box tree: O(log n) elements' boxes).
   // `hint`: an element likely to be near (e.g. that of a neighbouring query point), tried first;
   // it only speeds the search up, the result is the same.
   SurfaceProjection project(const Vec3& x, int hint = -1) const;
@@ -122,16 +123,6 @@ public:
 
 private:
   using Candidate = ProjectionCandidate;
-  struct Box {
-    Vec3 lo, hi;
-  };
-  struct Grid {
-    Vec3 lo = Vec3::Zero(), h = Vec3::Ones();
-    std::array<int, 3> n{1, 1, 1};
-    std::vector<int> start;   // CSR: cell c holds items[start[c] .. start[c+1])
-    std::vector<int> items;
-    std::array<int, 3> index(const Vec3& x) const;  // cell indices, clamped to the grid
-  };
 
   Candidate candidate(const Vec3& x, int e) const;
   void link_segments();
@@ -142,11 +133,9 @@ private:
   Candidate chord_candidate(const Vec3& x, int e) const;
   void chord_derivatives(const Vec3& x, const Candidate& c, SurfaceProjection& p) const;
   void consider(const Vec3& x, int e, double limit2, std::optional<Candidate>& best) const;
-  void visit_cell(const Vec3& x, const std::array<int, 3>& ijk, double limit2, int skip,
-                  std::optional<Candidate>& best) const;
   std::optional<Candidate> search(const Vec3& x, double limit, int hint) const;
   SurfaceProjection finish(const Vec3& x, const Candidate& c) const;
-  void build_grid();
+  void fit_boxes();
   void measure_cells();
 
   SurfaceKind kind_;
@@ -158,8 +147,8 @@ private:
   std::vector<std::array<int, 2>> adjacent_;  // segments: the one before and the one after, -1 at an end
   std::vector<std::array<bool, 2>> on_axis_;  // segments: whether an end node lies on the axis (as built)
   std::vector<int> global_ids_;
-  std::vector<Box> boxes_;
-  Grid grid_;
+  std::vector<Box> boxes_;  // each element's bounding box
+  BoxTree tree_;
   int nodes_per_cell_ = 0;
   std::vector<int> cell_nodes_;  // nodes_per_cell() local node indices per element
   std::vector<double> cell_volumes_;
