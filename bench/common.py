@@ -35,6 +35,15 @@ def run_app(build, app, out, opts, ranks=1, rerun=False, options_file=None):
     return s
 
 
+def read_rows(path, text_keys):
+    """A study's rows kept in its csv: the numbers as floats (empty: None), the columns in text_keys
+    as text; none if there is no file yet."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return [{k: (v if k in text_keys else float(v) if v else None) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
 def read_curve(out):
     """The path of a sphere or indent run: rows of curve.csv with the numbers as floats."""
     with open(os.path.join(out, "curve.csv")) as f:

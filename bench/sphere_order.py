@@ -26,7 +26,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from common import run_app  # noqa: E402
+from common import read_rows, run_app  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -157,11 +157,7 @@ def main():
     ap.add_argument("--from-csv", action="store_true", help="redo the table and plot from the last results")
     a = ap.parse_args()
     path = os.path.join(HERE, "results", "sphere_order.csv")
-    rows = []
-    if os.path.exists(path):
-        with open(path) as f:
-            rows = [{k: (v if k in ("model", "reference") else float(v) if v else None) for k, v in r.items()}
-                    for r in csv.DictReader(f)]
+    rows = read_rows(path, ("model", "reference"))
     if not a.from_csv:  # the models measured replace their rows; the others' are kept
         models = a.models.split(",")
         rows = [r for r in rows if r["model"] not in models] + measure(a.build, a.ranks, a.quick, models)
