@@ -1,7 +1,7 @@
 #pragma once
 // The assembly's PETSc log events, so that -log_view shows where the time of the path
 // follower's stages goes: residual and Jacobian evaluations, the contact search (gathering a
-// neighbour surface and rebuilding its search grid) and the output sampling.
+// neighbour surface and refitting its search tree) and the output sampling.
 #include <petsclog.h>
 
 namespace cgc::assembly {
