@@ -27,7 +27,6 @@ public:
   // The same items moved: every node's box again, the shape kept.
   void refit(const std::vector<Box>& items);
   std::size_t items() const { return order_.size(); }
-  const Box& bounds() const { return nodes_.front().box; }
 
   // Calls visit(item) for the items of every leaf whose box lies within reach2() (squared), the
   // nearer of two children first; the visitor shrinks reach2() as it finds nearer items.
@@ -51,21 +50,27 @@ private:
 
 template <class Reach, class Visit>
 void BoxTree::search(const Vec3& x, Reach&& reach2, Visit&& visit) const {
-  // (A fixed stack: each level pushes at most one node that waits, the depth is ~log2(n / 4).)
-  int stack[128];
+  // (A fixed stack: each level leaves at most one node waiting, the depth is ~log2(n / 4); each
+  // waits with its box's distance, computed once.)
+  struct Waiting {
+    int node;
+    double d2;
+  };
+  Waiting stack[128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, box_distance2(x, nodes_[0].box)};
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (box_distance2(x, node.box) > reach2()) continue;
+    const Waiting w = stack[--top];
+    if (w.d2 > reach2()) continue;
+    const Node& node = nodes_[w.node];
     if (node.count > 0) {
       for (int k = node.first; k < node.first + node.count; ++k) visit(order_[k]);
       continue;
     }
-    const int a = static_cast<int>(&node - nodes_.data()) + 1, b = node.second;
-    const bool a_nearer = box_distance2(x, nodes_[a].box) <= box_distance2(x, nodes_[b].box);
-    stack[top++] = a_nearer ? b : a;  // the farther one waits
-    stack[top++] = a_nearer ? a : b;
+    const Waiting a{w.node + 1, box_distance2(x, nodes_[w.node + 1].box)};
+    const Waiting b{node.second, box_distance2(x, nodes_[node.second].box)};
+    stack[top++] = a.d2 <= b.d2 ? b : a;  // the farther one waits
+    stack[top++] = a.d2 <= b.d2 ? a : b;
   }
 }
 

@@ -96,7 +96,8 @@ struct PathOptions {
 
 // Reads the path options every app offers (-ds_max, -ds_min, -max_steps, -reuse_its, -path,
 // -jump_du, -minimum_du, -path_monitor, -residual_floor, -corrector_atol, -predictor) into p,
-// inside the caller's PetscOptionsBegin/End block; p's values are the defaults. (PETSc itself refuses a -path outside its list; comm is the block's.)
+// inside the caller's PetscOptionsBegin/End block; p's values are the defaults. (PETSc itself
+// refuses a -path outside its list; comm is the block's.)
 PetscErrorCode read_path_options(PetscOptionItems* PetscOptionsObject, MPI_Comm comm, PathOptions* p);
 
 }  // namespace cgc::path
