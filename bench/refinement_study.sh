@@ -4,13 +4,16 @@
 # mesh options, "name:options" with commas for spaces) into results/indent/refine/gw<G>_<name>,
 # then a table of dofs, states, Newton iterations, P(0.5 R0), the pull-off, the mesh quality, wall
 # and memory (bench/results/refinement.md is written from it by hand, with the commands).
+# A case longer than TIMEOUT seconds (0: none) is stopped by SIGUSR1 and saves its checkpoint; run
+# again, it goes on from there (-resume), its log appended, until it completes.
 #
-# Usage: bash bench/refinement_study.sh [build dir]   (GAMMAS="1000" INDENTER=cone RANKS=1)
+# Usage: bash bench/refinement_study.sh [build dir]   (GAMMAS="1000" INDENTER=cone RANKS=1 TIMEOUT=0)
 set -u
 BUILD=${1:-build}
 GAMMAS=${GAMMAS:-"1000"}
 INDENTER=${INDENTER:-cone}
 RANKS=${RANKS:-1}
+TIMEOUT=${TIMEOUT:-0}
 CASES=${CASES:-"u10:-mesh,10 u25:-mesh,25 u60:-mesh,60 r0.5m10:-refine_h,0.5 r0.5m4:-refine_h,0.5,-mesh,4 r0.4m4:-refine_h,0.4,-mesh,4 r0.25m4:-refine_h,0.25,-mesh,4"}
 OUT=results/indent/refine/$INDENTER
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -23,9 +26,14 @@ for g in $GAMMAS; do
     opts=${c#*:}
     dir="$OUT/gw${g}_${name}"
     if [ -f "$dir/summary.json" ] && grep -q '"completed": "yes"' "$dir/summary.json" && [ "${RERUN:-0}" != 1 ]; then continue; fi
-    echo "== $INDENTER, gamma_W $g, ${opts//,/ } -> $dir"
-    /usr/bin/time -v mpirun -n "$RANKS" --oversubscribe "$BUILD/apps/indent" -indenter "$INDENTER" -gamma_w "$g" ${opts//,/ } \
-      -path "$path" -output_dir "$dir" > "$dir.log" 2>&1 || echo "   (exit $?: see $dir.log)"
+    resume=""
+    if [ -f "$dir/checkpoint.bin" ] && [ "${RERUN:-0}" != 1 ]; then resume=-resume; else : > "$dir.log"; fi
+    echo "== $INDENTER, gamma_W $g, ${opts//,/ } $resume -> $dir"
+    # (timeout's SIGUSR1 reaches mpirun, which forwards it to the ranks: they finish the state,
+    # write the checkpoint and the summary, and stop)
+    /usr/bin/time -v timeout -s USR1 "$TIMEOUT" mpirun -n "$RANKS" --oversubscribe "$BUILD/apps/indent" -indenter "$INDENTER" \
+      -gamma_w "$g" ${opts//,/ } -path "$path" -checkpoint_interval 0 -output_dir "$dir" $resume >> "$dir.log" 2>&1 ||
+      echo "   (exit $?: see $dir.log)"
     grep -a "^mesh:\|^indent:" "$dir.log"
   done
 done

@@ -160,6 +160,11 @@ cgc_help_test(sphere "-gamma_w <11.55")
 cgc_help_test(maugis "-lambda <1.3")
 cgc_help_test(halfspace "-rings <now 400")
 
+# A run resumed where it stopped (at its -max_steps) is not warned of options it never set.
+add_test(NAME "cli: indent resumed at its max_steps warns of nothing"
+         COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:indent> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli/quiet_resume
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_quiet_resume.cmake)
+
 # The layering rule of docs/architecture.md: a layer includes only the layers below it.
 add_test(NAME "layers: each includes only those below it"
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})

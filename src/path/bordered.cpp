@@ -141,6 +141,10 @@ PetscErrorCode BorderedSystem::skip_mumps_scaling() {
   PetscCall(SNESGetOptionsPrefix(snes_, &prefix));
   const std::string name = std::string("-") + (prefix ? prefix : "") + "mat_mumps_icntl_8";
   PetscCall(PetscOptionsSetValue(nullptr, name.c_str(), "0"));
+  // Ours, not the user's: queried here so that a run which factorises nothing (resumed at its
+  // max_steps) is not warned that it went unused.
+  PetscBool set;
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, name.c_str(), &set));
   PetscFunctionReturn(0);
 }
 
