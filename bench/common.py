@@ -23,7 +23,7 @@ def run_app(build, app, out, opts, ranks=1, rerun=False, options_file=None):
         cmd += ["-options_file", options_file]
     cmd += ["-output_dir", out] + list(opts)
     if ranks > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + cmd
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n", str(ranks)] + cmd
     t0 = time.time()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(summary) as f:

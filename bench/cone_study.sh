@@ -26,7 +26,7 @@ for g in $GAMMAS; do
       continue
     fi
     echo "== cone, gamma_W $g, $n elements along R0, -path $path -> $dir"
-    /usr/bin/time -v mpirun -n "$RANKS" --oversubscribe "$BUILD/apps/indent" -indenter cone -gamma_w "$g" -mesh "$n" \
+    /usr/bin/time -v mpirun -n "$RANKS" --oversubscribe --bind-to none "$BUILD/apps/indent" -indenter cone -gamma_w "$g" -mesh "$n" \
       -path "$path" -output_dir "$dir" > "$dir.log" 2>&1 || echo "   (exit $?: see $dir.log)"
     grep -a "^indent:" "$dir.log" || tail -n 1 "$dir.log"
   done

@@ -38,7 +38,7 @@ def run(build, ranks, app, out, opts, rerun):
     if app == "sphere":
         cmd += ["-fine_depth", "0"]  # the graded meshes its results were measured on
     if ranks > 1 and app == "sphere":
-        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + cmd
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n", str(ranks)] + cmd
     t0 = time.time()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(summary) as f:

@@ -34,7 +34,9 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n"]
+# Unbound: OpenMPI binds every 1-rank job to core 0, so cases run side by side shared one core
+# while the other idled (found 2026-12-24; the matrix's earlier parallel pieces ran so).
+MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n"]
 
 
 def sphere_case(body, kinematics, gamma_w, nu, h, path, steps, projection="closest"):

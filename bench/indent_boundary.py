@@ -49,7 +49,7 @@ def case_name(indenter, gamma, mesh, side, width):
 
 
 def run_case(args, out, indenter, gamma, mesh, extra, side, width):
-    cmd = ["mpirun", "-n", str(args.ranks), "--oversubscribe", os.path.join(args.build, "apps", "indent"),
+    cmd = ["mpirun", "-n", str(args.ranks), "--oversubscribe", "--bind-to", "none", os.path.join(args.build, "apps", "indent"),
            "-indenter", indenter, "-gamma_w", f"{gamma:g}", "-mesh", str(mesh), "-far_side", side,
            "-segment", f"{width:g}", "-output_dir", out] + extra
     summary = os.path.join(out, "summary.json")

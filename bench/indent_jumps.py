@@ -59,7 +59,7 @@ def main():
     cmd = [os.path.join(args.build, "apps", "indent"), "-gamma_w", "2.17", "-path", "jump", "-mesh", args.mesh,
            "-max_steps", str(args.states), "-output_dir", out, "-log_view"]
     if args.ranks > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(args.ranks)] + cmd
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n", str(args.ranks)] + cmd
     t0 = time.monotonic()
     text = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     wall = time.monotonic() - t0

@@ -38,7 +38,7 @@ for mesh in $MESHES; do
     fi
     echo "== gamma_W $g, mesh $mesh, -path $path ${extra[*]} -> $dir"
     # A run that stops early (no convergence) keeps its curve and summary; go on with the rest.
-    /usr/bin/time -v mpirun -n 2 --oversubscribe "$BUILD/apps/indent" -gamma_w "$g" -mesh "$mesh" -path "$path" \
+    /usr/bin/time -v mpirun -n 2 --oversubscribe --bind-to none "$BUILD/apps/indent" -gamma_w "$g" -mesh "$mesh" -path "$path" \
       -output_dir "$dir" "${extra[@]}" > "$log" 2>&1 || echo "   (exit $?: see $log)"
     tail -n 1 "$log" | head -c 300
     grep -a "^indent:" "$log" || true

@@ -31,7 +31,7 @@ for g in $GAMMAS; do
     echo "== $INDENTER, gamma_W $g, ${opts//,/ } $resume -> $dir"
     # (timeout's SIGUSR1 reaches mpirun, which forwards it to the ranks: they finish the state,
     # write the checkpoint and the summary, and stop)
-    /usr/bin/time -v timeout -s USR1 "$TIMEOUT" mpirun -n "$RANKS" --oversubscribe "$BUILD/apps/indent" -indenter "$INDENTER" \
+    /usr/bin/time -v timeout -s USR1 "$TIMEOUT" mpirun -n "$RANKS" --oversubscribe --bind-to none "$BUILD/apps/indent" -indenter "$INDENTER" \
       -gamma_w "$g" ${opts//,/ } -path "$path" -checkpoint_interval 0 -output_dir "$dir" $resume >> "$dir.log" 2>&1 ||
       echo "   (exit $?: see $dir.log)"
     grep -a "^mesh:\|^indent:" "$dir.log"

@@ -32,7 +32,7 @@ def run(build, ranks, out, opts):
     cmd = [os.path.join(build, "apps", "sphere"), "-options_file", os.path.join(ROOT, "data", "sphere.yaml"),
            "-output_dir", out, "-fine_depth", "0"] + opts
     if ranks > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + cmd
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n", str(ranks)] + cmd
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, "summary.json")) as f:
         return json.load(f)

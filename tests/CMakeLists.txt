@@ -37,8 +37,10 @@ foreach(source ${CGC_MPI_SOURCES})
 endforeach()
 # OpenMPI polls for messages at full speed while it waits; with more ranks than free cores (two
 # cases side by side, or other jobs on the machine) the waiting rank takes the core from the
-# working one. Yielding when idle gives it back.
-set(CGC_MPI_ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
+# working one. Yielding when idle gives it back. And OpenMPI binds the ranks of each job to cores
+# from core 0 on: two 1-rank cases side by side (ctest -j) would share core 0, the other idle.
+set(CGC_MPI_ENVIRONMENT
+    "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1;OMPI_MCA_hwloc_base_binding_policy=none")
 # (Run from the build directory: with ccache's CCACHE_BASEDIR, __FILE__ is relative to it, and
 # test_gmsh.cpp finds data/meshes/ from __FILE__.)
 foreach(case ${CGC_MPI_CASES})
