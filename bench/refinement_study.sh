@@ -39,11 +39,14 @@ for g in $GAMMAS; do
 done
 /usr/bin/python3 - "$OUT" <<'PY'
 import json, pathlib, sys
-print("| case | dofs | aspect | min s.J. | states | Newton its | P(0.5 R0) | most attractive before contact | pull-off | wall s | peak MB |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
+def g(v, spec):  # (a run not yet through the turn or the pull-off has them null)
+    return "-" if v is None else format(v, spec)
+print("| case | dofs | aspect | min s.J. | states | Newton its | P(0.5 R0) | most attractive before contact | pull-off | completed | wall s | peak MB |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for f in sorted(pathlib.Path(sys.argv[1]).glob("*/summary.json")):
     s = json.loads(f.read_text())
-    print(f"| {f.parent.name} | {s['dofs']} | {s['mesh_max_aspect_ratio']:.3g} | {s['mesh_min_scaled_jacobian']:.3g} | {s['steps']} | "
-          f"{s['newton_iterations']} | {s['P_at_u_max_over_ER02']:.6g} | {s['most_attractive_before_contact_over_ER02']:.6g} | "
-          f"{s['pulloff_over_ER02']:.6g} | {s['wall_seconds']:.0f} | {s['peak_memory_MB_rank0']:.0f} |")
+    print(f"| {f.parent.name} | {s['dofs']} | {g(s['mesh_max_aspect_ratio'], '.3g')} | {g(s['mesh_min_scaled_jacobian'], '.3g')} | "
+          f"{s['steps']} | {s['newton_iterations']} | {g(s['P_at_u_max_over_ER02'], '.6g')} | "
+          f"{g(s['most_attractive_before_contact_over_ER02'], '.6g')} | {g(s['pulloff_over_ER02'], '.6g')} | {s['completed']} | "
+          f"{s['wall_seconds']:.0f} ({s.get('runs', 1)} runs) | {s['peak_memory_MB_rank0']:.0f} |")
 PY
