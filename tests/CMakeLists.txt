@@ -161,6 +161,10 @@ cgc_help_test(indent "-gamma_w <1000.")
 cgc_help_test(sphere "-gamma_w <11.55")
 cgc_help_test(maugis "-lambda <1.3")
 cgc_help_test(halfspace "-rings <now 400")
+# apps/sphere with no options runs the scene of data/sphere.yaml (its defaults, key by key).
+add_test(NAME "cli: sphere defaults are data/sphere.yaml's"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/defaults_match.py $<TARGET_FILE:sphere>
+                 ${PROJECT_SOURCE_DIR}/data/sphere.yaml ${CMAKE_CURRENT_BINARY_DIR})
 
 # A run resumed where it stopped (at its -max_steps) is not warned of options it never set.
 add_test(NAME "cli: indent resumed at its max_steps warns of nothing"

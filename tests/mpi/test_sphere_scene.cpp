@@ -30,6 +30,11 @@ cgc::scene::SphereSceneOptions coarse_scene(cgc::element::Kinematics kinematics 
   o.path.u_start = o.path.u_stop = o.u_start;
   o.path.progress = false;
   o.path.minimum_du = 1e-3;
+  // The path control before issue 19 (tangent predictor, SNES's own convergence test at 1e-8):
+  // the baseline the tests of issue 19's control below compare against.
+  o.path.prediction = cgc::path::PathOptions::Prediction::tangent;
+  o.path.residual_floor = false;
+  o.path.corrector_atol = 1e-8;
   o.mesh.R = o.R();
   o.validate();
   return o;

@@ -43,8 +43,14 @@ struct SphereSceneOptions {
   double u_start = -5.0;     // first approach (bodies apart, before the jump-in), in r0
   mesh::Partitioner partitioner = mesh::Partitioner::metis;
   std::string output_dir = "results/sphere";
+  // The path control of issue 19 (bench/results/path_control.md), as data/sphere.yaml has it:
+  // Newton converged at the residual's roundoff floor, the quadratic predictor, and the trace's
+  // correctors at 1e-5 E r0^2 (the located pull-off as at 1e-8 to 1e-8).
   path::PathOptions path = [] {
     path::PathOptions p;
+    p.residual_floor = true;
+    p.corrector_atol = 1e-5;
+    p.prediction = path::PathOptions::Prediction::quadratic;
     p.following = path::PathOptions::Following::automatic;  // (scene_options.hpp)
     return p;
   }();
