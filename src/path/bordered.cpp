@@ -97,11 +97,16 @@ PetscErrorCode BorderedSystem::create_solver() {
   PetscCall(SNESSetFunction(snes_, F_, form_function, this));
   PetscCall(SNESGetKSP(snes_, &ksp));
   if (reuse_its_ > 0) {
-    // An old factorisation is a near-exact preconditioner: GMRES converges in a few iterations
-    // each of which gains orders of magnitude, so a tight tolerance keeps Newton quadratic.
+    // An old factorisation is a near-exact preconditioner: GMRES converges in a few iterations,
+    // about one order of magnitude each. A Newton step solved to 1e-6 of its residual leaves
+    // Newton's convergence as fast as the residual's 1e-5-1e-8 stopping tests can use: on the
+    // 3D film (-refine_h 1 -mesh 4, gamma_W = 1000, each state from a fresh factorisation:
+    // Strategy::run) the same 127 states, 357 Newton iterations and P to 10 digits, with 3265
+    // triangular solves against 5743 at 1e-10 (bench/results/refinement.md); 1e-4 takes two
+    // more states. The tangents keep 1e-10 (apply_inverse).
     PetscCall(KSPSetType(ksp, KSPGMRES));
     PetscCall(KSPGMRESSetRestart(ksp, 3 * reuse_its_));
-    PetscCall(KSPSetTolerances(ksp, 1e-10, 1e-50, PETSC_DEFAULT, 3 * reuse_its_));
+    PetscCall(KSPSetTolerances(ksp, 1e-6, 1e-50, PETSC_DEFAULT, 3 * reuse_its_));
   } else {
     PetscCall(KSPSetType(ksp, KSPPREONLY));
   }
@@ -460,14 +465,21 @@ PetscErrorCode BorderedSystem::tangent(Vec t, bool* ok) {
   PetscFunctionReturn(0);
 }
 
+// The tangent places the next state (a Newton step's error is undone by the next iteration, a
+// tangent's is not): it is solved to 1e-10 whatever the Newton steps' tolerance, so that a
+// resumed run, whose kept factorisation differs, traces the same states (docs/performance.md).
 PetscErrorCode BorderedSystem::apply_inverse(Vec b, Vec x, bool* ok) {
   KSP ksp;
   KSPConvergedReason reason;
-  PetscReal norm;
+  PetscReal norm, rtol, abstol, dtol;
+  PetscInt max_its;
   PetscFunctionBeginUser;
   PetscCall(PetscLogStagePush(stages_.tangent));
   PetscCall(SNESGetKSP(snes_, &ksp));
+  PetscCall(KSPGetTolerances(ksp, &rtol, &abstol, &dtol, &max_its));
+  PetscCall(KSPSetTolerances(ksp, std::min(rtol, 1e-10), abstol, dtol, max_its));
   PetscCall(KSPSolve(ksp, b, x));
+  PetscCall(KSPSetTolerances(ksp, rtol, abstol, dtol, max_its));
   PetscCall(KSPGetConvergedReason(ksp, &reason));
   PetscCall(VecNorm(x, NORM_2, &norm));
   *ok = reason > 0 && std::isfinite(norm);

@@ -48,6 +48,10 @@ PetscErrorCode Strategy::run(const PathCallbacks& callbacks) {
     if (outcome == Outcome::stop) break;
     PetscCall(after_state(&done));
     if (done) break;
+    // Each state's solves start from a fresh factorisation, as a run resumed from its checkpoint
+    // does: the Newton steps are solved inexactly on a kept one (bordered.cpp), and a state
+    // must not depend on when the run was last stopped.
+    b_.refactor_next();
     if (cb_.on_settled) PetscCall(cb_.on_settled());
   }
   if (!completed_ && diagnosis_.empty()) diagnosis_ = "max_steps reached";
