@@ -466,8 +466,8 @@ PetscErrorCode BorderedSystem::tangent(Vec t, bool* ok) {
 }
 
 // The tangent places the next state (a Newton step's error is undone by the next iteration, a
-// tangent's is not): it is solved to 1e-10 whatever the Newton steps' tolerance, so that a
-// resumed run, whose kept factorisation differs, traces the same states (docs/performance.md).
+// tangent's is not): it is solved to 1e-10 whatever the Newton steps' tolerance, so that the
+// states it places do not move with the kept factorisation it is solved on (docs/performance.md).
 PetscErrorCode BorderedSystem::apply_inverse(Vec b, Vec x, bool* ok) {
   KSP ksp;
   KSPConvergedReason reason;
