@@ -285,6 +285,19 @@ PetscErrorCode BorderedSystem::constraint(Vec X, double u, double* c) {
 }
 
 PetscErrorCode BorderedSystem::function(Vec X, Vec F) {
+  bool defined;
+  PetscFunctionBeginUser;
+  PetscCall(residual(X, F, &defined));
+  if (damping_ > 0) {
+    PetscCall(VecWAXPY(damped_, -1.0, anchor_, X));
+    PetscCall(VecPointwiseMult(damped_, damped_, damping_weights_));
+    PetscCall(VecAXPY(F, damping_, damped_));
+  }
+  if (!defined) PetscCall(SNESSetFunctionDomainError(snes_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BorderedSystem::residual(Vec X, Vec F, bool* defined) {
   double u, c;
   bool domain_error = false;
   const PetscScalar* x;
@@ -302,13 +315,8 @@ PetscErrorCode BorderedSystem::function(Vec X, Vec F) {
   if (layout_.holds_u()) f[layout_.n_local] = c;
   PetscCall(VecRestoreArray(F, &f));
   PetscCall(VecRestoreArrayRead(X, &x));
-  if (damping_ > 0) {
-    PetscCall(VecWAXPY(damped_, -1.0, anchor_, X));
-    PetscCall(VecPointwiseMult(damped_, damped_, damping_weights_));
-    PetscCall(VecAXPY(F, damping_, damped_));
-  }
   PetscCall(on_every_rank(layout_.comm, &domain_error));
-  if (domain_error) PetscCall(SNESSetFunctionDomainError(snes_));
+  *defined = !domain_error;
   PetscFunctionReturn(0);
 }
 

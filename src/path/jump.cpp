@@ -21,13 +21,18 @@ namespace {
 // at a tau near the longest full step of the indent scene's first relaxations (their first
 // shortened steps came at tau 180-2000; from 16 the first ten pseudo-steps were growing tau).
 constexpr double tau_first = 512.0, tau_last = 1e8, settled_motion = 1e-2, grow = 1.5, cut = 0.5;
+// stretch(): the longest stretch of a pseudo-step, and the least cosine between the step and the
+// full one before it.
+constexpr double max_stretch = 32.0, collinear = 0.9;
 constexpr int max_pseudo_steps = 2000;
 }  // namespace
 
 PetscErrorCode JumpStrategy::setup() {
   PetscFunctionBeginUser;
   PetscCall(Strategy::setup());
-  for (OwnedVec* v : {&damping_, &anchor_, &relax_start_, &work_, &soft_rhs_, &soft_mode_, &crossed_})
+  for (OwnedVec* v : {&damping_, &anchor_, &relax_start_, &stretch_dir_, &stretch_trial_, &stretch_residual_, &unstretched_, &last_stretch_, &previous_step_,
+                      &work_,
+                      &soft_rhs_, &soft_mode_, &crossed_})
     PetscCall(b_.duplicate(v));
   PetscFunctionReturn(0);
 }
@@ -311,6 +316,8 @@ PetscErrorCode JumpStrategy::relax(double u, Vec from, Candidate* c, bool* ok) {
   PetscCall(VecCopy(b_.state(), relax_start_));
   double tau = tau_first;
   int total = 0;
+  stretching_ = opt_.stretch_relaxations, stretched_ = false;
+  bool after_full = false;  // (stretch)
   *ok = false;
   for (int k = 0; k < max_pseudo_steps && !*ok && tau > tau_first * 1e-8; ++k) {
     bool stop;
@@ -320,10 +327,13 @@ PetscErrorCode JumpStrategy::relax(double u, Vec from, Candidate* c, bool* ok) {
     double moved, travelled;
     PetscCall(pseudo_step(tau, &outcome));
     ++total;
+    double alpha = 1;
+    if (outcome == PseudoStep::full) PetscCall(stretch(after_full, &alpha));
+    after_full = outcome == PseudoStep::full;
     PetscCall(motion(&moved, &travelled));
-    PetscCall(PetscInfo(b_.snes(), "relax at u %g: pseudo-step %d, tau %g, %s, moved %g of %g\n", u, k, tau,
-                        outcome == PseudoStep::full ? "full" : outcome == PseudoStep::shortened ? "shortened" : "failed",
-                        moved, travelled));
+    PetscCall(PetscInfo(b_.snes(), "relax at u %g: pseudo-step %d, tau %g, %s, stretched %g, moved %g of %g\n", u, k,
+                        tau, outcome == PseudoStep::full ? "full" : outcome == PseudoStep::shortened ? "shortened" : "failed",
+                        alpha, moved, travelled));
     if (outcome != PseudoStep::full) {
       tau *= cut;
       continue;
@@ -367,6 +377,70 @@ PetscErrorCode JumpStrategy::pseudo_step(double tau, PseudoStep* outcome) {
   } else {
     *outcome = lambda < 0.999 ? PseudoStep::shortened : PseudoStep::full;
   }
+  PetscFunctionReturn(0);
+}
+
+// While the state creeps out of the saddle past the limit point along its soft mode, each damped
+// step is far shorter than the way down: in the indent scene's relaxations the steps start at a
+// few 1e-5 r0 and grow by a quarter per step, in one direction, for tens of steps. A full step d
+// that follows a full step and is longer than it and within `collinear` of its direction is
+// stretched: the state moves on to the farthest alpha of 2, 4, ... max_stretch up to which
+// s(alpha) = d . R(anchor + alpha d) stays negative (R the residual, u held: for a conservative
+// model the slope of the energy along d) and every element stays upright; a residual costs a
+// twentieth of a Newton iteration on the refined film. The damped steps go on from there.
+// (Stretching any full step took the two-body sphere's relaxation after a snap out of reach.)
+PetscErrorCode JumpStrategy::stretch(bool after_full, double* alpha) {
+  bool defined, kept;
+  PetscScalar along;
+  PetscReal length, before;
+  PetscFunctionBeginUser;
+  *alpha = 1;
+  if (!stretching_) PetscFunctionReturn(0);
+  PetscCall(VecWAXPY(stretch_dir_, -1.0, anchor_, b_.state()));
+  PetscCall(VecDot(stretch_dir_, previous_step_, &along));
+  PetscCall(VecNorm(stretch_dir_, NORM_2, &length));
+  PetscCall(VecNorm(previous_step_, NORM_2, &before));
+  PetscCall(VecCopy(stretch_dir_, previous_step_));
+  if (!after_full || !(length > before && along > collinear * length * before)) PetscFunctionReturn(0);
+  for (double a = 2; a <= max_stretch; a *= 2) {
+    PetscScalar slope;
+    PetscCall(VecWAXPY(stretch_trial_, a, stretch_dir_, anchor_));
+    PetscCall(b_.residual(stretch_trial_, stretch_residual_, &defined));
+    if (!defined) break;
+    PetscCall(VecDot(stretch_dir_, stretch_residual_, &slope));
+    if (!(slope < 0)) break;
+    *alpha = a;
+  }
+  if (*alpha == 1) PetscFunctionReturn(0);
+  PetscCall(stretch_kept(&kept));
+  if (!kept) {
+    *alpha = 1;
+    stretching_ = false;
+    PetscFunctionReturn(0);
+  }
+  PetscCall(VecCopy(b_.state(), unstretched_));
+  PetscCall(VecWAXPY(b_.state(), *alpha, stretch_dir_, anchor_));
+  PetscCall(VecWAXPY(last_stretch_, -1.0, unstretched_, b_.state()));
+  stretched_ = true;
+  PetscFunctionReturn(0);
+}
+
+// The damped steps are no descent of an energy (past a limit point the stiffness is indefinite,
+// and the contact tractions are not exactly a gradient either: docs/theory.md), so they need not
+// follow a stretch: on the springs' S-curve and in the cone's peel-off they led back, over a few
+// steps, to where it began, and then the next stretch again. The last stretch was kept where,
+// when the next one is due, the state is still at least half of it ahead of where it began;
+// where not, this relaxation goes on without stretches.
+PetscErrorCode JumpStrategy::stretch_kept(bool* kept) {
+  PetscScalar ahead, length2;
+  PetscFunctionBeginUser;
+  *kept = true;
+  if (!stretched_) PetscFunctionReturn(0);
+  PetscCall(VecWAXPY(work_, -1.0, unstretched_, b_.state()));
+  PetscCall(VecDot(work_, last_stretch_, &ahead));
+  PetscCall(VecDot(last_stretch_, last_stretch_, &length2));
+  *kept = ahead >= 0.5 * length2;
+  if (!*kept) PetscCall(PetscInfo(b_.snes(), "the damped steps took the stretch back: no more stretches in this relaxation\n"));
   PetscFunctionReturn(0);
 }
 

@@ -438,3 +438,54 @@ TEST_CASE("cone at gamma_W = 2.17 traced: a start from which the surfaces jump t
   REQUIRE(experiment.run(no_point, no_state) == 0);
   CHECK(experiment.path().size() == 20);
 }
+
+TEST_CASE("cone at gamma_W = 2.17 followed as the experiment: stretched relaxations land where the damped steps alone do") {
+  // The default cone film (10 el/R0), loaded to 0.2 R0 and unloaded to 0.05 R0: 7 jumps on
+  // loading (the film to the tip at u = 0, then ring by ring) and 3 on unloading. The reference
+  // is the relaxation by damped Newton steps alone (JumpStrategy::stretch off): the same states
+  // and jumps, each landing on the same stable state; and the stretches must make the
+  // relaxations cheaper: measured 279 Newton iterations against 358 (0.78), asked below 0.9.
+  auto run = [](bool stretch, std::vector<cgc::path::Jump>* jumps, int* relax_its) {
+    cgc::scene::IndentSceneOptions o;
+    o.indenter = cgc::scene::IndentSceneOptions::Indenter::cone;
+    o.numbers.gamma_W = 2.17;
+    o.u_max = 0.2, o.u_end = 0.05;
+    o.path.following = cgc::path::PathOptions::Following::jump;
+    o.path.stretch_relaxations = stretch;
+    o.path.progress = false;
+    o.mesh.R0 = o.R0();
+    auto problem = indent_problem(PETSC_COMM_WORLD, o);
+    cgc::path::PathFollower path(*problem, cgc::scene::indent_path_options(o));
+    REQUIRE(path.setup() == 0);
+    REQUIRE(path.run(no_point, no_state) == 0);
+    REQUIRE(path.completed());
+    *jumps = path.jumps();
+    *relax_its = 0;
+    for (const auto& p : path.path())
+      if (p.landed) *relax_its += p.newton_its;
+    return path.path();
+  };
+  std::vector<cgc::path::Jump> damped_jumps, stretched_jumps;
+  int damped_its, stretched_its;
+  const auto damped = run(false, &damped_jumps, &damped_its);
+  const auto stretched = run(true, &stretched_jumps, &stretched_its);
+  REQUIRE(damped_jumps.size() == 10);
+  REQUIRE(stretched_jumps.size() == damped_jumps.size());
+  REQUIRE(stretched.size() == damped.size());
+  // A landing is the stable state that settle()'s Newton converges to at the SNES tolerance
+  // (residual 1e-8 E r0^2): two relaxations reaching the same minimum agree to about that over
+  // the film's stiffness, far below 1e-6 of P (measured: to all 10 printed digits).
+  for (size_t i = 0; i < damped_jumps.size(); ++i) {
+    CAPTURE(i, damped_jumps[i].u, damped_jumps[i].P_to, stretched_jumps[i].P_to);
+    CHECK(stretched_jumps[i].kind == damped_jumps[i].kind);
+    CHECK(stretched_jumps[i].u == Approx(damped_jumps[i].u).margin(1e-9));
+    CHECK(stretched_jumps[i].P_to == Approx(damped_jumps[i].P_to).epsilon(1e-6));
+  }
+  for (size_t i = 0; i < damped.size(); ++i) {
+    CAPTURE(i, damped[i].u, damped[i].P, stretched[i].P);
+    CHECK(stretched[i].u == Approx(damped[i].u).margin(1e-9));
+    CHECK(stretched[i].P == Approx(damped[i].P).epsilon(1e-6).margin(1e-9));
+  }
+  CAPTURE(damped_its, stretched_its);
+  CHECK(stretched_its < 0.9 * damped_its);
+}

@@ -48,6 +48,9 @@ public:
   // X = the system's initial guess at u.
   PetscErrorCode initial_state(double u, Vec X);
   PetscErrorCode observe(Vec X, double* u, assembly::Observation* obs);
+  // F = [R(x, u); c(x, u)] at X, without the damping; false in *defined where an element of X
+  // is inverted (F is then not meaningful).
+  PetscErrorCode residual(Vec X, Vec F, bool* defined);
 
   // With the bordered Jacobian A of the last Newton iterate (its factorisation, or GMRES on a
   // kept one), stage "cgc tangent": t = A^-1 e_N, the path's tangent (dR = 0 along it, the

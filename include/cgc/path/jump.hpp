@@ -36,6 +36,8 @@ private:
   PetscErrorCode relaxation_damping();
   PetscErrorCode relax(double u, Vec from, Candidate* c, bool* ok);
   PetscErrorCode pseudo_step(double tau, PseudoStep* outcome);
+  PetscErrorCode stretch(bool after_full, double* alpha);
+  PetscErrorCode stretch_kept(bool* kept);
   PetscErrorCode motion(double* moved, double* travelled);
   PetscErrorCode settle(double u, int* its, bool* ok);
   PetscErrorCode record_jump(const PathPoint& from, const Candidate& to);
@@ -48,6 +50,11 @@ private:
   // bodies apart) on the contact surface dofs, 0 elsewhere and on u; the anchor of the pseudo-
   // time step, and the state the relaxation started from.
   OwnedVec damping_, anchor_, relax_start_;
+  // stretch(): the step, a point along it, R there; the state before the last stretch and that
+  // stretch; the last full step; stretches on in this relaxation, and one made in it
+  // (stretch_kept).
+  OwnedVec stretch_dir_, stretch_trial_, stretch_residual_, unstretched_, last_stretch_, previous_step_;
+  bool stretching_ = true, stretched_ = false;
   OwnedVec work_, soft_rhs_, soft_mode_;  // differences of states; track_softening's solve
   OwnedVec crossed_;  // accept_static: the state that crossed a target, while landing on it
   bool tangent_known_ = false;  // T_ holds dX/du at the last state

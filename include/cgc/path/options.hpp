@@ -60,6 +60,9 @@ struct PathOptions {
   // Jump: a step that finds no stable state is repeated shorter down to jump_du (r0); below
   // it the state jumps, so limit points are located to jump_du in u.
   double jump_du = 1e-3;
+  // Jump: the relaxations stretch their damped steps along the way down (JumpStrategy::stretch);
+  // off, every step is a damped Newton step (the earlier relaxation, for comparison).
+  bool stretch_relaxations = true;
   // A step is repeated shorter when its secant turns from the tangent by more than
   // acos(turn_cos) (25 degrees): it keeps the steps short where the path bends sharply.
   double turn_cos = 0.9;
