@@ -390,7 +390,7 @@ PetscErrorCode JumpStrategy::pseudo_step(double tau, PseudoStep* outcome) {
 // twentieth of a Newton iteration on the refined film. The damped steps go on from there.
 // (Stretching any full step took the two-body sphere's relaxation after a snap out of reach.)
 PetscErrorCode JumpStrategy::stretch(bool after_full, double* alpha) {
-  bool defined, kept;
+  bool kept;
   PetscScalar along;
   PetscReal length, before;
   PetscFunctionBeginUser;
@@ -402,15 +402,7 @@ PetscErrorCode JumpStrategy::stretch(bool after_full, double* alpha) {
   PetscCall(VecNorm(previous_step_, NORM_2, &before));
   PetscCall(VecCopy(stretch_dir_, previous_step_));
   if (!after_full || !(length > before && along > collinear * length * before)) PetscFunctionReturn(0);
-  for (double a = 2; a <= max_stretch; a *= 2) {
-    PetscScalar slope;
-    PetscCall(VecWAXPY(stretch_trial_, a, stretch_dir_, anchor_));
-    PetscCall(b_.residual(stretch_trial_, stretch_residual_, &defined));
-    if (!defined) break;
-    PetscCall(VecDot(stretch_dir_, stretch_residual_, &slope));
-    if (!(slope < 0)) break;
-    *alpha = a;
-  }
+  PetscCall(farthest_downhill(alpha));
   if (*alpha == 1) PetscFunctionReturn(0);
   PetscCall(stretch_kept(&kept));
   if (!kept) {
@@ -422,6 +414,24 @@ PetscErrorCode JumpStrategy::stretch(bool after_full, double* alpha) {
   PetscCall(VecWAXPY(b_.state(), *alpha, stretch_dir_, anchor_));
   PetscCall(VecWAXPY(last_stretch_, -1.0, unstretched_, b_.state()));
   stretched_ = true;
+  PetscFunctionReturn(0);
+}
+
+// The farthest alpha of 2, 4, ... max_stretch up to which d . R(anchor + alpha d) < 0 with every
+// element upright (1: none), d in stretch_dir_.
+PetscErrorCode JumpStrategy::farthest_downhill(double* alpha) {
+  PetscFunctionBeginUser;
+  *alpha = 1;
+  for (double a = 2; a <= max_stretch; a *= 2) {
+    bool defined;
+    PetscScalar slope;
+    PetscCall(VecWAXPY(stretch_trial_, a, stretch_dir_, anchor_));
+    PetscCall(b_.residual(stretch_trial_, stretch_residual_, &defined));
+    if (!defined) break;
+    PetscCall(VecDot(stretch_dir_, stretch_residual_, &slope));
+    if (!(slope < 0)) break;
+    *alpha = a;
+  }
   PetscFunctionReturn(0);
 }
 

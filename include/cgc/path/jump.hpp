@@ -4,7 +4,8 @@
 // passed a limit point and the state relaxes at that u to the stable state that a damped motion
 // from the last one reaches: pseudo-transient continuation, D (x - x_n) / tau + R(x) = 0, which
 // follows the gradient flow of the energy downhill and ends on a minimum rather than on the
-// saddle that Newton alone might find. The softening of the stiffness along a branch
+// saddle that Newton alone might find; its steps are stretched along themselves while the state
+// creeps out of the saddle (stretch()). The softening of the stiffness along a branch
 // extrapolates to the limit point ahead: where to shorten the steps, and P at the limit point.
 // Where the traced path is a cascade of small snaps (a coarse surface snapping ring by ring
 // onto a strongly adhesive indenter) this avoids tracing every unstable part.
@@ -37,6 +38,7 @@ private:
   PetscErrorCode relax(double u, Vec from, Candidate* c, bool* ok);
   PetscErrorCode pseudo_step(double tau, PseudoStep* outcome);
   PetscErrorCode stretch(bool after_full, double* alpha);
+  PetscErrorCode farthest_downhill(double* alpha);
   PetscErrorCode stretch_kept(bool* kept);
   PetscErrorCode motion(double* moved, double* travelled);
   PetscErrorCode settle(double u, int* its, bool* ok);
