@@ -30,9 +30,8 @@ constexpr int max_pseudo_steps = 2000;
 PetscErrorCode JumpStrategy::setup() {
   PetscFunctionBeginUser;
   PetscCall(Strategy::setup());
-  for (OwnedVec* v : {&damping_, &anchor_, &relax_start_, &stretch_dir_, &stretch_trial_, &stretch_residual_, &unstretched_, &last_stretch_, &previous_step_,
-                      &work_,
-                      &soft_rhs_, &soft_mode_, &crossed_})
+  for (OwnedVec* v : {&damping_, &anchor_, &relax_start_, &stretch_dir_, &stretch_trial_, &stretch_residual_,
+                      &unstretched_, &last_stretch_, &previous_step_, &work_, &soft_rhs_, &soft_mode_, &crossed_})
     PetscCall(b_.duplicate(v));
   PetscFunctionReturn(0);
 }
@@ -437,10 +436,12 @@ PetscErrorCode JumpStrategy::farthest_downhill(double* alpha) {
 
 // The damped steps are no descent of an energy (past a limit point the stiffness is indefinite,
 // and the contact tractions are not exactly a gradient either: docs/theory.md), so they need not
-// follow a stretch: on the springs' S-curve and in the cone's peel-off they led back, over a few
-// steps, to where it began, and then the next stretch again. The last stretch was kept where,
-// when the next one is due, the state is still at least half of it ahead of where it began;
-// where not, this relaxation goes on without stretches.
+// follow a stretch: while any full step was stretched, on the springs' S-curve and in the cone's
+// peel-off they led back, over a few steps, to where it began, and then the next stretch came
+// again (with the condition on the step before, once in the two-body sphere's snap of
+// tests/mpi/test_sphere_scene.cpp). The last stretch was kept where, when the next one is due,
+// the state is still at least half of it ahead of where it began; where not, this relaxation
+// goes on without stretches.
 PetscErrorCode JumpStrategy::stretch_kept(bool* kept) {
   PetscScalar ahead, length2;
   PetscFunctionBeginUser;
