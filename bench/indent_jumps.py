@@ -87,12 +87,13 @@ def main():
         "| | states | Newton iterations | seconds | seconds per state | seconds per iteration |",
         "|---|---|---|---|---|---|",
     ]
-    for name, rs in (("jumps (relaxation)", jumps), ("ordinary states", ordinary)):
+    for name, rs in (("jumps (relaxation)", jumps), ("static states", ordinary)):
         its, secs = total(rs, "newton_its"), total(rs, "seconds")
         lines.append(f"| {name} | {len(rs)} | {its:.0f} | {secs:.1f} | {secs / max(len(rs), 1):.2f} | "
                      f"{secs / max(its, 1):.3f} |")
-    lines += ["", "The seconds of a state are its own solve (curve.csv); the steps that failed before it (the",
-              "halvings that locate a limit point to jump_du) count in the stage cgc path step below.",
+    lines += ["", "A state's Newton iterations and seconds (curve.csv) are all the path spent since the state",
+              "before it: its own solve and the tries rejected on the way (the halvings that locate a limit",
+              "point to jump_du; for a jump, the static step that found no state before the relaxation).",
               "", "Each jump: u / R0, P after (E R0^2), iterations, seconds:", "",
               "| u / R0 | P after | iterations | seconds |", "|---|---|---|---|"]
     for r in jumps:

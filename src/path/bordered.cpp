@@ -218,9 +218,9 @@ PetscErrorCode BorderedSystem::choose_rebuild() {
 }
 
 // SNES's own test, and with give_up_stalled (the static steps of Following::jump) Newton gives
-// up once it stalls: from the third iteration on, a residual that fell by less than half in one
-// iteration is not converging quadratically, and the step is repeated shorter or jumps anyway,
-// so the iterations up to max_iterations would be spent for nothing.
+// up once it stalls (stalled()): a residual that falls by less than half per iteration is not
+// converging quadratically, and the step is repeated shorter or jumps anyway, so the iterations
+// up to max_iterations would be spent for nothing.
 // With the floor on, a residual within floor_margin of the roundoff floor converges too: the
 // floor is the residual of solves that ended at SNES's step tolerance above its absolute one
 // (their corrections at roundoff, the residual no longer falling). On large meshes of nearly
@@ -235,7 +235,7 @@ PetscErrorCode BorderedSystem::converged(SNES snes, PetscInt it, PetscReal xnorm
   auto* self = static_cast<BorderedSystem*>(ctx);
   PetscFunctionBeginUser;
   PetscCall(SNESConvergedDefault(snes, it, xnorm, step, fnorm, reason, nullptr));
-  if (*reason == SNES_CONVERGED_ITERATING && self->give_up_stalled_ && it >= 3 && fnorm > 0.5 * self->last_fnorm_)
+  if (*reason == SNES_CONVERGED_ITERATING && self->give_up_stalled_ && self->stalled(it, fnorm))
     *reason = SNES_DIVERGED_DTOL;
   if (self->use_floor_) {
     if (*reason == SNES_CONVERGED_ITERATING && it > 0 && fnorm < floor_margin * self->floor_)
@@ -251,6 +251,18 @@ PetscErrorCode BorderedSystem::converged(SNES snes, PetscInt it, PetscReal xnorm
   self->last_fnorm_ = fnorm;
   if (it == 0) self->first_fnorm_ = fnorm;
   PetscFunctionReturn(0);
+}
+
+// Stalled: from the third iteration on, one that lowered the residual by less than half; at the
+// second, where both did. Measured on the static steps of the cone's and the refined 3D film's
+// gamma_W = 2.17 runs (-info): of 320 steps that failed, 255 had fallen by less than half in
+// both of their first two iterations; of 270 solves that converged in three or more, one had
+// (the cone: 0.89 and 0.79, then converging in six), so the second test saves an iteration at
+// most failed steps and costs a halving rarely.
+bool BorderedSystem::stalled(PetscInt it, PetscReal fnorm) const {
+  const bool slow = fnorm > 0.5 * last_fnorm_;
+  if (it == 2) return slow && last_fnorm_ > 0.5 * first_fnorm_;
+  return it >= 3 && slow;
 }
 
 // A line search that cannot lower a residual within floor_most of -snes_atol has met the

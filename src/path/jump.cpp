@@ -90,12 +90,22 @@ PetscErrorCode JumpStrategy::start(bool* ok) {
   PetscFunctionReturn(0);
 }
 
-// The next u: a step of step_ in the direction of travel, not beyond the turn or the end.
+// The next u: a step of step_ in the direction of travel, not beyond the turn or the end, and
+// short of the limit point the states predict ahead (short_of_limit).
 double JumpStrategy::next_u(const PathPoint& p) const {
-  double u = p.u + (retracting_ ? -1.0 : 1.0) * step_;
+  double u = p.u + (retracting_ ? -1.0 : 1.0) * short_of_limit(step_);
   if (!retracting_ && opt_.a_turn == 0) u = std::min(u, opt_.u_turn);
   if (retracting_) u = std::max(u, opt_.u_stop);
   return u;
+}
+
+// A step of at most `step` that ends half a jump_du short of the limit point the states predict
+// ahead (limit_point_distance), so that the step after it, of jump_du, passes it: otherwise the
+// step would be halved from beyond it, each failed static step costing two or three Newton
+// iterations (the cone's whole gamma_W = 2.17 run: 2725 Newton iterations without it, 2562
+// with it; bench/results/indent_jumps.md).
+double JumpStrategy::short_of_limit(double step) const {
+  return std::max(opt_.jump_du, std::min(step, limit_point_distance() - 0.5 * opt_.jump_du));
 }
 
 // The guess at u: along the tangent, else the last state moved rigidly with u.
@@ -170,20 +180,28 @@ PetscErrorCode JumpStrategy::advance(Outcome* outcome) {
 // so that the next step from there, of jump_du, passes it.
 PetscErrorCode JumpStrategy::shorten(double u, double step) {
   PetscFunctionBeginUser;
-  const double ahead = limit_point_distance();
-  step_ = std::max(opt_.jump_du, std::min(0.5 * step, ahead - 0.5 * opt_.jump_du));
-  PetscCall(PetscInfo(b_.snes(), "step to u %g failed; limit point predicted %g ahead; next step %g\n", u, ahead,
-                      step_));
+  step_ = short_of_limit(0.5 * step);
+  PetscCall(PetscInfo(b_.snes(), "step to u %g failed; limit point predicted %g ahead; next step %g\n", u,
+                      limit_point_distance(), step_));
   PetscFunctionReturn(0);
 }
 
 // Relaxes the prediction at u past the limit point after p. A relaxation that stays on the
 // branch it left (Newton had stalled short of a limit point just ahead: the coarse 2.17 film
 // once landed 2 % of P away, on the state the previous code reached by a static step) is no
-// jump; the test is the snap's (advance).
+// jump; the test is the snap's (advance). Close to a limit point the tangent grows like
+// 1/lambda and its prediction at jump_du can lie far from any state: where the relaxation from
+// it finds none, it starts again from the last state itself (slower out of the saddle, but from
+// an equilibrium). In the two-body snap of tests/mpi/test_sphere_scene.cpp this rescued the
+// first jump-in, whose relaxation from the prediction wandered off (moving 1.4 r0 at a tau
+// falling to 1e-4).
 PetscErrorCode JumpStrategy::relax_past_limit(double u, const PathPoint& p, Candidate* c, bool* ok, bool* snapped) {
   PetscFunctionBeginUser;
   PetscCall(relax(u, Xpred_, c, ok));
+  if (!*ok && diagnosis_.empty()) {
+    PetscCall(PetscInfo(b_.snes(), "relaxation at u %g from the prediction found no state: again from the last state\n", u));
+    PetscCall(relax(u, Xk_, c, ok));
+  }
   if (!*ok) {
     if (diagnosis_.empty())  // (else a stop signal ended the relaxation)
       diagnosis_ = "no stable state found at u = " + std::to_string(u) + " after the limit point at u = " +
@@ -287,6 +305,7 @@ PetscErrorCode JumpStrategy::static_step(double u, int max_its, Candidate* c, bo
   if (*ok) PetscCall(b_.observe(b_.state(), &c->u, &c->obs));
   PetscCall(PetscTime(&t1));
   c->seconds = t1 - t0;
+  spent(c->its, c->seconds);
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
@@ -348,6 +367,7 @@ PetscErrorCode JumpStrategy::relax(double u, Vec from, Candidate* c, bool* ok) {
   if (*ok) PetscCall(b_.observe(b_.state(), &c->u, &c->obs));
   PetscCall(PetscTime(&t1));
   c->seconds = t1 - t0;
+  spent(c->its, c->seconds);
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
@@ -508,8 +528,12 @@ PetscErrorCode JumpStrategy::record_jump(const PathPoint& from, const Candidate&
 // Approaching a limit point at u_f along a branch, the stiffness K (u held) becomes singular:
 // its eigenvalue of least magnitude lambda ~ sqrt|u_f - u|, so lambda^2 falls linearly to 0 at
 // u_f, and the last two states on one branch (and in one direction) extrapolate to it. lambda
-// from one inverse iteration from the tangent (itself K^-1 times the load of u, dominated by
-// the soft mode near u_f): lambda ~ |T| / |K^-1 T|, one more solve on the state's factorisation.
+// from one inverse iteration from the tangent t (itself K^-1 times the load of u): w = K^-1 t,
+// one more solve on the state's factorisation, and lambda as w's Rayleigh quotient,
+// w.K w / w.w = w.t / w.w. Near u_f the soft mode dominates w (it is amplified by 1/lambda^2)
+// but not t (by 1/lambda only: the other modes' part of t stays), so |t| / |w| would fall like
+// lambda^2 instead, and the extrapolation would put the limit point at about half its distance
+// (docs/theory.md: the cone's teeth, 0.38-0.64 times it, against 0.58-1.38 with the quotient).
 PetscErrorCode JumpStrategy::track_softening(bool smooth) {
   PetscFunctionBeginUser;
   const size_t n = path_.size();
@@ -518,13 +542,13 @@ PetscErrorCode JumpStrategy::track_softening(bool smooth) {
   softness_ = 0;
   if (smooth) {
     bool solved;
-    PetscReal t, w;
+    PetscScalar wt, ww;
     PetscCall(VecCopy(T_, soft_rhs_));
     PetscCall(b_.layout().set_u(soft_rhs_, 0.0));
     PetscCall(b_.apply_inverse(soft_rhs_, soft_mode_, &solved));
-    PetscCall(VecNorm(soft_rhs_, NORM_2, &t));
-    PetscCall(VecNorm(soft_mode_, NORM_2, &w));
-    if (solved && w > 0) softness_ = (t / w) * (t / w);
+    PetscCall(VecDot(soft_mode_, soft_rhs_, &wt));
+    PetscCall(VecDot(soft_mode_, soft_mode_, &ww));
+    if (solved && ww > 0 && wt > 0) softness_ = (wt / ww) * (wt / ww);
   }
   PetscFunctionReturn(0);
 }

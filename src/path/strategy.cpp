@@ -73,8 +73,9 @@ PetscErrorCode Strategy::accept(const Candidate& c, bool stable) {
   pt.u = c.u;
   pt.P = c.obs.P;
   pt.a = c.obs.a;
-  pt.newton_its = c.its;
-  pt.seconds = c.seconds;
+  pt.newton_its = static_cast<int>(spent_its_);
+  pt.seconds = spent_seconds_;
+  spent_its_ = 0, spent_seconds_ = 0;
   pt.retracting = retracting_;
   pt.stable = stable;
   pt.landed = landing_;
@@ -161,11 +162,16 @@ PetscErrorCode Strategy::pass_target(const RecordTarget& target, double s, const
 // predictor, whose held entry is u); one solve at that u from where it landed puts the state on it.
 PetscErrorCode Strategy::land_exactly_at_u(double u, Candidate* c, bool* ok) {
   int its;
+  double t0, t1;
   PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
   PetscCall(VecCopy(b_.state(), Xpred_));
   PetscCall(b_.solve_at_u(u, Xpred_, &its, ok));
+  PetscCall(PetscTime(&t1));
+  spent(its, t1 - t0);
   if (!*ok) PetscFunctionReturn(0);
   c->its += its;
+  c->seconds += t1 - t0;
   PetscCall(b_.observe(b_.state(), &c->u, &c->obs));
   PetscFunctionReturn(0);
 }

@@ -192,8 +192,9 @@ PetscErrorCode TraceStrategy::solve_from_guess(double u, Vec guess, bool* ok) {
   PetscCall(PetscTime(&t0));
   PetscCall(b_.solve_at_u(u, guess, &c.its, ok));
   PetscCall(PetscTime(&t1));
-  if (!*ok) PetscFunctionReturn(0);
   c.seconds = t1 - t0;
+  spent(c.its, c.seconds);
+  if (!*ok) PetscFunctionReturn(0);
   PetscCall(b_.observe(b_.state(), &c.u, &c.obs));
   PetscCall(accept_traced(c));
   PetscFunctionReturn(0);
@@ -223,6 +224,7 @@ PetscErrorCode TraceStrategy::try_step(double ds, Candidate* c, bool* ok) {
   }
   PetscCall(PetscTime(&t1));
   c->seconds = t1 - t0;
+  spent(c->its, c->seconds);
   PetscCall(PetscLogStagePop());
   PetscCall(monitor_attempt(*c, why));
   PetscFunctionReturn(0);

@@ -476,6 +476,56 @@ TEST_CASE("the least force between states is located to minimum_du, traced and a
   }
 }
 
+namespace {
+// The springs, counting their Jacobian evaluations: one per Newton iteration of any solve, the
+// iterations that failed or were rejected included, and one per relaxation damping
+// (JumpStrategy: the stiffness diagonal at the start).
+class CountedSprings : public SpringsOnWall {
+public:
+  using SpringsOnWall::SpringsOnWall;
+  PetscErrorCode jacobian(Vec x, double u, Mat J, PetscInt col_u, bool* dom) override {
+    ++evaluations;
+    return SpringsOnWall::jacobian(x, u, J, col_u, dom);
+  }
+  PetscErrorCode pattern(Vec x, double u, Mat pre, PetscInt col_u) override {  // (not counted)
+    bool dom = false;
+    return SpringsOnWall::jacobian(x, u, pre, col_u, &dom);
+  }
+  long evaluations = 0;
+};
+}  // namespace
+
+TEST_CASE("every Newton iteration a path spends is charged to the state it led to, rejected tries included") {
+  // The cost reported per state (curve.csv's newton_its, summary.json's sum) must be what the
+  // path spent: the halved static steps that locate a limit point, the shortened steps of the
+  // trace, the regula falsi steps that land on a target, the static step before a relaxation.
+  // Independent count: the system's Jacobian evaluations (a Newton iteration evaluates one, a
+  // tangent solve none). Exact: both are integers counted per iteration.
+  for (auto following : {cgc::path::PathOptions::Following::trace, cgc::path::PathOptions::Following::jump}) {
+    const bool trace = following == cgc::path::PathOptions::Following::trace;
+    CAPTURE(trace);
+    CountedSprings sys(3);
+    cgc::path::PathOptions opt = springs_path(0.02, trace ? 0.02 : 0.05);
+    opt.following = following;
+    opt.limit_ds = 4e-4;
+    opt.jump_du = 1e-4;
+    opt.minimum_du = 1e-6;
+    using T = cgc::path::RecordTarget;
+    opt.record = {T{T::Quantity::a, 0.65, T::Branch::any, "a"}};
+    cgc::path::PathFollower path(sys, opt);
+    REQUIRE(path.setup() == 0);
+    REQUIRE(path.run([](const cgc::path::PathPoint&) { return 0; },
+                     [](const T&, const cgc::path::PathPoint&, Vec) { return 0; }) == 0);
+    REQUIRE(path.completed());
+    long charged = 0;
+    for (const cgc::path::PathPoint& p : path.path()) charged += p.newton_its;
+    for (const cgc::path::PathPoint& m : path.minima()) charged += m.newton_its;
+    const long damping = trace ? 0 : 1;
+    CAPTURE(charged, sys.evaluations, path.path().size());
+    CHECK(charged == sys.evaluations - damping);
+  }
+}
+
 TEST_CASE("a checkpoint resumes into a run that records more targets, appended after its own") {
   // A newer app may add a state to record; an older checkpoint then resumes with the new
   // target unrecorded, and the path records it where it crosses it.

@@ -392,8 +392,12 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
   // the force at each jump is nearer the traced one, which is located to 1e-5 r0 (short of the
   // limit point by some 3e-4 |P_c| on the same square root). Not as much nearer as on a single
   // fold (test_path.cpp): the rings' limit points lie close together here, so lambda^2 is linear
-  // in u over less than the states' spacing. Measured: each 0.04-0.29 % of |P_c| from the traced
-  // force against the last states' 0.21-0.65 %, summed 0.44 times theirs.
+  // in u over less than the states' spacing, and the extrapolation keeps an error of its own,
+  // the same wherever the last states fell (measured 0.18 E r0^2 at both jumps under five step
+  // controls), while the last state's own error depends on how far short of the limit point
+  // within jump_du it fell (0.24-0.37). Summed: 0.49-0.62 times theirs over those five (the
+  // steps that end short of the predicted limit point, the Rayleigh quotient for lambda, the
+  // second-iteration give-up, each on and off; 2026-12-25), asked below 0.7.
   double from_off = 0, limit_off = 0;
   for (const auto& j : jj) {
     const auto t = traced_twin(j);
@@ -403,7 +407,7 @@ TEST_CASE("coarse sphere scene followed as the experiment: jumps where the trace
     CHECK(std::abs(j.P_limit - t->P_from) <= std::abs(j.P_from - t->P_from) + 5e-4 * Pc);
     from_off += std::abs(j.P_from - t->P_from), limit_off += std::abs(j.P_limit - t->P_from);
   }
-  CHECK(limit_off < 0.6 * from_off);
+  CHECK(limit_off < 0.7 * from_off);
   // The least P is where dP/du = 0, sampled by states up to ds_max = 0.25 r0 apart there: a
   // sampled minimum misses the true one by up to |P''| (ds_max / 2)^2 / 2, a few 0.1 % of |P_c|
   // at the curvature of this part (the two measured 0.16 % apart).

@@ -96,6 +96,7 @@ private:
   static PetscErrorCode form_jacobian(SNES, Vec X, Mat J, Mat P, void* ctx);
   PetscErrorCode accept_at_floor(SNESConvergedReason* reason);
   PetscErrorCode backtrack_from_stall(SNESConvergedReason* reason, PetscInt* its_before);
+  bool stalled(PetscInt it, PetscReal fnorm) const;  // (converged(), give_up_stalled)
   static PetscErrorCode converged(SNES snes, PetscInt it, PetscReal xnorm, PetscReal step, PetscReal fnorm,
                                   SNESConvergedReason* reason, void* ctx);
   PetscErrorCode create_solver();

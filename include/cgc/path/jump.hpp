@@ -28,6 +28,7 @@ private:
   PetscErrorCode restore(const PathCheckpoint& cp) override;
   PetscErrorCode minimum_direction(Vec dir) override;
   double next_u(const PathPoint& p) const;
+  double short_of_limit(double step) const;
   PetscErrorCode predict(double u);
   PetscErrorCode measure_correction(double* correction, double* predicted);
   PetscErrorCode shorten(double u, double step);

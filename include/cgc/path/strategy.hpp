@@ -72,8 +72,12 @@ protected:
   virtual PetscErrorCode minimum_direction(Vec dir) = 0;
 
   // Records the bordered system's state (c) as the next point of the path; `stable` as the
-  // strategy judges it.
+  // strategy judges it. The point's Newton iterations and seconds are all spent() since the
+  // point before it: c's own solve and every try rejected on the way (shorter retries, the
+  // steps a landing repeats, the static step before a relaxation).
   PetscErrorCode accept(const Candidate& c, bool stable);
+  // Every solve that may give a state (each try, accepted or not) is charged here once.
+  void spent(int its, double seconds) { spent_its_ += its, spent_seconds_ += seconds; }
   // Hands the last accepted state to on_state if it landed on `target` (else nothing).
   PetscErrorCode record(const RecordTarget* target);
   const RecordTarget* crossed_target(const Candidate& c) const;
@@ -108,6 +112,8 @@ protected:
   std::string diagnosis_;
 
 private:
+  long spent_its_ = 0;       // spent() since the last accepted state
+  double spent_seconds_ = 0;
   PetscErrorCode describe_targets() const;
   PetscErrorCode solve_near_minimum(double u, double u_near, Vec dir, Vec near, Candidate* e, bool* ok);
 };
