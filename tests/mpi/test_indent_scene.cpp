@@ -1,6 +1,7 @@
 // The indent scene's 3D mesh solves on 1 and 2 ranks with the same result.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -444,7 +445,9 @@ TEST_CASE("cone at gamma_W = 2.17 followed as the experiment: stretched relaxati
   // loading (the film to the tip at u = 0, then ring by ring) and 3 on unloading. The reference
   // is the relaxation by damped Newton steps alone (JumpStrategy::stretch off): the same states
   // and jumps, each landing on the same stable state; and the stretches must make the
-  // relaxations cheaper: measured 279 Newton iterations against 358 (0.78), asked below 0.9.
+  // relaxations cheaper: measured 320 Newton iterations against 390 (0.82; a jump's count holds
+  // the static steps that found no state before its relaxation too, the same in both), asked
+  // below 0.9.
   auto run = [](bool stretch, std::vector<cgc::path::Jump>* jumps, int* relax_its) {
     cgc::scene::IndentSceneOptions o;
     o.indenter = cgc::scene::IndentSceneOptions::Indenter::cone;
@@ -488,4 +491,61 @@ TEST_CASE("cone at gamma_W = 2.17 followed as the experiment: stretched relaxati
   }
   CAPTURE(damped_its, stretched_its);
   CHECK(stretched_its < 0.9 * damped_its);
+}
+
+TEST_CASE("cone at gamma_W = 2.17 followed as the experiment: the limit-point forces it extrapolates are the traced path's") {
+  // The default cone film (10 el/R0) snaps ring by ring on loading. The traced path locates each
+  // limit point (its force by the parabola through the states around it: to some 1e-6 E R0^2,
+  // test_path.cpp's estimate at these state spacings); the experiment's path leaves from the last
+  // stable state before it, up to jump_du short, whose force is off to first order (the square
+  // root of the distance in u), and extrapolates to the limit point along the softening of its
+  // last two states (Jump::P_limit), to second order. The traced path to u = 0.2435 R0 in 300
+  // states holds 8 such limit points (after the film's jump to the tip at the start, which has
+  // no states before it). Measured: each extrapolated force nearer the traced one than the last
+  // state's; summed 1.55e-3 E R0^2 against the last states' 6.0e-3 (0.26). Asked below 0.33:
+  // with lambda from the ratio of norms (it put the limit points at half their distance) and
+  // the steps not ending short of them, the build before commit ed56b49 measured 0.37.
+  auto options = [](cgc::path::PathOptions::Following following) {
+    cgc::scene::IndentSceneOptions o;
+    o.indenter = cgc::scene::IndentSceneOptions::Indenter::cone;
+    o.numbers.gamma_W = 2.17;
+    o.u_max = 0.25, o.u_end = 0.05;
+    o.path.following = following;
+    o.path.max_steps = 300;
+    o.path.progress = false;
+    o.mesh.R0 = o.R0();
+    return o;
+  };
+  auto jumps_of = [](const cgc::scene::IndentSceneOptions& o) {
+    auto problem = indent_problem(PETSC_COMM_WORLD, o);
+    cgc::path::PathFollower path(*problem, cgc::scene::indent_path_options(o));
+    REQUIRE(path.setup() == 0);
+    REQUIRE(path.run(no_point, no_state) == 0);
+    return path.jumps();
+  };
+  const auto traced = jumps_of(options(cgc::path::PathOptions::Following::trace));
+  const auto jumped = jumps_of(options(cgc::path::PathOptions::Following::jump));
+  const double jump_du = cgc::path::PathOptions{}.jump_du;
+  double limit_off = 0, from_off = 0;
+  int matched = 0;
+  for (const auto& t : traced) {
+    if (t.kind != cgc::path::Jump::Kind::jump_in) continue;
+    // The experiment leaves from within jump_du before its limit point; the traced path
+    // locates it between states up to limit_ds (0.01) apart along the path, by a parabola
+    // (measured: the two 9e-5 to 9e-4 r0 apart). Neighbouring limit points are 0.8 r0 apart.
+    const auto j = std::min_element(jumped.begin(), jumped.end(), [&](const cgc::path::Jump& a, const cgc::path::Jump& b) {
+      return std::abs(a.u - t.u) + (a.kind != t.kind) * 1e9 < std::abs(b.u - t.u) + (b.kind != t.kind) * 1e9;
+    });
+    CAPTURE(t.u, t.P_limit);
+    REQUIRE(j != jumped.end());
+    REQUIRE(std::abs(j->u - t.u) < 2 * jump_du);
+    REQUIRE(std::isfinite(j->P_limit));
+    CAPTURE(j->u, j->P_from, j->P_limit);
+    CHECK(std::abs(j->P_limit - t.P_limit) < std::abs(j->P_from - t.P_limit));
+    limit_off += std::abs(j->P_limit - t.P_limit), from_off += std::abs(j->P_from - t.P_limit);
+    ++matched;
+  }
+  CHECK(matched == 8);
+  CAPTURE(limit_off, from_off);
+  CHECK(limit_off < 0.33 * from_off);
 }
