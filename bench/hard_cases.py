@@ -73,6 +73,10 @@ def tiny_set():
         # land on nor pass by a static step at the least step: it looped there for ever (the
         # least step compared without the rounding of u, found by the matrix); 70 states pass it.
         sphere_case("two bodies", "small", "1", "0.45", "1", "jump", 70),
+        # Nearly incompressible bodies snapping together: the relaxation after the jump-in cut its
+        # pseudo-time step to the floor while the bulk's Newton steps were shortened, and stopped
+        # with "no stable state found" (JumpStrategy::pseudo_step); it must land and go on.
+        dict(sphere_case("two bodies", "finite", "1", "0.4999", "2", "jump", 30, "normal_field"), must_complete=True),
     ]
 
 
@@ -321,6 +325,8 @@ def main():
         r = judge(case, out, status, wall, timed_out, timeout)
         if tiny and r["verdict"] == "time limit":  # (a tiny case takes seconds: at its limit it runs away)
             r["verdict"] = "FAIL"
+        if case.get("must_complete") and r["verdict"] == "stopped" and r["why"] != "max_steps reached":
+            r["verdict"], r["why"] = "FAIL", f"must complete or reach max_steps: {r['why']}"
         r["ranks"] = a.ranks
         results.append(r)
         print(f"{r['verdict']:9s} {r['name']}: {r['why'] or 'ok'} ({r.get('states')} states, {r['wall']:.1f} s)", flush=True)

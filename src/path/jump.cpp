@@ -9,8 +9,9 @@
 namespace cgc::path {
 
 namespace {
-// Relaxation: one Newton iteration per pseudo-time step (linearly implicit Euler), so the
-// effort goes into moving rather than into solving each pseudo-time state exactly. tau grows by
+// Relaxation: one Newton iteration per pseudo-time step (linearly implicit Euler; more only where
+// the line search keeps shortening them: pseudo_step), so the effort goes into moving rather
+// than into solving each pseudo-time state exactly. tau grows by
 // `grow` after a full step and is cut by `cut` where the step failed (restarted from its anchor)
 // or the line search had to shorten it (kept): tau stays near the longest step the instability
 // allows, which is short while a contact front zips in node by node and long while the state
@@ -25,6 +26,10 @@ constexpr double tau_first = 512.0, tau_last = 1e8, settled_motion = 1e-2, grow 
 // full one before it.
 constexpr double max_stretch = 32.0, collinear = 0.9;
 constexpr int max_pseudo_steps = 2000;
+// pseudo_step(): the damped iterations a step shortened after a shortened step may take more,
+// once tau has been halved four times below tau_first.
+constexpr int extra_iterations = 2;
+constexpr double extra_below = tau_first / 16;
 }  // namespace
 
 PetscErrorCode JumpStrategy::setup() {
@@ -335,6 +340,7 @@ PetscErrorCode JumpStrategy::relax(double u, Vec from, Candidate* c, bool* ok) {
   double tau = tau_first;
   int total = 0;
   stretching_ = opt_.stretch_relaxations, stretched_ = false;
+  last_pseudo_step_ = PseudoStep::full;
   bool after_full = false;  // (stretch)
   *ok = false;
   for (int k = 0; k < max_pseudo_steps && !*ok && tau > tau_first * 1e-8; ++k) {
@@ -343,24 +349,25 @@ PetscErrorCode JumpStrategy::relax(double u, Vec from, Candidate* c, bool* ok) {
     if (stop) break;
     PseudoStep outcome;
     double moved, travelled;
-    PetscCall(pseudo_step(tau, &outcome));
-    ++total;
+    int its;
+    PetscCall(pseudo_step(tau, &outcome, &its));
+    total += its;
     double alpha = 1;
     if (outcome == PseudoStep::full) PetscCall(stretch(after_full, &alpha));
     after_full = outcome == PseudoStep::full;
     PetscCall(motion(&moved, &travelled));
     PetscCall(PetscInfo(b_.snes(), "relax at u %g: pseudo-step %d, tau %g, %s, stretched %g, moved %g of %g\n", u, k,
-                        tau, outcome == PseudoStep::full ? "full" : outcome == PseudoStep::shortened ? "shortened" : "failed",
-                        alpha, moved, travelled));
+                        tau, name(outcome), alpha, moved, travelled));
+    if (outcome == PseudoStep::solved) continue;
     if (outcome != PseudoStep::full) {
       tau *= cut;
       continue;
     }
     tau *= grow;
     if (moved > settled_motion * travelled && tau < tau_last) continue;
-    int its;
-    PetscCall(settle(u, &its, ok));
-    total += its;
+    int settle_its;
+    PetscCall(settle(u, &settle_its, ok));
+    total += settle_its;
   }
   PetscCall(b_.limit_iterations(b_.max_iterations()));
   c->its = total;
@@ -374,19 +381,52 @@ PetscErrorCode JumpStrategy::relax(double u, Vec from, Candidate* c, bool* ok) {
 
 // One pseudo-time step of length tau from the state (its anchor): one damped Newton iteration.
 // `full`: the line search took the whole Newton step; otherwise the step was shortened (kept)
-// or it failed (the state back at the anchor).
-PetscErrorCode JumpStrategy::pseudo_step(double tau, PseudoStep* outcome) {
-  int its;
+// or it failed (the state back at the anchor). Only the surface is damped, so a shortened step
+// can be the bulk's own nonlinearity, which a shorter tau does not ease: nearly incompressible
+// bodies (nu = 0.4999) snapping together cut tau step after step to the floor while the
+// surface hardly moved ("no stable state found"). So a step shortened right after another, at
+// a tau already cut below extra_below, goes on iterating at the same tau (up to
+// extra_iterations more); `solved` where it then takes a full step: tau is kept. Measured: the
+// two-body sphere's jump-in at gamma_W = 1, nu = 0.4999, h = 2 r0 lands (bench/hard_cases.py's
+// tiny set: 10 of 10 runs on 2 ranks); below tau_first itself instead, 4 of 7, and the cone's
+// gamma_W = 2.17 run and the coarse 3D film took 2-6 % more Newton iterations, where now they
+// take the same (docs/performance.md).
+PetscErrorCode JumpStrategy::pseudo_step(double tau, PseudoStep* outcome, int* its) {
+  PetscFunctionBeginUser;
+  PetscCall(VecCopy(b_.state(), anchor_));
+  b_.damp(1.0 / tau, damping_, anchor_);
+  PetscCall(damped_iteration(outcome, its));
+  const bool again = last_pseudo_step_ == PseudoStep::shortened && tau < extra_below;
+  for (int k = 0; again && k < extra_iterations && *outcome == PseudoStep::shortened; ++k) {
+    int more;
+    PetscCall(damped_iteration(outcome, &more));
+    *its += more;
+    if (*outcome == PseudoStep::full) *outcome = PseudoStep::solved;
+  }
+  b_.damp(0, nullptr, nullptr);
+  last_pseudo_step_ = *outcome;
+  PetscFunctionReturn(0);
+}
+
+const char* JumpStrategy::name(PseudoStep outcome) {
+  switch (outcome) {
+    case PseudoStep::full: return "full";
+    case PseudoStep::solved: return "solved";
+    case PseudoStep::shortened: return "shortened";
+    case PseudoStep::failed: return "failed";
+  }
+  return "?";
+}
+
+// One Newton iteration on the damped system as it stands.
+PetscErrorCode JumpStrategy::damped_iteration(PseudoStep* outcome, int* its) {
   bool conv;
   SNESConvergedReason reason;
   PetscReal lambda;
   SNESLineSearch ls;
   PetscFunctionBeginUser;
-  PetscCall(VecCopy(b_.state(), anchor_));
-  b_.damp(1.0 / tau, damping_, anchor_);
   PetscCall(b_.limit_iterations(1));
-  PetscCall(b_.solve(&its, &conv));
-  b_.damp(0, nullptr, nullptr);
+  PetscCall(b_.solve(its, &conv));
   PetscCall(SNESGetConvergedReason(b_.snes(), &reason));
   PetscCall(SNESGetLineSearch(b_.snes(), &ls));
   PetscCall(SNESLineSearchGetLambda(ls, &lambda));
@@ -490,13 +530,20 @@ PetscErrorCode JumpStrategy::motion(double* moved, double* travelled) {
 // stability is that of its own stiffness (at the settled state Newton starts from) rather than
 // assumed under a kept factorisation: one factorisation per jump, against the tens of
 // pseudo-steps before it. The state stays where the relaxation was if it fails.
+// A relaxation that creeps (nearly incompressible bodies snapping together) meets the motion
+// test at step after step while still far from a state; Newton from there does not converge,
+// so it gives up once stalled, as the static steps do (BorderedSystem::stalled): at gamma_W =
+// 1, nu = 0.4999 the two-body sphere's jump-in tried 307 settles, each spending all 10
+// iterations with the residual falling by 1e-6 per iteration.
 PetscErrorCode JumpStrategy::settle(double u, int* its, bool* ok) {
   bool conv, stable = false;
   PetscFunctionBeginUser;
   PetscCall(b_.limit_iterations(opt_.max_iterations));
   PetscCall(VecCopy(b_.state(), anchor_));
   b_.refactor_next();
+  b_.give_up_stalled(true);
   PetscCall(b_.solve(its, &conv));
+  b_.give_up_stalled(false);
   if (conv) PetscCall(b_.stable(&stable));
   if (conv && stable) *ok = true;
   else PetscCall(VecCopy(anchor_, b_.state()));

@@ -20,7 +20,7 @@ public:
   std::vector<Jump> jumps() const override { return jumps_; }
 
 private:
-  enum class PseudoStep { full, shortened, failed };
+  enum class PseudoStep { full, solved, shortened, failed };
   PetscErrorCode start(bool* ok) override;
   PetscErrorCode advance(Outcome* outcome) override;
   PetscErrorCode after_state(bool* done) override;
@@ -37,7 +37,9 @@ private:
   PetscErrorCode static_step(double u, int max_its, Candidate* c, bool* ok);
   PetscErrorCode relaxation_damping();
   PetscErrorCode relax(double u, Vec from, Candidate* c, bool* ok);
-  PetscErrorCode pseudo_step(double tau, PseudoStep* outcome);
+  PetscErrorCode pseudo_step(double tau, PseudoStep* outcome, int* its);
+  PetscErrorCode damped_iteration(PseudoStep* outcome, int* its);
+  static const char* name(PseudoStep outcome);
   PetscErrorCode stretch(bool after_full, double* alpha);
   PetscErrorCode farthest_downhill(double* alpha);
   PetscErrorCode stretch_kept(bool* kept);
@@ -58,6 +60,7 @@ private:
   // (stretch_kept).
   OwnedVec stretch_dir_, stretch_trial_, stretch_residual_, unstretched_, last_stretch_, previous_step_;
   bool stretching_ = true, stretched_ = false;
+  PseudoStep last_pseudo_step_ = PseudoStep::full;  // (pseudo_step)
   OwnedVec work_, soft_rhs_, soft_mode_;  // differences of states; track_softening's solve
   OwnedVec crossed_;  // accept_static: the state that crossed a target, while landing on it
   bool tangent_known_ = false;  // T_ holds dX/du at the last state
